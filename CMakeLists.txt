@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(stairlab VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: every figure this tool reports is a timing or a long simulation.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)  # defines BT_USE_DOUBLE_PRECISION
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(NLopt REQUIRED)
+
+# The controller library: pure math, no Bullet, SQLite or YAML.
+file(GLOB STABILIZER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/stabilizer/*.cpp)
+add_library(stabilizer STATIC ${STABILIZER_SOURCES})
+target_include_directories(stabilizer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stabilizer PUBLIC Eigen3::Eigen PkgConfig::URDFDOM)
+
+# The simulator, scene and CLI edges.
+file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/*.cpp)
+list(FILTER RUNNER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(runner STATIC ${RUNNER_SOURCES})
+target_include_directories(runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt)
+target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  STAIRLAB_VERSION="${PROJECT_VERSION}")
+
+add_executable(stairlab runner/main.cpp)
+target_link_libraries(stairlab PRIVATE runner CLI11::CLI11)
+
+enable_testing()
+include(GoogleTest)
+# One GoogleTest executable per test file: tests/unit (no simulator) and tests/integration (HRP-4).
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/unit/*.cpp)
+foreach(src ${UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE stabilizer GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endforeach()
+file(GLOB INTEGRATION_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/integration/*.cpp)
+foreach(src ${INTEGRATION_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE runner GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,408 @@
+#include "runner/BulletWorld.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointFeedback.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+namespace stairlab {
+namespace {
+
+constexpr double kGravity = 9.81;
+
+btVector3 toBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d toEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btQuaternion toBt(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+Eigen::Quaterniond toEigen(const btQuaternion& q) { return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()); }
+btTransform toBt(const Eigen::Isometry3d& X) {
+  return btTransform(toBt(Eigen::Quaterniond(X.linear())), toBt(Eigen::Vector3d(X.translation())));
+}
+Eigen::Isometry3d toEigen(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = toEigen(T.getRotation()).normalized().toRotationMatrix();
+  X.translation() = toEigen(T.getOrigin());
+  return X;
+}
+
+// Principal axes of a body's inertia: Bullet's link frame is the CoM on principal axes.
+struct PrincipalFrame {
+  Eigen::Isometry3d X_body_com = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d inertia_diagonal = Eigen::Vector3d::Zero();
+};
+
+PrincipalFrame principalFrame(const RobotModel::Body& body) {
+  PrincipalFrame f;
+  f.X_body_com.translation() = body.com_B;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(body.inertia_com_B);
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);  // right-handed
+  f.X_body_com.linear() = R;
+  f.inertia_diagonal = eig.eigenvalues().cwiseMax(1e-8);
+  return f;
+}
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> statics;
+  std::unique_ptr<btMultiBody> body;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // per sim body (0 = base)
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;        // per joint
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::vector<PrincipalFrame> principal;  // per sim body
+  std::vector<int> joint_link;            // joint index -> Bullet link index
+  btMultiBodyJointFeedback left_feedback, right_feedback;
+  int left_foot_body = -1, right_foot_body = -1;
+  int left_sole_frame = -1, right_sole_frame = -1;
+  int left_sensor_frame = -1, right_sensor_frame = -1;
+  int imu_frame = -1;
+  Eigen::Vector3d previous_imu_velocity_W = Eigen::Vector3d::Zero();
+  bool has_previous_velocity = false;
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+
+  ~Impl() {
+    for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
+    for (auto& l : limits) world.removeMultiBodyConstraint(l.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    for (auto& s : statics) world.removeCollisionObject(s.get());
+    if (body) world.removeMultiBody(body.get());
+  }
+};
+
+BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
+                         const ServoConfig& servo)
+    : scene_(scene),
+      noise_(noise),
+      servo_(servo),
+      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}})),
+      dt_(1.0 / scene.physics_rate_hz),
+      rng_(noise.noise_seed),
+      impl_(std::make_unique<Impl>()) {
+  validate(scene, urdf_path);
+  Impl& w = *impl_;
+  w.left_foot_body = sim_model_.bodyIndex("l_foot");
+  w.right_foot_body = sim_model_.bodyIndex("r_foot");
+  w.left_sole_frame = sim_model_.requireFrame("l_sole");
+  w.right_sole_frame = sim_model_.requireFrame("r_sole");
+  w.left_sensor_frame = sim_model_.requireFrame("LeftFootForceSensor");
+  w.right_sensor_frame = sim_model_.requireFrame("RightFootForceSensor");
+  w.imu_frame = sim_model_.requireFrame("imu");
+  if (w.left_foot_body < 0 || w.right_foot_body < 0)
+    throw std::runtime_error(urdf_path + ": missing foot links 'l_foot'/'r_foot' below the ankle sensors");
+
+  btContactSolverInfo& info = w.world.getSolverInfo();
+  info.m_numIterations = scene.solver_iterations;
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_SIMD;
+  info.m_timeStep = dt_;
+  w.world.setGravity(btVector3(0, 0, -kGravity));
+
+  // Static world: ground slab and one block per step, each from the ground up to its tread.
+  auto addStaticBox = [&](const Eigen::Vector3d& half_extents, const Eigen::Vector3d& centre) {
+    auto shape = std::make_unique<btBoxShape>(toBt(half_extents));
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(shape.get());
+    btTransform T;
+    T.setIdentity();
+    T.setOrigin(toBt(centre));
+    object->setWorldTransform(T);
+    object->setFriction(1.0);  // Bullet multiplies coefficients: the robot's colliders carry `friction`
+    object->setRollingFriction(0.0);
+    w.world.addCollisionObject(object.get(), btBroadphaseProxy::StaticFilter,
+                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    w.shapes.push_back(std::move(shape));
+    w.statics.push_back(std::move(object));
+  };
+  addStaticBox({20.0, 20.0, 0.5}, {0.0, 0.0, -0.5});
+  for (int k = 1; k <= scene.num_steps; ++k) {
+    const double x0 = scene.first_riser_x_m + (k - 1) * scene.step_length_m;
+    const double depth = k == scene.num_steps ? scene.landing_length_m : scene.step_length_m;
+    const double height = k * scene.step_height_m;
+    addStaticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
+  }
+
+  // The multibody: bodies in the model's parent-first order; body b > 0 is Bullet link b - 1.
+  const int num_links = static_cast<int>(sim_model_.bodies.size()) - 1;
+  for (const auto& b : sim_model_.bodies) w.principal.push_back(principalFrame(b));
+  const auto& root = sim_model_.bodies[0];
+  w.body = std::make_unique<btMultiBody>(num_links, root.mass_kg, toBt(w.principal[0].inertia_diagonal), false, false);
+  w.joint_link.assign(sim_model_.numJoints(), -1);
+  for (int b = 1; b <= num_links; ++b) {
+    const auto& body = sim_model_.bodies[b];
+    const PrincipalFrame& pc = w.principal[body.parent];
+    const PrincipalFrame& cc = w.principal[b];
+    // Child CoM frame in the parent CoM frame at q = 0.
+    const Eigen::Matrix3d R_pc = pc.X_body_com.linear().transpose() * body.X_parent_body.linear() * cc.X_body_com.linear();
+    const btQuaternion rot_parent_to_this = toBt(Eigen::Quaterniond(R_pc.transpose()));
+    const Eigen::Vector3d parent_com_to_pivot = pc.X_body_com.linear().transpose() *
+                                                (body.X_parent_body.translation() - pc.X_body_com.translation());
+    const Eigen::Vector3d pivot_to_com = cc.X_body_com.linear().transpose() * cc.X_body_com.translation();
+    if (body.joint >= 0) {
+      const Eigen::Vector3d axis = cc.X_body_com.linear().transpose() * body.axis;
+      w.body->setupRevolute(b - 1, body.mass_kg, toBt(cc.inertia_diagonal), body.parent - 1, rot_parent_to_this,
+                            toBt(axis), toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+      w.joint_link[body.joint] = b - 1;
+    } else {
+      w.body->setupFixed(b - 1, body.mass_kg, toBt(cc.inertia_diagonal), body.parent - 1, rot_parent_to_this,
+                         toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+    }
+    w.body->getLink(b - 1).m_linkName = body.name.c_str();
+  }
+  w.body->getLink(w.left_foot_body - 1).m_jointFeedback = &w.left_feedback;
+  w.body->getLink(w.right_foot_body - 1).m_jointFeedback = &w.right_feedback;
+  w.body->finalizeMultiDof();
+  w.body->setLinearDamping(0.0);
+  w.body->setAngularDamping(0.0);
+  w.body->setHasSelfCollision(false);
+  w.body->setCanSleep(false);
+  w.world.addMultiBody(w.body.get());
+
+  // Colliders: one per body (Bullet solves a link's motor only if it has a collider), shapes
+  // expressed in the CoM frame; bodies without geometry collide with nothing.
+  for (int b = 0; b <= num_links; ++b) {
+    auto compound = std::make_unique<btCompoundShape>();
+    const Eigen::Isometry3d X_com_body = w.principal[b].X_body_com.inverse();
+    bool is_sole = false;
+    for (const auto& c : sim_model_.collisions) {
+      if (c.body != b) continue;
+      std::unique_ptr<btCollisionShape> shape;
+      switch (c.type) {
+        case CollisionShape::Type::kBox:
+          shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(0.5 * c.box_size_m)));
+          is_sole = true;
+          break;
+        case CollisionShape::Type::kSphere:
+          shape = std::make_unique<btSphereShape>(c.radius_m);
+          break;
+        case CollisionShape::Type::kCylinder:
+          shape = std::make_unique<btCylinderShapeZ>(btVector3(c.radius_m, c.radius_m, 0.5 * c.length_m));
+          break;
+      }
+      shape->setMargin(0.001);
+      compound->addChildShape(toBt(X_com_body * c.X_body_shape), shape.get());
+      w.shapes.push_back(std::move(shape));
+    }
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(w.body.get(), b - 1);
+    collider->setCollisionShape(compound.get());
+    collider->setFriction(scene.friction);
+    collider->setRollingFriction(0.0);
+    const bool has_shape = compound->getNumChildShapes() > 0;
+    if (has_shape) collider->setContactStiffnessAndDamping(scene.contact_stiffness, scene.contact_damping);
+    if (is_sole) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    w.world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
+                               has_shape ? int(btBroadphaseProxy::StaticFilter) : 0);
+    if (b == 0) w.body->setBaseCollider(collider.get());
+    else w.body->getLink(b - 1).m_collider = collider.get();
+    w.shapes.push_back(std::move(compound));
+    w.colliders.push_back(std::move(collider));
+  }
+
+  // Position servos and joint limits.
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    const auto& joint = sim_model_.joints[j];
+    auto motor = std::make_unique<btMultiBodyJointMotor>(w.body.get(), w.joint_link[j], 0.0, joint.effort_limit_nm * dt_);
+    motor->setPositionTarget(0.0, servo_.servo_position_gain);
+    motor->setVelocityTarget(0.0, servo_.servo_velocity_gain);
+    w.world.addMultiBodyConstraint(motor.get());
+    w.motors.push_back(std::move(motor));
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.body.get(), w.joint_link[j], joint.lower_rad,
+                                                                   joint.upper_rad);
+    w.world.addMultiBodyConstraint(limit.get());
+    w.limits.push_back(std::move(limit));
+  }
+  sensors_.joint_positions_rad = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  sensors_.joint_velocities_rad_s = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  truth_.joint_torques_nm = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  reset(Configuration(sim_model_));
+}
+
+BulletWorld::~BulletWorld() = default;
+
+void BulletWorld::setConfiguration(const Configuration& q) {
+  Impl& w = *impl_;
+  Eigen::Isometry3d X_W_root = Eigen::Isometry3d::Identity();
+  X_W_root.linear() = q.base_orientation_W.normalized().toRotationMatrix();
+  X_W_root.translation() = q.base_position_W;
+  const Eigen::Isometry3d X_W_com = X_W_root * w.principal[0].X_body_com;
+  w.body->setBaseWorldTransform(toBt(X_W_com));
+  w.body->setBaseVel(btVector3(0, 0, 0));
+  w.body->setBaseOmega(btVector3(0, 0, 0));
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    w.body->setJointPos(w.joint_link[j], q.joints_rad[j]);
+    w.body->setJointVel(w.joint_link[j], 0.0);
+  }
+  w.body->forwardKinematics(w.scratch_q, w.scratch_m);
+  w.body->updateCollisionObjectWorldTransforms(w.scratch_q, w.scratch_m);
+}
+
+void BulletWorld::reset(const Configuration& q) {
+  setConfiguration(q);
+  setJointTargets(q.joints_rad);
+  time_s_ = 0.0;
+  impl_->has_previous_velocity = false;
+  impl_->world.getBroadphase()->resetPool(&impl_->dispatcher);
+  refresh();
+}
+
+void BulletWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    const auto& joint = sim_model_.joints[j];
+    impl_->motors[j]->setPositionTarget(std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad),
+                                        servo_.servo_position_gain);
+  }
+}
+
+void BulletWorld::step() {
+  impl_->world.stepSimulation(dt_, 0, dt_);
+  time_s_ += dt_;
+  refresh();
+}
+
+Configuration BulletWorld::configuration() const {
+  const Impl& w = *impl_;
+  Configuration q(sim_model_);
+  const Eigen::Isometry3d X_W_root = toEigen(w.body->getBaseWorldTransform()) * w.principal[0].X_body_com.inverse();
+  q.base_position_W = X_W_root.translation();
+  q.base_orientation_W = Eigen::Quaterniond(X_W_root.linear());
+  for (int j = 0; j < sim_model_.numJoints(); ++j) q.joints_rad[j] = w.body->getJointPos(w.joint_link[j]);
+  return q;
+}
+
+Eigen::Isometry3d BulletWorld::bodyPose(int sim_body) const {
+  const Impl& w = *impl_;
+  const btTransform T = sim_body == 0 ? w.body->getBaseWorldTransform()
+                                      : w.body->getLink(sim_body - 1).m_cachedWorldTransform;
+  return toEigen(T) * w.principal[sim_body].X_body_com.inverse();
+}
+
+void BulletWorld::refresh() {
+  Impl& w = *impl_;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  auto noisy = [&](double sigma) { return sigma > 0.0 ? sigma * gauss(rng_) : 0.0; };
+
+  // Ground truth: base state and contact wrenches from the manifolds.
+  const Eigen::Isometry3d X_W_root = bodyPose(0);
+  truth_.base_position_W = X_W_root.translation();
+  truth_.base_orientation_W = Eigen::Quaterniond(X_W_root.linear());
+  const Eigen::Vector3d omega_W = toEigen(w.body->getBaseOmega());
+  const Eigen::Vector3d com_velocity_W = toEigen(w.body->getBaseVel());
+  const Eigen::Vector3d base_com_W = toEigen(w.body->getBaseWorldTransform().getOrigin());
+  truth_.base_angular_velocity_W = omega_W;
+  truth_.base_velocity_W = com_velocity_W + omega_W.cross(X_W_root.translation() - base_com_W);
+
+  const Eigen::Isometry3d X_W_lsole = bodyPose(sim_model_.frames[w.left_sole_frame].body) *
+                                      sim_model_.frames[w.left_sole_frame].X_body_frame;
+  const Eigen::Isometry3d X_W_rsole = bodyPose(sim_model_.frames[w.right_sole_frame].body) *
+                                      sim_model_.frames[w.right_sole_frame].X_body_frame;
+  truth_.left_contact_wrench_W.setZero();
+  truth_.right_contact_wrench_W.setZero();
+  truth_.left_contact_points = truth_.right_contact_points = 0;
+  truth_.non_foot_contact.clear();
+  const int num_manifolds = w.dispatcher.getNumManifolds();
+  for (int m = 0; m < num_manifolds; ++m) {
+    const btPersistentManifold* manifold = w.dispatcher.getManifoldByIndexInternal(m);
+    const auto* a = btMultiBodyLinkCollider::upcast(manifold->getBody0());
+    const auto* b = btMultiBodyLinkCollider::upcast(manifold->getBody1());
+    const bool robot_is_a = a != nullptr && a->m_multiBody == w.body.get();
+    const auto* robot = robot_is_a ? a : b;
+    if (robot == nullptr || robot->m_multiBody != w.body.get()) continue;
+    const int sim_body = robot->m_link + 1;
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = manifold->getContactPoint(p);
+      if (pt.getDistance() > 0.0 && pt.getAppliedImpulse() <= 0.0) continue;
+      // Impulses act on body A along the normal (from B to A) and the friction directions.
+      Eigen::Vector3d impulse = toEigen(pt.m_normalWorldOnB) * pt.getAppliedImpulse() +
+                                toEigen(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                toEigen(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2;
+      if (!robot_is_a) impulse = -impulse;
+      const Eigen::Vector3d force = impulse / dt_;
+      const Eigen::Vector3d point = toEigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      if (sim_body == w.left_foot_body || sim_body == w.right_foot_body) {
+        const bool left = sim_body == w.left_foot_body;
+        Vector6d& wrench = left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W;
+        const Eigen::Vector3d origin = (left ? X_W_lsole : X_W_rsole).translation();
+        wrench.head<3>() += (point - origin).cross(force);
+        wrench.tail<3>() += force;
+        (left ? truth_.left_contact_points : truth_.right_contact_points)++;
+      } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
+        truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
+      }
+    }
+  }
+
+  // Encoders and motor torques.
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    sensors_.joint_positions_rad[j] = w.body->getJointPos(w.joint_link[j]) + noisy(noise_.encoder_noise_rad);
+    sensors_.joint_velocities_rad_s[j] = w.body->getJointVel(w.joint_link[j]);
+    // Motor impulses exist only once the solver has run.
+    truth_.joint_torques_nm[j] = time_s_ > 0.0 ? w.motors[j]->getAppliedImpulse(0) / dt_ : 0.0;
+  }
+
+  // Ankle force sensors: joint feedback of the fixed ankle-to-foot joint, expressed at the sensor
+  // frame. Bullet reports the wrench the ankle applies to the foot, about the foot CoM, in the foot
+  // CoM frame; the ground's wrench on the foot is its opposite minus the foot's weight (static
+  // gravity compensation, as done with real sensors), up to the foot's own inertial forces.
+  auto ankleWrench = [&](int foot_body, int sensor_frame, const btMultiBodyJointFeedback& feedback) {
+    const btTransform& T_com = w.body->getLink(foot_body - 1).m_cachedWorldTransform;
+    const Eigen::Matrix3d R_W_com = toEigen(T_com.getRotation()).toRotationMatrix();
+    const Eigen::Vector3d com_W = toEigen(T_com.getOrigin());
+    const double mass = sim_model_.bodies[foot_body].mass_kg;
+    const Eigen::Vector3d force_W = -R_W_com * toEigen(feedback.m_reactionForces.m_topVec) -
+                                    mass * Eigen::Vector3d(0, 0, -kGravity);
+    const Eigen::Vector3d torque_com_W = -R_W_com * toEigen(feedback.m_reactionForces.m_bottomVec);
+    const Eigen::Isometry3d X_W_sensor = bodyPose(foot_body) * sim_model_.frames[sensor_frame].X_body_frame;
+    const Eigen::Vector3d torque_W = torque_com_W + (com_W - X_W_sensor.translation()).cross(force_W);
+    Vector6d wrench;
+    wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
+    wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
+    for (int i = 0; i < 3; ++i) {
+      wrench[i] += noisy(noise_.torque_noise_nm);
+      wrench[3 + i] += noisy(noise_.force_noise_n);
+    }
+    return wrench;
+  };
+  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_feedback);
+  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_feedback);
+
+  // IMU on the root body: orientation, angular velocity and proper acceleration in its frame.
+  const Eigen::Isometry3d X_W_imu = X_W_root * sim_model_.frames[w.imu_frame].X_body_frame;
+  const Eigen::Vector3d imu_velocity_W = com_velocity_W + omega_W.cross(X_W_imu.translation() - base_com_W);
+  const Eigen::Vector3d accel_W = w.has_previous_velocity ? Eigen::Vector3d((imu_velocity_W - w.previous_imu_velocity_W) / dt_)
+                                                          : Eigen::Vector3d::Zero();
+  w.previous_imu_velocity_W = imu_velocity_W;
+  w.has_previous_velocity = true;
+  const Eigen::Matrix3d R_imu_W = X_W_imu.linear().transpose();
+  sensors_.imu_angular_velocity = R_imu_W * omega_W;
+  sensors_.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity));
+  Eigen::Quaterniond orientation(X_W_imu.linear());
+  for (int i = 0; i < 3; ++i) {
+    sensors_.imu_angular_velocity[i] += noisy(noise_.gyro_noise_rad_s);
+    sensors_.imu_linear_acceleration[i] += noisy(noise_.accelerometer_noise_m_s2);
+  }
+  if (noise_.imu_orientation_noise_rad > 0.0) {
+    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
+                            noisy(noise_.imu_orientation_noise_rad));
+    orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.norm() > 0 ? Eigen::Vector3d(e.normalized()) : Eigen::Vector3d::UnitZ())) * orientation;
+  }
+  sensors_.imu_orientation_W = orientation;
+  sensors_.time_s = time_s_;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,131 @@
+// The simulated world: HRP-4 as a floating-base btMultiBody on a scene, position-controlled like
+// the real robot, with the sensors its controller has (encoders, IMU, 6-axis ankle force sensors)
+// and, apart, the ground truth used only for metrics. The only code that includes Bullet.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "runner/SceneConfig.h"
+#include "stabilizer/Kinematics.h"
+#include "stabilizer/RobotModel.h"
+
+namespace stairlab {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// Standard deviations of zero-mean Gaussian noise added to sensor readings (off by default).
+struct SensorNoiseConfig {
+  double encoder_noise_rad = 0.0;
+  double force_noise_n = 0.0;
+  double torque_noise_nm = 0.0;
+  double gyro_noise_rad_s = 0.0;
+  double accelerometer_noise_m_s2 = 0.0;
+  double imu_orientation_noise_rad = 0.0;
+  unsigned noise_seed = 0;
+};
+
+template <class V>
+void visitFields(SensorNoiseConfig& c, V&& v) {
+  v("encoder_noise_rad", c.encoder_noise_rad);
+  v("force_noise_n", c.force_noise_n);
+  v("torque_noise_nm", c.torque_noise_nm);
+  v("gyro_noise_rad_s", c.gyro_noise_rad_s);
+  v("accelerometer_noise_m_s2", c.accelerometer_noise_m_s2);
+  v("imu_orientation_noise_rad", c.imu_orientation_noise_rad);
+  v("noise_seed", c.noise_seed);
+}
+
+// Joint servos: Bullet motors solving for the joint velocity gain * (target - q) / dt, with the
+// impulse bounded by the URDF effort limit times dt.
+struct ServoConfig {
+  double servo_position_gain = 0.5;  // fraction of the position error corrected per physics step
+  double servo_velocity_gain = 1.0;
+};
+
+template <class V>
+void visitFields(ServoConfig& c, V&& v) {
+  v("servo_position_gain", c.servo_position_gain);
+  v("servo_velocity_gain", c.servo_velocity_gain);
+}
+
+// What the controller may see, as the real robot's sensors report it.
+struct SensorReadings {
+  double time_s = 0.0;
+  Eigen::VectorXd joint_positions_rad;     // model joint order
+  Eigen::VectorXd joint_velocities_rad_s;
+  Eigen::Quaterniond imu_orientation_W = Eigen::Quaterniond::Identity();  // IMU frame in W
+  Eigen::Vector3d imu_angular_velocity = Eigen::Vector3d::Zero();         // rad/s, IMU frame
+  Eigen::Vector3d imu_linear_acceleration = Eigen::Vector3d::Zero();      // proper, m/s^2, IMU frame
+  // Wrench [torque; force] exerted by the ground on the foot below each ankle sensor, about the
+  // sensor frame origin, in the sensor frame; the static weight of the foot below is removed.
+  Vector6d left_ankle_wrench = Vector6d::Zero();
+  Vector6d right_ankle_wrench = Vector6d::Zero();
+};
+
+// Ground truth, for metrics only: never given to the controller.
+struct GroundTruth {
+  Eigen::Vector3d base_position_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond base_orientation_W = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d base_velocity_W = Eigen::Vector3d::Zero();  // root link origin
+  Eigen::Vector3d base_angular_velocity_W = Eigen::Vector3d::Zero();
+  // Contact wrench of the world on each foot from the contact manifolds, [torque about the sole
+  // frame origin; force], in W.
+  Vector6d left_contact_wrench_W = Vector6d::Zero();
+  Vector6d right_contact_wrench_W = Vector6d::Zero();
+  int left_contact_points = 0;
+  int right_contact_points = 0;
+  std::string non_foot_contact;  // name of a non-foot link touching the world, or empty
+  Eigen::VectorXd joint_torques_nm;  // motor torques applied over the last step
+};
+
+class BulletWorld {
+ public:
+  // Loads the robot from `urdf_path` (feet kept as separate links behind the ankle sensors).
+  BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise = {},
+              const ServoConfig& servo = {});
+  ~BulletWorld();
+  BulletWorld(const BulletWorld&) = delete;
+  BulletWorld& operator=(const BulletWorld&) = delete;
+
+  // Places the robot at rest in configuration q (joint order of the controller's model) and sets
+  // the servo targets to its joint angles.
+  void reset(const Configuration& q);
+  // Joint position targets (rad), clamped into the joint limits; held until the next call.
+  void setJointTargets(const Eigen::VectorXd& targets_rad);
+  // Advances one physics step (1 / physics_rate_hz) and refreshes sensors and ground truth.
+  void step();
+
+  double time() const { return time_s_; }
+  double physicsStep() const { return dt_; }
+  const SensorReadings& sensors() const { return sensors_; }
+  const GroundTruth& truth() const { return truth_; }
+  // The simulated robot's own model: the controller's bodies plus the feet as separate bodies.
+  const RobotModel& simModel() const { return sim_model_; }
+  // Current configuration in the controller's convention (root link frame, joint angles).
+  Configuration configuration() const;
+  // Pose in W of a body of simModel(), as Bullet computes it.
+  Eigen::Isometry3d bodyPose(int sim_body) const;
+  // Sets the configuration without stepping (for kinematics comparisons).
+  void setConfiguration(const Configuration& q);
+
+ private:
+  struct Impl;
+  void refresh();
+  SceneConfig scene_;
+  SensorNoiseConfig noise_;
+  ServoConfig servo_;
+  RobotModel sim_model_;
+  double dt_ = 0.001;
+  double time_s_ = 0.0;
+  SensorReadings sensors_;
+  GroundTruth truth_;
+  std::mt19937 rng_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stairlab

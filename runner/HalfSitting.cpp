@@ -1,0 +1,47 @@
+#include "runner/HalfSitting.h"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "runner/YamlConfig.h"
+
+namespace stairlab {
+
+Eigen::VectorXd loadHalfSitting(const RobotModel& model, const std::string& yaml_path) {
+  const YAML::Node node = loadYamlFile(yaml_path);
+  if (!node.IsMap()) throw YamlConfigError(yaml_path + ": expected a map of joint name to angle in rad");
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(model.numJoints(), std::nan(""));
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    const int j = model.jointIndex(name);
+    if (j < 0) throw YamlConfigError(yaml_path + ": unknown joint '" + name + "' (expected a joint of " + model.source + ")");
+    double value = 0.0;
+    yaml_detail::parseScalar(item.second, value, yaml_path, name);
+    const auto& joint = model.joints[j];
+    if (value < joint.lower_rad || value > joint.upper_rad)
+      throw YamlConfigError(yaml_path + ": key '" + name + "': expected an angle in [" + std::to_string(joint.lower_rad) +
+                            ", " + std::to_string(joint.upper_rad) + "] rad");
+    q[j] = value;
+  }
+  for (int j = 0; j < model.numJoints(); ++j)
+    if (std::isnan(q[j])) throw YamlConfigError(yaml_path + ": missing joint '" + model.joints[j].name + "'");
+  return q;
+}
+
+Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd& half_sitting, double x_m) {
+  Configuration q(model);
+  q.joints_rad = half_sitting;
+  KinematicsData data(model);
+  forwardKinematics(model, q, data);
+  const Eigen::Vector3d left = framePose(model, data, model.requireFrame("l_sole")).translation();
+  const Eigen::Vector3d right = framePose(model, data, model.requireFrame("r_sole")).translation();
+  const Eigen::Vector3d mid = 0.5 * (left + right);
+  q.base_position_W = Eigen::Vector3d(x_m - mid.x(), -mid.y(), -std::min(left.z(), right.z()));
+  return q;
+}
+
+std::string defaultUrdfPath() { return std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf"; }
+std::string defaultHalfSittingPath() { return std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/half_sitting.yaml"; }
+
+}  // namespace stairlab

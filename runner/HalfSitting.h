@@ -1,0 +1,23 @@
+// The standing posture every run starts from, read from a YAML map joint name -> rad
+// (assets/hrp4/half_sitting.yaml), and its placement on a scene.
+#pragma once
+
+#include <string>
+
+#include "runner/SceneConfig.h"
+#include "stabilizer/Kinematics.h"
+
+namespace stairlab {
+
+// Joint angles in model order. Throws a one-line error naming the file and the joint when a joint
+// is missing, unknown, not a number or outside its limits.
+Eigen::VectorXd loadHalfSitting(const RobotModel& model, const std::string& yaml_path);
+
+// Half-sitting with the root link upright and placed so that both soles rest flat on the ground
+// under the origin (feet centred on x = x_m, y symmetric about 0).
+Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd& half_sitting, double x_m = 0.0);
+
+std::string defaultUrdfPath();
+std::string defaultHalfSittingPath();
+
+}  // namespace stairlab

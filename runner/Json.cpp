@@ -1,0 +1,112 @@
+#include "runner/Json.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace stairlab {
+
+std::string jsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  // Prefer the shortest representation that round-trips.
+  for (int precision = 6; precision < 17; ++precision) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", precision, value);
+    if (std::strtod(shorter, nullptr) == value) return shorter;
+  }
+  return buffer;
+}
+
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+JsonObject& JsonObject::add(const std::string& key, double value) {
+  items_.emplace_back(key, jsonNumber(value));
+  is_object_.push_back(false);
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, int value) {
+  items_.emplace_back(key, std::to_string(value));
+  is_object_.push_back(false);
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, const std::string& value) {
+  items_.emplace_back(key, jsonString(value));
+  is_object_.push_back(false);
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, const Eigen::VectorXd& values) {
+  std::string text = "[";
+  for (int i = 0; i < values.size(); ++i) text += (i ? ", " : "") + jsonNumber(values[i]);
+  items_.emplace_back(key, text + "]");
+  is_object_.push_back(false);
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, const std::vector<std::string>& values) {
+  std::string text = "[";
+  for (size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + jsonString(values[i]);
+  items_.emplace_back(key, text + "]");
+  is_object_.push_back(false);
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, const JsonObject& object) {
+  items_.emplace_back(key, std::to_string(objects_.size()));
+  is_object_.push_back(true);
+  objects_.push_back(object);
+  return *this;
+}
+
+std::string JsonObject::str(int indent) const {
+  if (items_.empty()) return "{}";
+  const std::string pad(indent + 2, ' ');
+  std::string out = "{\n";
+  for (size_t i = 0; i < items_.size(); ++i) {
+    const std::string value = is_object_[i] ? objects_[std::stoul(items_[i].second)].str(indent + 2) : items_[i].second;
+    out += pad + jsonString(items_[i].first) + ": " + value + (i + 1 < items_.size() ? ",\n" : "\n");
+  }
+  return out + std::string(indent, ' ') + "}";
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write file");
+    out << text;
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace stairlab

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs stairlab's build and test dependencies from Debian 12 packages. Idempotent.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config git
+  libbullet-dev libbullet-extras-dev   # physics (float64 libraries are used)
+  libeigen3-dev                        # linear algebra
+  liburdfdom-dev                       # URDF parsing
+  libnlopt-cxx-dev                     # derivative-free gain tuning
+  libsqlite3-dev sqlite3               # results database
+  libyaml-cpp-dev                      # experiment and scene files
+  libcli11-dev                         # command line
+  libgtest-dev                         # tests
+  libbenchmark-dev                     # benchmarks
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

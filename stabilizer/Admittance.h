@@ -1,0 +1,101 @@
+// Whole-body admittance control (paper Sec. III): foot damping (CoP tracking by ankle roll and
+// pitch), foot force difference control with vertical drift compensation, and CoM admittance.
+// Three first-order laws turning force errors into velocity or acceleration corrections.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace stairlab {
+
+struct AdmittanceConfig {
+  double cop_x = 0.01;   // A_cop,x: pitch rate per sagittal torque error [rad/(N m s)]
+  double cop_y = 0.01;   // A_cop,y: roll rate per lateral torque error [rad/(N m s)]
+  double dfz = 1e-4;     // A_dfz: vertical foot velocity per force-difference error [m/(N s)]
+  double com_x = 20.0;   // A_com,x: CoM acceleration per sagittal ZMP error [1/s²]
+  double com_y = 10.0;   // A_com,y: CoM acceleration per lateral ZMP error [1/s²]
+  double vdc_frequency_hz = 1.0;               // T_vdc⁻¹ of vertical drift compensation [1/s]
+  double damping_velocity_limit_rad_s = 0.2;   // clamp on |roll rate| and |pitch rate|
+};
+
+template <class V>
+void visitFields(AdmittanceConfig& c, V&& v) {
+  v("cop_x", c.cop_x);
+  v("cop_y", c.cop_y);
+  v("dfz", c.dfz);
+  v("com_x", c.com_x);
+  v("com_y", c.com_y);
+  v("vdc_frequency_hz", c.vdc_frequency_hz);
+  v("damping_velocity_limit_rad_s", c.damping_velocity_limit_rad_s);
+}
+
+// Throws std::invalid_argument ("validate: <field> = <value>") for a negative or non-finite field.
+void validate(const AdmittanceConfig& config);
+
+// Foot damping control (eq. foot-damping-control). Returns the commanded angular velocity
+// (θ̇_r, θ̇_p) [rad/s] of the foot about the x (forward) and y (left) axes of its sole frame,
+// each clamped to ±damping_velocity_limit_rad_s.
+//   cop_target_m:    p_qp = (p_x, p_y) target CoP in the sole frame [m] (wrench distribution QP)
+//   measured_wrench: [τ_m; f_m] exerted by the ground on the foot, sole frame, about the sole
+//                    frame origin (f_z > 0 when the foot bears weight)
+//
+// Sign. A ground force f at CoP p has moment τ = p × f about the origin, so with f ≈ (0, 0, f_z):
+// τ_x = p_y f_z and τ_y = −p_x f_z. Rotating the foot by a small δθ about a sole-plane axis moves
+// the sole point p vertically by (δθ × p)_z = δθ_x p_y − δθ_y p_x: positive roll lowers the right
+// edge (p_y < 0) into the ground and moves the CoP to −y; positive pitch lowers the toe (p_x > 0)
+// and moves the CoP to +x. With the ground as a stiffness k, the extra pressure −k (δθ × p)_z
+// changes the ground moment by Δτ = −K δθ, K = k [[Σ p_y², −Σ p_x p_y], [−Σ p_x p_y, Σ p_x²]]
+// (sums over the contact patch; symmetric positive definite): the ground resists the rotation. Hence the damping law
+//   θ̇ = A_cop (τ_m − p_qp × f_m),   A_cop = [[A_cop,y, 0, 0], [0, A_cop,x, 0]],
+// gives d/dt(τ_m − τ_qp) = −K A_cop (τ_m − τ_qp): the CoP converges to its target. Example: a
+// target ahead of the measured CoP gives (τ_m − τ_qp)_y = f_z (p_x^qp − p_x^m) > 0, a positive
+// pitch rate, the toe presses down and the CoP moves forward. The paper prints
+// A_cop (p_qp × f − τ), which is this law when (f, τ) is the wrench the foot exerts on the ground
+// (the reaction, of opposite sign); with the ground-on-foot wrench of the force sensors and the
+// paper's sign the CoP would run away from its target.
+Eigen::Vector2d footDampingVelocity(const Eigen::Vector2d& cop_target_m,
+                                    const Eigen::Matrix<double, 6, 1>& measured_wrench,
+                                    const AdmittanceConfig& config);
+
+// Inputs of foot force difference control, all along W's vertical axis: forces are the world-z
+// components [N] of the ground-on-foot contact forces, heights the world z [m] of the sole frame
+// origins, velocities their world-z rates [m/s]. Using W for all of them (the paper writes sole
+// frames) avoids mixing frames when a sole is tilted; on the horizontal steps of a staircase the
+// two coincide.
+struct FootForceDifferenceInput {
+  double left_force_target_N = 0.0;        // f_Lz^qp (wrench distribution QP)
+  double right_force_target_N = 0.0;       // f_Rz^qp
+  double left_force_measured_N = 0.0;      // f_Lz^m
+  double right_force_measured_N = 0.0;     // f_Rz^m
+  double left_height_ref_m = 0.0;          // p_Lz^d (walking pattern)
+  double right_height_ref_m = 0.0;         // p_Rz^d
+  double left_height_commanded_m = 0.0;    // p_Lz^c (current commanded, i.e. integrated, height)
+  double right_height_commanded_m = 0.0;   // p_Rz^c
+  double left_velocity_ref_mps = 0.0;      // v_Lz^d (walking pattern)
+  double right_velocity_ref_mps = 0.0;     // v_Rz^d
+};
+
+struct FootVerticalVelocities {
+  double left_mps = 0.0;   // v_Lz^c, world z
+  double right_mps = 0.0;  // v_Rz^c, world z
+};
+
+// Foot force difference control (eqs. ffdc-1..4), double support only: in single support there
+// is no force difference to servo and the caller uses the support foot's own stiffness instead.
+//   v_dfz = A_dfz [(f_Lz^qp − f_Rz^qp) − (f_Lz^m − f_Rz^m)]
+//   v_vdc = T_vdc⁻¹ [(p_Lz^d + p_Rz^d) − (p_Lz^c + p_Rz^c)]
+//   v_Lz^c = v_Lz^d − v_dfz / 2 + v_vdc / 2,   v_Rz^c = v_Rz^d + v_dfz / 2 + v_vdc / 2.
+// The foot bearing more than its target pressure rises and the other lowers; v_vdc brings the
+// mean commanded height back to the pattern's.
+FootVerticalVelocities footForceDifferenceVelocities(const FootForceDifferenceInput& input,
+                                                     const AdmittanceConfig& config);
+
+// CoM admittance (eq. com-admittance), in W [m/s²]:
+//   c̈_c = c̈_d + A_com (z_m − z_qp),   A_com = [[A_com,x, 0, 0], [0, A_com,y, 0]],
+// z_m the ZMP of the measured net contact wrench and z_qp that of the distribution QP's output,
+// both in W [m]; the vertical component of c̈_c is c̈_d's (A_com has no z row).
+Eigen::Vector3d comAdmittanceAcceleration(const Eigen::Vector3d& comdd_ref_W,
+                                          const Eigen::Vector3d& zmp_measured_W,
+                                          const Eigen::Vector3d& zmp_qp_W,
+                                          const AdmittanceConfig& config);
+
+}  // namespace stairlab

@@ -1,0 +1,151 @@
+// Footstep plan (a sequence of contacts alternating feet) and its phase timing: initial double
+// support, then single support / double support per step, then final double support. Also the
+// pressure-ratio ramp rho of the wrench distribution (paper, Sec. II-C, cost (qp-cost-3)).
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "stabilizer/Contact.h"
+
+namespace stairlab {
+
+enum class StairMode {
+  kBothFeetPerTread,  // paper's mode (ii): both feet land on each tread, double support on each
+  kOneFootPerTread,   // paper's mode (iii): one foot per tread, alternating (not done in the paper)
+};
+
+const char* toString(StairMode mode);  // "both_feet_per_tread" / "one_foot_per_tread"
+// Parses the names above; returns false (and leaves `mode` unchanged) on anything else.
+bool parse(std::string_view text, StairMode& mode);
+
+struct GaitConfig {
+  double single_support_s = 1.4;          // paper, Sec. IV-B
+  double double_support_s = 0.2;          // between two single supports; paper, Sec. IV-B
+  double initial_double_support_s = 0.6;  // before the first step (controller-facts)
+  double final_double_support_s = 0.6;    // after the last step (controller-facts)
+  double swing_height_m = 0.24;           // swing apex above the lower contact; paper, Sec. IV-B
+  double com_height_m = 0.78;             // LIPM height h above the support surface
+  double foot_spacing_m = 0.18;           // lateral distance between the two sole centres
+  StairMode stair_mode = StairMode::kBothFeetPerTread;
+  double step_length_m = 0.2;             // flat plans: x distance between successive footsteps
+  int num_flat_steps = 10;                // flat plans: number of steps (swings), project choice
+  // Foot that swings first. Right, as in the paper's code (its takeoff pitch is given for the
+  // right foot), so the left foot supports the first single support.
+  Foot first_swing_foot = Foot::kRight;
+};
+
+template <class V>
+void visitFields(GaitConfig& c, V&& v) {
+  v("single_support_s", c.single_support_s);
+  v("double_support_s", c.double_support_s);
+  v("initial_double_support_s", c.initial_double_support_s);
+  v("final_double_support_s", c.final_double_support_s);
+  v("swing_height_m", c.swing_height_m);
+  v("com_height_m", c.com_height_m);
+  v("foot_spacing_m", c.foot_spacing_m);
+  v("stair_mode", c.stair_mode);
+  v("step_length_m", c.step_length_m);
+  v("num_flat_steps", c.num_flat_steps);
+  v("first_swing_foot", c.first_swing_foot);
+}
+
+// Staircase ascending along +x of W, in the frame the plan is written in. Tread k = 1..num_steps
+// has its top at z = k * step_height_m and spans x in [riser_k, riser_k + step_length_m) with
+// riser_k = (k - 1/2) * step_length_m, so its centre is at x = k * step_length_m; the last tread
+// is the top landing and extends to +infinity. The ground (tread 0) is z = 0. Feet start at
+// x = riser_1 - start_x_m. Defaults: the Airbus staircase of the paper (Sec. IV-A): 5 steps,
+// 24 cm run, 18.5 cm rise; feet start at x = -0.04 m (controller-facts).
+struct StairGeometry {
+  int num_steps = 5;
+  double step_height_m = 0.185;  // rise [m]
+  double step_length_m = 0.24;   // tread run [m]
+  double start_x_m = 0.16;       // first riser x minus the feet's start x [m]
+};
+
+// Keys carry a "stair_" prefix: leaf keys are unique across the whole config and GaitConfig
+// already owns "step_length_m".
+template <class V>
+void visitFields(StairGeometry& c, V&& v) {
+  v("stair_num_steps", c.num_steps);
+  v("stair_step_height_m", c.step_height_m);
+  v("stair_step_length_m", c.step_length_m);
+  v("stair_start_x_m", c.start_x_m);
+}
+
+// x of the riser under the front edge of tread k = 1..num_steps [m, W].
+double riserX(const StairGeometry& stairs, int tread);
+// z of the top of tread k = 0..num_steps (0 = ground) [m, W].
+double treadHeight(const StairGeometry& stairs, int tread);
+
+// contacts[0] and contacts[1] are the initial contacts: contacts[0] is the foot that swings first.
+// Step i = 1..numSteps() swings that foot from contacts[i - 1] to contacts[i + 1] while standing
+// on contacts[i]; consecutive contacts therefore belong to alternating feet.
+// phase_end_s[k] is the end time [s] of phase k (k = 0: initial double support; odd k = 2i - 1:
+// single support of step i; even k = 2i, 0 < k < 2 numSteps(): double support after step i;
+// k = 2 numSteps(): final double support). Build with makePlan() so the table matches.
+struct FootstepPlan {
+  std::vector<Contact> contacts;
+  GaitConfig gait;
+  std::vector<double> phase_end_s;
+
+  int numSteps() const { return static_cast<int>(contacts.size()) - 2; }
+  int numPhases() const { return static_cast<int>(phase_end_s.size()); }
+  double duration_s() const { return phase_end_s.empty() ? 0.0 : phase_end_s.back(); }
+};
+
+// Plan over the given contacts with the timing of `gait`. Throws std::invalid_argument if fewer
+// than 3 contacts are given, consecutive contacts do not alternate feet, or a duration is not
+// positive and finite.
+FootstepPlan makePlan(std::vector<Contact> contacts, const GaitConfig& gait);
+
+// Stair plan (W as in StairGeometry), feet at y = +-foot_spacing_m / 2 (left at +y), soles flat.
+// kBothFeetPerTread: both feet on each tread, first_swing_foot leading: 2 num_steps steps.
+// kOneFootPerTread: feet alternate treads, then the trailing foot joins the leading one on the
+// top landing: num_steps + 1 steps. Throws std::invalid_argument on a non-positive geometry or if
+// swing_height_m does not exceed the largest rise of a swing (2 rises in mode iii).
+FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait);
+
+// Flat plan on z = 0 along +x from x = 0: step k = 1..num_steps - 1 lands at x = k step_length_m,
+// the last step lands beside the previous footstep, so the plan ends feet side by side. Throws
+// std::invalid_argument for num_steps < 2 or a non-finite step length.
+FootstepPlan makeFlatPlan(int num_steps, double step_length_m, const GaitConfig& gait);
+
+enum class PhaseKind { kInitialDoubleSupport, kSingleSupport, kDoubleSupport, kFinalDoubleSupport };
+
+const char* toString(PhaseKind kind);
+
+// Where the plan is at one time. Contact fields are indices into plan.contacts, -1 when absent.
+struct GaitPhase {
+  PhaseKind kind = PhaseKind::kInitialDoubleSupport;
+  int index = 0;          // k in FootstepPlan::phase_end_s
+  int step = 0;           // single support: its step i; double support: step just ended (0 initially)
+  double start_s = 0.0;   // phase start time [s]
+  double end_s = 0.0;     // phase end time [s]
+  double progress = 0.0;  // (t - start) / (end - start), clamped to [0, 1]
+  int left_contact = -1;  // contact of the left foot; -1 while the left foot swings
+  int right_contact = -1;
+  int support_contact = -1;     // single support: stance contact
+  int swing_from_contact = -1;  // single support: takeoff contact of the swing foot
+  int swing_to_contact = -1;    // single support: landing contact of the swing foot
+  Foot swing_foot = Foot::kRight;   // single support only
+  Foot support_foot = Foot::kLeft;  // single support only
+};
+
+// Phase at time t_s [s] since the plan's start. Phases are half-open [start, end): at a boundary
+// the later phase is returned with progress 0. Times before 0 give the initial double support at
+// progress 0, times at or past the end the final double support at progress 1. Allocation-free.
+GaitPhase phaseAt(const FootstepPlan& plan, double t_s);
+
+// Linear ramp of a double support: rho_init at progress 0 to 1 - rho_init at progress 1
+// (paper, Sec. II-C: rho_init in {0, 1}). progress is clamped to [0, 1].
+double pressureRatioRamp(double rho_init, double progress);
+
+// Pressure ratio rho = f_left / (f_left + f_right) that cost (qp-cost-3) asks for:
+// single support: 1 on the left foot, 0 on the right; double support between steps:
+// pressureRatioRamp from the foot that supported the previous step; initial double support:
+// 0.5 (standing evenly) to the first support foot; final double support: last support foot to
+// 0.5. The 0.5 ends are this project's choice (the paper only specifies between-step ramps).
+double pressureRatio(const FootstepPlan& plan, const GaitPhase& phase);
+
+}  // namespace stairlab

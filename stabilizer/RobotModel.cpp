@@ -1,0 +1,233 @@
+#include "stabilizer/RobotModel.h"
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace stairlab {
+namespace {
+
+// Captures urdfdom's console messages so that a failure becomes one line of our own.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
+                                  pose.rotation.z).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw std::runtime_error(source + ": " + what);
+}
+
+// Joint names in the order the file declares them (urdfdom keeps them in a sorted map).
+std::vector<std::string> declaredJointOrder(const std::string& xml) {
+  std::vector<std::string> names;
+  for (size_t pos = xml.find("<joint"); pos != std::string::npos; pos = xml.find("<joint", pos + 1)) {
+    const size_t end = xml.find('>', pos);
+    const size_t name_at = xml.find("name=", pos);
+    if (name_at == std::string::npos || name_at > end) continue;
+    const char quote = xml[name_at + 5];
+    const size_t close = xml.find(quote, name_at + 6);
+    names.push_back(xml.substr(name_at + 6, close - name_at - 6));
+  }
+  return names;
+}
+
+void addInertia(RobotModel::Body& body, double mass, const Eigen::Vector3d& com,
+                const Eigen::Matrix3d& inertia) {
+  if (mass <= 0.0) return;
+  const double total = body.mass_kg + mass;
+  const Eigen::Vector3d c = (body.mass_kg * body.com_B + mass * com) / total;
+  auto shifted = [&c](double m, const Eigen::Vector3d& p, const Eigen::Matrix3d& I) {
+    const Eigen::Vector3d d = p - c;
+    return Eigen::Matrix3d(I + m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+  };
+  body.inertia_com_B = shifted(body.mass_kg, body.com_B, body.inertia_com_B) + shifted(mass, com, inertia);
+  body.com_B = c;
+  body.mass_kg = total;
+}
+
+}  // namespace
+
+int RobotModel::jointIndex(const std::string& name) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::frameIndex(const std::string& name) const {
+  for (size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::bodyIndex(const std::string& name) const {
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::requireFrame(const std::string& name) const {
+  const int index = frameIndex(name);
+  if (index < 0) throw std::invalid_argument(source + ": missing frame (link) '" + name + "'");
+  return index;
+}
+
+RobotModel loadRobotModel(const std::string& urdf_path, const RobotModelOptions& options) {
+  std::ifstream file(urdf_path);
+  if (!file) fail(urdf_path, "cannot open robot file (expected a URDF path)");
+  std::stringstream text;
+  text << file.rdbuf();
+  return parseRobotModel(text.str(), urdf_path, options);
+}
+
+RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& source_name,
+                           const RobotModelOptions& options) {
+  CaptureHandler capture;
+  console_bridge::useOutputHandler(&capture);
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
+  console_bridge::restorePreviousOutputHandler();
+  if (!urdf) {
+    std::string reason = capture.first_error.empty() ? "unknown parse error" : capture.first_error;
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    fail(source_name, "malformed URDF (" + reason + ")");
+  }
+  const urdf::LinkConstSharedPtr root = urdf->getRoot();
+  if (!root) fail(source_name, "URDF has no root link");
+
+  RobotModel model;
+  model.source = source_name;
+  const std::vector<std::string> order = declaredJointOrder(urdf_xml);
+  auto declared = [&order](const std::string& name) {
+    return static_cast<size_t>(std::find(order.begin(), order.end(), name) - order.begin());
+  };
+
+  // Revolute joints numbered in declaration order.
+  std::vector<urdf::JointConstSharedPtr> revolute;
+  for (const auto& [name, joint] : urdf->joints_) {
+    switch (joint->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        revolute.push_back(joint);
+        break;
+      case urdf::Joint::FIXED:
+        break;
+      default:
+        fail(source_name, "joint '" + name + "' has an unsupported type (expected revolute, continuous or fixed)");
+    }
+  }
+  std::sort(revolute.begin(), revolute.end(),
+            [&](const auto& a, const auto& b) { return declared(a->name) < declared(b->name); });
+  if (revolute.empty()) fail(source_name, "URDF has no revolute joints");
+  for (const auto& joint : revolute) {
+    RobotModel::Joint j;
+    j.name = joint->name;
+    if (joint->type == urdf::Joint::REVOLUTE) {
+      if (!joint->limits) fail(source_name, "joint '" + joint->name + "' has no <limit>");
+      j.lower_rad = joint->limits->lower;
+      j.upper_rad = joint->limits->upper;
+    } else {
+      j.lower_rad = -1e10;
+      j.upper_rad = 1e10;
+    }
+    if (joint->limits) {
+      j.velocity_limit_rad_s = joint->limits->velocity;
+      j.effort_limit_nm = joint->limits->effort;
+    }
+    model.joints.push_back(j);
+  }
+
+  // Depth-first walk, children in declaration order; fixed joints merge into the parent body.
+  std::function<void(const urdf::LinkConstSharedPtr&, int, const Eigen::Isometry3d&)> visit =
+      [&](const urdf::LinkConstSharedPtr& link, int body, const Eigen::Isometry3d& X_body_link) {
+        model.frames.push_back({link->name, body, X_body_link});
+        if (link->inertial) {
+          const Eigen::Isometry3d X_body_inertial = X_body_link * toIsometry(link->inertial->origin);
+          Eigen::Matrix3d I;
+          const auto& in = *link->inertial;
+          I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+          const Eigen::Matrix3d R = X_body_inertial.linear();
+          addInertia(model.bodies[body], in.mass, X_body_inertial.translation(), R * I * R.transpose());
+        }
+        for (const auto& collision : link->collision_array) {
+          if (!collision || !collision->geometry) continue;
+          CollisionShape shape;
+          shape.body = body;
+          shape.name = link->name + (collision->name.empty() ? "" : "/" + collision->name);
+          shape.X_body_shape = X_body_link * toIsometry(collision->origin);
+          switch (collision->geometry->type) {
+            case urdf::Geometry::BOX: {
+              const auto& box = static_cast<const urdf::Box&>(*collision->geometry);
+              shape.type = CollisionShape::Type::kBox;
+              shape.box_size_m = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+              break;
+            }
+            case urdf::Geometry::SPHERE:
+              shape.type = CollisionShape::Type::kSphere;
+              shape.radius_m = static_cast<const urdf::Sphere&>(*collision->geometry).radius;
+              break;
+            case urdf::Geometry::CYLINDER: {
+              const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision->geometry);
+              shape.type = CollisionShape::Type::kCylinder;
+              shape.radius_m = cylinder.radius;
+              shape.length_m = cylinder.length;
+              break;
+            }
+            default:
+              fail(source_name, "link '" + link->name + "' has a mesh collision (expected box, sphere or cylinder)");
+          }
+          model.collisions.push_back(shape);
+        }
+        std::vector<urdf::JointSharedPtr> child_joints = link->child_joints;
+        std::sort(child_joints.begin(), child_joints.end(),
+                  [&](const auto& a, const auto& b) { return declared(a->name) < declared(b->name); });
+        for (const auto& joint : child_joints) {
+          const urdf::LinkConstSharedPtr child = urdf->getLink(joint->child_link_name);
+          const Eigen::Isometry3d X_body_joint = X_body_link * toIsometry(joint->parent_to_joint_origin_transform);
+          const bool keep = std::find(options.keep_fixed_links.begin(), options.keep_fixed_links.end(),
+                                      child->name) != options.keep_fixed_links.end();
+          if (joint->type == urdf::Joint::FIXED && !keep) {
+            visit(child, body, X_body_joint);
+            continue;
+          }
+          RobotModel::Body b;
+          b.name = child->name;
+          b.parent = body;
+          b.X_parent_body = X_body_joint;
+          b.joint_path = model.bodies[body].joint_path;
+          if (joint->type != urdf::Joint::FIXED) {
+            b.joint = model.jointIndex(joint->name);
+            const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+            if (axis.norm() < 1e-9) fail(source_name, "joint '" + joint->name + "' has a zero axis");
+            b.axis = axis.normalized();
+            b.joint_path.push_back(b.joint);
+            model.joints[b.joint].body = static_cast<int>(model.bodies.size());
+          }
+          model.bodies.push_back(b);
+          visit(child, static_cast<int>(model.bodies.size()) - 1, Eigen::Isometry3d::Identity());
+        }
+      };
+  RobotModel::Body root_body;
+  root_body.name = root->name;
+  model.bodies.push_back(root_body);
+  visit(root, 0, Eigen::Isometry3d::Identity());
+  for (const auto& body : model.bodies) model.mass_kg += body.mass_kg;
+  if (model.mass_kg <= 0.0) fail(source_name, "URDF has no mass (expected <inertial> on links)");
+  return model;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,114 @@
+// HRP-4 in Bullet: our kinematics against Bullet's, standing on flat ground and across a step,
+// and the ankle force sensors against the contact manifolds (the ground truth).
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "runner/BulletWorld.h"
+#include "runner/HalfSitting.h"
+#include "runner/Stand.h"
+#include "runner/YamlConfig.h"
+#include "stabilizer/StancePosture.h"
+
+namespace stairlab {
+namespace {
+
+SceneConfig scene(const std::string& name) {
+  const std::string path = std::string(STAIRLAB_SOURCE_DIR) + "/assets/scenes/" + name;
+  SceneConfig s;
+  readYaml(loadYamlFile(path), s, path, "scene");
+  return s;
+}
+
+// Bullet integrates and stores link frames at their CoMs on principal axes; converting back to
+// URDF link frames through our model must give our forward kinematics to round-off (1e-9).
+TEST(BulletWorld, ForwardKinematicsEqualsBulletLinkTransforms) {
+  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"));
+  const RobotModel& model = world.simModel();
+  KinematicsData data(model);
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Configuration q(model);
+    q.base_position_W = Eigen::Vector3d(u(rng), u(rng), 1.0 + 0.2 * u(rng));
+    q.base_orientation_W = Eigen::Quaterniond(1.0, 0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng)).normalized();
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const auto& joint = model.joints[j];
+      q.joints_rad[j] = joint.lower_rad + 0.5 * (u(rng) + 1.0) * (joint.upper_rad - joint.lower_rad);
+    }
+    world.setConfiguration(q);
+    forwardKinematics(model, q, data);
+    for (size_t b = 0; b < model.bodies.size(); ++b)
+      worst = std::max(worst, (world.bodyPose(static_cast<int>(b)).matrix() - data.X_W_body[b].matrix()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+class Standing : public ::testing::Test {
+ protected:
+  RobotModel model = loadRobotModel(defaultUrdfPath());
+  Eigen::VectorXd half_sitting = loadHalfSitting(model, defaultHalfSittingPath());
+};
+
+TEST_F(Standing, TenSecondsOnFlatGround) {
+  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"));
+  const StandResult r = runStand(world, halfSittingOnGround(model, half_sitting), 10.0);
+  EXPECT_LT(r.base_drift_m, 0.005);
+  EXPECT_LT(r.base_tilt_rad, 0.01);
+  EXPECT_LT(std::abs(r.force_ratio - 1.0), 0.01);
+  // CoPs inside the soles (half-length 0.112 m, half-width 0.065 m).
+  for (const Eigen::Vector2d& cop : {r.cop_left_m, r.cop_right_m}) {
+    EXPECT_LT(std::abs(cop.x()), 0.112);
+    EXPECT_LT(std::abs(cop.y()), 0.065);
+  }
+  EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
+  // Ankle sensors against the manifolds: the bounds, 1 N and 2 mm.
+  EXPECT_LT(r.sensor_force_error_max_n, 1.0);
+  EXPECT_LT(r.sensor_cop_error_max_m, 0.002);
+}
+
+TEST_F(Standing, OneFootOnTheFirstStepFiveSecondsWithoutSlipping) {
+  const SceneConfig stairs = scene("airbus-staircase.yaml");
+  BulletWorld world(defaultUrdfPath(), stairs);
+  Configuration q = halfSittingOnGround(model, half_sitting);
+  // Right sole on the ground behind the first riser, left sole centred on the first tread.
+  const double riser = stairs.first_riser_x_m;
+  Eigen::Isometry3d left = Eigen::Isometry3d::Identity(), right = Eigen::Isometry3d::Identity();
+  left.translation() = Eigen::Vector3d(riser + 0.5 * stairs.step_length_m, 0.09, stairs.step_height_m);
+  right.translation() = Eigen::Vector3d(riser - 0.12, -0.09, 0.0);
+  q.base_position_W.x() = 0.5 * (left.translation().x() + right.translation().x());
+  q.base_position_W.z() += 0.5 * stairs.step_height_m;
+  const StanceResult stance = solveStance(model, {{model.requireFrame("l_sole"), left}, {model.requireFrame("r_sole"), right}},
+                                          0.5 * (left.translation() + right.translation()).head<2>(), q);
+  ASSERT_TRUE(stance.converged) << "residual " << stance.residual;
+  const StandResult r = runStand(world, q, 5.0);
+  EXPECT_LT(r.foot_slip_max_m, 0.002);
+  EXPECT_LT(r.base_tilt_rad, 0.02);
+  EXPECT_LT(std::abs(r.force_ratio - 1.0), 0.01);
+  EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
+  EXPECT_LT(r.sensor_force_error_max_n, 1.0);
+  EXPECT_LT(r.sensor_cop_error_max_m, 0.002);
+}
+
+// Sensor noise is seeded: same seed, same readings; it is off by default.
+TEST_F(Standing, SensorNoiseIsSeededAndOffByDefault) {
+  SensorNoiseConfig noise;
+  noise.force_noise_n = 1.0;
+  noise.encoder_noise_rad = 1e-3;
+  noise.noise_seed = 5;
+  BulletWorld a(defaultUrdfPath(), scene("flat.yaml"), noise), b(defaultUrdfPath(), scene("flat.yaml"), noise);
+  BulletWorld clean(defaultUrdfPath(), scene("flat.yaml"));
+  const Configuration q = halfSittingOnGround(model, half_sitting);
+  for (BulletWorld* w : {&a, &b, &clean}) {
+    w->reset(q);
+    for (int i = 0; i < 50; ++i) w->step();
+  }
+  EXPECT_EQ(a.sensors().left_ankle_wrench, b.sensors().left_ankle_wrench);
+  EXPECT_EQ(a.sensors().joint_positions_rad, b.sensors().joint_positions_rad);
+  EXPECT_GT((a.sensors().left_ankle_wrench - clean.sensors().left_ankle_wrench).norm(), 0.1);
+  EXPECT_LT((clean.sensors().joint_positions_rad - clean.configuration().joints_rad).norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace stairlab

@@ -1,0 +1,352 @@
+#include "stabilizer/SwingFootTrajectory.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <new>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stabilizer/FootstepPlan.h"
+
+namespace {
+
+std::atomic<long> g_allocations{0};
+
+}  // namespace
+
+// Counts heap allocations so that a test can assert evaluate() allocates nothing.
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace stairlab {
+namespace {
+
+// Values of order 1 through a handful of polynomial evaluations: rounding stays below 1e-12.
+constexpr double kExactTol = 1e-12;
+// Single-support duration of the paper (Sec. IV-B).
+constexpr double kSingleSupport = 1.4;
+
+std::string thrownMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+Eigen::Isometry3d pose(double x, double y, double z, double yaw = 0.0, double pitch = 0.0) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  X.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  return X;
+}
+
+struct Case {
+  Eigen::Isometry3d takeoff, landing;
+  double swing_height_m;
+};
+
+// Seeded random swings in the range of stair steps: up to 40 cm forward, +-20 cm rise, yaw and
+// pitch changes, apex 4 to 10 cm above the higher contact.
+std::vector<Case> randomCases(int count) {
+  std::mt19937 rng(1404);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Case> cases;
+  for (int i = 0; i < count; ++i) {
+    Case c;
+    c.takeoff = pose(u(rng), u(rng), 0.5 + 0.5 * u(rng), 0.5 * u(rng), 0.2 * u(rng));
+    const Eigen::Vector3d p = c.takeoff.translation();
+    c.landing = pose(p.x() + 0.2 + 0.2 * u(rng), p.y() + 0.1 * u(rng), p.z() + 0.2 * u(rng),
+                     0.5 * u(rng), 0.2 * u(rng));
+    c.swing_height_m =
+        std::abs(c.landing.translation().z() - p.z()) + 0.07 + 0.03 * u(rng);
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+// World-frame rotation vector taking Ra to Rb: Rb = exp([r]) Ra.
+Eigen::Vector3d rotationVector(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
+  const Eigen::AngleAxisd aa(Rb * Ra.transpose());
+  return aa.angle() * aa.axis();
+}
+
+// max |jerk| and |angular jerk| measured by differences of the accelerations on a fine grid.
+double measuredJerk(const SwingFootTrajectory& trajectory) {
+  constexpr double dt = 1e-4;
+  double jerk = 0.0;
+  SwingFootState prev = trajectory.evaluate(0.0);
+  for (double t = dt; t <= trajectory.duration_s(); t += dt) {
+    const SwingFootState s = trajectory.evaluate(t);
+    jerk = std::max(jerk, (s.acceleration_W - prev.acceleration_W).norm() / dt);
+    jerk = std::max(jerk, (s.angular_acceleration_W - prev.angular_acceleration_W).norm() / dt);
+    prev = s;
+  }
+  return jerk;
+}
+
+TEST(SwingFootTrajectory, DefaultsAreTheControllerNumbers) {
+  const SwingFootConfig config;
+  EXPECT_EQ(config.takeoff_duration_s, 0.42);  // controller-facts: takeoff phase 0.42 s
+  EXPECT_EQ(config.landing_duration_s, 0.1);   // controller-facts: landing phase 0.1 s
+  std::set<std::string> keys;
+  SwingFootConfig mutable_config;
+  visitFields(mutable_config, [&](const char* key, double&) { keys.insert(key); });
+  EXPECT_EQ(keys.size(), 4u);
+}
+
+TEST(SwingFootTrajectory, EndpointsAreExactAndAtRest) {
+  // Accelerations at the end go through the quintic's largest coefficients (~1e4 on a 0.1 s
+  // piece): allow 1e-9 there.
+  constexpr double kEndRateTol = 1e-9;
+  for (const Case& c : randomCases(50)) {
+    const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
+    for (const auto& [t, target] : {std::pair{0.0, c.takeoff}, std::pair{kSingleSupport, c.landing}}) {
+      const SwingFootState s = trajectory.evaluate(t);
+      EXPECT_TRUE(s.pose_W.translation().isApprox(target.translation(), kExactTol));
+      EXPECT_TRUE(s.pose_W.linear().isApprox(target.linear(), kExactTol));
+      EXPECT_LT(s.velocity_W.norm(), kEndRateTol);
+      EXPECT_LT(s.acceleration_W.norm(), kEndRateTol);
+      EXPECT_LT(s.angular_velocity_W.norm(), kEndRateTol);
+      EXPECT_LT(s.angular_acceleration_W.norm(), kEndRateTol);
+    }
+    // Outside [0, T] the trajectory holds its end poses.
+    EXPECT_TRUE(trajectory.evaluate(-1.0).pose_W.isApprox(c.takeoff, kExactTol));
+    EXPECT_TRUE(trajectory.evaluate(9.0).pose_W.isApprox(c.landing, kExactTol));
+  }
+}
+
+// Velocities and accelerations are the derivatives of the returned poses and velocities:
+// central differences with step h. Position: error <= h²/6 max|jerk| + rounding ~1e-16/h.
+// Velocity -> acceleration: the jerk jumps at knots, so the error is <= h/2 max|jerk| there.
+TEST(SwingFootTrajectory, DerivativesMatchFiniteDifferences) {
+  constexpr double h_p = 1e-5;
+  constexpr double h_v = 1e-7;
+  for (const Case& c : randomCases(20)) {
+    const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
+    const double jerk = measuredJerk(trajectory);
+    const double tol_p = h_p * h_p / 6.0 * 2.0 * jerk + 1e-10;
+    const double tol_v = h_v / 2.0 * 2.0 * jerk + 1e-7;  // rounding: 1e-15 / h_v
+    std::vector<double> times;
+    for (double t = 0.01; t < kSingleSupport - 0.01; t += 0.013) {
+      times.push_back(t);
+    }
+    for (double knot : trajectory.knotTimes_s()) {
+      if (knot > 0.0 && knot < kSingleSupport) {
+        times.push_back(knot);
+      }
+    }
+    for (double t : times) {
+      SCOPED_TRACE("t = " + std::to_string(t));
+      const SwingFootState s = trajectory.evaluate(t);
+      const SwingFootState pp = trajectory.evaluate(t + h_p), pm = trajectory.evaluate(t - h_p);
+      const SwingFootState vp = trajectory.evaluate(t + h_v), vm = trajectory.evaluate(t - h_v);
+      const Eigen::Vector3d v_fd =
+          (pp.pose_W.translation() - pm.pose_W.translation()) / (2.0 * h_p);
+      const Eigen::Vector3d w_fd = rotationVector(pm.pose_W.linear(), pp.pose_W.linear()) / (2.0 * h_p);
+      EXPECT_LT((v_fd - s.velocity_W).norm(), tol_p);
+      EXPECT_LT((w_fd - s.angular_velocity_W).norm(), tol_p);
+      const Eigen::Vector3d a_fd = (vp.velocity_W - vm.velocity_W) / (2.0 * h_v);
+      const Eigen::Vector3d dw_fd = (vp.angular_velocity_W - vm.angular_velocity_W) / (2.0 * h_v);
+      EXPECT_LT((a_fd - s.acceleration_W).norm(), tol_v);
+      EXPECT_LT((dw_fd - s.angular_acceleration_W).norm(), tol_v);
+    }
+  }
+}
+
+// C²: position, velocity and acceleration do not jump at the knots. Over [t - d, t + d] a
+// continuous quantity changes by at most 2 d max|derivative|; the bounds are measured on the
+// trajectory (speed, acceleration and jerk on a 1e-4 s grid) with a factor 2 for safety. A jump
+// of 1 mm/s² would exceed the acceleration tolerance (2e-9 s * 2 * jerk ~ 1e-4) tenfold.
+TEST(SwingFootTrajectory, ContinuousAcrossKnots) {
+  constexpr double d = 1e-9;
+  for (const Case& c : randomCases(20)) {
+    const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
+    double speed = 0.0, accel = 0.0;
+    for (double t = 0.0; t <= kSingleSupport; t += 1e-4) {
+      const SwingFootState s = trajectory.evaluate(t);
+      speed = std::max({speed, s.velocity_W.norm(), s.angular_velocity_W.norm()});
+      accel = std::max({accel, s.acceleration_W.norm(), s.angular_acceleration_W.norm()});
+    }
+    const double jerk = measuredJerk(trajectory);
+    ASSERT_LT(2.0 * d * 2.0 * jerk, 1e-4);
+    const auto& knots = trajectory.knotTimes_s();
+    for (int k = 1; k < 4; ++k) {
+      SCOPED_TRACE("knot " + std::to_string(k));
+      const SwingFootState before = trajectory.evaluate(knots[k] - d);
+      const SwingFootState after = trajectory.evaluate(knots[k] + d);
+      EXPECT_LT((after.pose_W.translation() - before.pose_W.translation()).norm(),
+                2.0 * d * 2.0 * speed + kExactTol);
+      EXPECT_LT((after.velocity_W - before.velocity_W).norm(), 2.0 * d * 2.0 * accel + kExactTol);
+      EXPECT_LT((after.acceleration_W - before.acceleration_W).norm(),
+                2.0 * d * 2.0 * jerk + kExactTol);
+      EXPECT_LT((after.angular_velocity_W - before.angular_velocity_W).norm(),
+                2.0 * d * 2.0 * accel + kExactTol);
+      EXPECT_LT((after.angular_acceleration_W - before.angular_acceleration_W).norm(),
+                2.0 * d * 2.0 * jerk + kExactTol);
+    }
+  }
+}
+
+// Paper, Sec. IV-B: "the apex of swing foot trajectories for each step is set to 24 cm", here
+// above the lower contact: reached exactly at the apex knot and never exceeded.
+TEST(SwingFootTrajectory, ApexIsSwingHeightAboveTheLowerContact) {
+  const double h = GaitConfig{}.swing_height_m;
+  const struct {
+    double z0, z1;
+  } steps[] = {{0.0, 0.185}, {0.185, 0.0}, {0.3, 0.3}, {0.555, 0.74}};
+  for (const auto& step : steps) {
+    SCOPED_TRACE("z0 = " + std::to_string(step.z0) + ", z1 = " + std::to_string(step.z1));
+    const SwingFootTrajectory trajectory(pose(0, 0, step.z0), pose(0.24, 0, step.z1),
+                                         kSingleSupport, h);
+    const double apex = std::min(step.z0, step.z1) + h;
+    EXPECT_NEAR(trajectory.apexHeight_W_m(), apex, kExactTol);
+    EXPECT_NEAR(trajectory.evaluate(trajectory.knotTimes_s()[2]).pose_W.translation().z(), apex,
+                kExactTol);
+    double z_max = -1.0;
+    for (double t = 0.0; t <= kSingleSupport; t += 1e-4) {
+      z_max = std::max(z_max, trajectory.evaluate(t).pose_W.translation().z());
+    }
+    EXPECT_LE(z_max, apex + kExactTol);
+  }
+}
+
+// Takeoff phase: the foot rises with x, y and orientation fixed; landing phase: it descends
+// vertically onto the landing pose (controller-facts); in between x never leaves [x0, x1].
+TEST(SwingFootTrajectory, VerticalTakeoffAndLanding) {
+  for (const Case& c : randomCases(20)) {
+    const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
+    const auto& knots = trajectory.knotTimes_s();
+    EXPECT_NEAR(knots[1], 0.42, kExactTol);
+    EXPECT_NEAR(knots[3], kSingleSupport - 0.1, kExactTol);
+    double z_prev = -1e9;
+    for (double t = 0.0; t <= knots[1]; t += 1e-3) {
+      const SwingFootState s = trajectory.evaluate(t);
+      EXPECT_EQ(s.pose_W.translation().head<2>(), c.takeoff.translation().head<2>());
+      EXPECT_TRUE(s.pose_W.linear().isApprox(c.takeoff.linear(), kExactTol));
+      EXPECT_GE(s.pose_W.translation().z(), z_prev);
+      z_prev = s.pose_W.translation().z();
+    }
+    z_prev = 1e9;
+    for (double t = knots[3]; t <= kSingleSupport; t += 1e-3) {
+      const SwingFootState s = trajectory.evaluate(t);
+      EXPECT_TRUE(s.pose_W.translation().head<2>().isApprox(c.landing.translation().head<2>(),
+                                                            kExactTol));
+      EXPECT_TRUE(s.pose_W.linear().isApprox(c.landing.linear(), kExactTol));
+      EXPECT_LE(s.pose_W.translation().z(), z_prev);
+      EXPECT_GE(s.pose_W.translation().z(), c.landing.translation().z() - kExactTol);
+      z_prev = s.pose_W.translation().z();
+    }
+    const Eigen::Vector2d x0 = c.takeoff.translation().head<2>();
+    const Eigen::Vector2d dx = c.landing.translation().head<2>() - x0;
+    for (double t = 0.0; t <= kSingleSupport; t += 1e-3) {
+      const double s = (trajectory.evaluate(t).pose_W.translation().head<2>() - x0).dot(dx) /
+                       dx.squaredNorm();
+      EXPECT_GE(s, -kExactTol);
+      EXPECT_LE(s, 1.0 + kExactTol);
+    }
+  }
+}
+
+// The sole (a box of the contact's half-length, bottom at the sole frame origin) never enters
+// the staircase of StairGeometry: wherever its toe is past riser j, its bottom is above tread j.
+// While it straddles a riser, it passes at least kNosingClearance above that nosing.
+void expectClearsStairs(const StairGeometry& stairs, const GaitConfig& gait) {
+  constexpr double kNosingClearance = 0.03;  // design margin of the default ratios [m]
+  const FootstepPlan plan = makeStairPlan(stairs, gait);
+  const SwingFootConfig config;
+  for (int i = 1; i <= plan.numSteps(); ++i) {
+    SCOPED_TRACE("step " + std::to_string(i));
+    const Contact& from = plan.contacts[i - 1];
+    const Contact& to = plan.contacts[i + 1];
+    const SwingFootTrajectory trajectory(from.pose_W, to.pose_W, gait.single_support_s,
+                                         gait.swing_height_m, config);
+    double min_nosing = 1e9;
+    for (double t = 0.0; t <= gait.single_support_s; t += 5e-4) {
+      const Eigen::Vector3d p = trajectory.evaluate(t).pose_W.translation();
+      const double heel = p.x() - from.half_length_m;
+      const double toe = p.x() + from.half_length_m;
+      int tread_under = 0;
+      for (int j = 1; j <= stairs.num_steps; ++j) {
+        if (riserX(stairs, j) < toe) {
+          tread_under = j;
+        }
+        if (heel < riserX(stairs, j) && riserX(stairs, j) < toe) {
+          min_nosing = std::min(min_nosing, p.z() - treadHeight(stairs, j));
+        }
+      }
+      ASSERT_GE(p.z(), treadHeight(stairs, tread_under) - kExactTol) << "t = " << t;
+    }
+    EXPECT_GE(min_nosing, kNosingClearance);
+  }
+}
+
+TEST(SwingFootTrajectory, AirbusSwingsClearTheNosings) {
+  expectClearsStairs(StairGeometry{}, GaitConfig{});
+}
+
+TEST(SwingFootTrajectory, OneFootPerTreadSwingsClearTheNosings) {
+  GaitConfig gait;
+  gait.stair_mode = StairMode::kOneFootPerTread;
+  gait.swing_height_m = 0.45;  // two risers of 0.185 m plus 8 cm
+  expectClearsStairs(StairGeometry{}, gait);
+}
+
+TEST(SwingFootTrajectory, EvaluateDoesNotAllocate) {
+  const Case c = randomCases(1).front();
+  const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
+  double sum = 0.0;
+  const long before = g_allocations.load();
+  for (double t = 0.0; t <= kSingleSupport; t += 0.005) {
+    sum += trajectory.evaluate(t).velocity_W.norm();
+  }
+  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_GT(sum, 0.0);
+  const std::vector<double> copy(3, sum);  // the counter itself works
+  EXPECT_GT(g_allocations.load(), before);
+}
+
+TEST(SwingFootTrajectory, DefaultConstructedHoldsTheIdentity) {
+  const SwingFootTrajectory trajectory;
+  const SwingFootState s = trajectory.evaluate(0.3);
+  EXPECT_TRUE(s.pose_W.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(s.velocity_W.norm(), 0.0);
+  EXPECT_EQ(trajectory.duration_s(), 0.0);
+}
+
+TEST(SwingFootTrajectory, BadInputIsRejectedWithItsValue) {
+  const Eigen::Isometry3d a = pose(0, 0, 0), b = pose(0.24, 0, 0.185);
+  EXPECT_EQ(thrownMessage([&] { SwingFootTrajectory(a, b, 0.0, 0.24); }),
+            "SwingFootTrajectory: duration_s = 0.000000");
+  EXPECT_EQ(thrownMessage([&] { SwingFootTrajectory(a, b, 0.5, 0.24); }),
+            "SwingFootTrajectory: takeoff_duration_s + landing_duration_s = 0.520000 is not "
+            "below duration_s = 0.500000");
+  EXPECT_EQ(thrownMessage([&] { SwingFootTrajectory(a, b, 1.4, 0.1); }),
+            "SwingFootTrajectory: swing_height_m = 0.100000 does not exceed the height "
+            "difference 0.185000");
+  SwingFootConfig config;
+  config.landing_height_ratio = 1.0;
+  EXPECT_EQ(thrownMessage([&] { SwingFootTrajectory(a, b, 1.4, 0.24, config); }),
+            "SwingFootTrajectory: landing_height_ratio = 1.000000");
+}
+
+}  // namespace
+}  // namespace stairlab
