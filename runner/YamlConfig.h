@@ -1,13 +1,18 @@
 // Fills config structs from YAML through their visitFields() lists: the one place where config is
-// parsed. Unknown keys and ill-typed values throw std::invalid_argument with a one-line message
-// naming the file, the full key and the expected form.
+// parsed. A visited field is a leaf (bool, integer, double, string, a named enum, a list of
+// strings) or a nested struct with its own visitFields (a YAML map under the field's key). Unknown
+// keys and ill-typed values throw YamlConfigError with a one-line message naming the file, the
+// full dotted key and the expected form.
 #pragma once
 
 #include <cmath>
+#include <concepts>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -20,62 +25,149 @@ class YamlConfigError : public std::invalid_argument {
 
 namespace yaml_detail {
 
+struct NoopVisitor {
+  template <class Field>
+  void operator()(const char*, Field&) const {}
+};
+
+}  // namespace yaml_detail
+
+// A struct with a field list `visitFields(config, visitor)`, found by argument-dependent lookup.
 template <class T>
-const char* expectedForm() {
-  if constexpr (std::is_same_v<T, bool>) return "true or false";
-  else if constexpr (std::is_integral_v<T>) return "an integer";
-  else if constexpr (std::is_floating_point_v<T>) return "a finite number";
-  else return "a string";
+concept HasFieldList = std::is_class_v<T> && requires(T& config) { visitFields(config, yaml_detail::NoopVisitor{}); };
+
+// An enum with `bool parse(std::string_view, E&)` and `const char* toString(E)` beside it.
+template <class T>
+concept NamedEnum = std::is_enum_v<T> && requires(std::string_view text, T& value) {
+  { parse(text, value) } -> std::same_as<bool>;
+  { toString(value) } -> std::convertible_to<const char*>;
+};
+
+namespace yaml_detail {
+
+// Names of a NamedEnum's values: every value among the first 64 whose name parses back to it.
+template <NamedEnum T>
+std::string enumNames() {
+  std::string names;
+  using Underlying = std::underlying_type_t<T>;
+  for (int i = 0; i < 64; ++i) {
+    const T value = static_cast<T>(static_cast<Underlying>(i));
+    const char* name = toString(value);
+    T parsed{};
+    if (name != nullptr && parse(name, parsed) && parsed == value)
+      names += (names.empty() ? "'" : ", '") + std::string(name) + "'";
+  }
+  return names;
 }
 
 template <class T>
+std::string expectedForm() {
+  if constexpr (std::is_same_v<T, bool>) return "true or false";
+  else if constexpr (std::is_unsigned_v<T>) return "a non-negative integer";
+  else if constexpr (std::is_integral_v<T>) return "an integer";
+  else if constexpr (std::is_floating_point_v<T>) return "a finite number";
+  else if constexpr (NamedEnum<T>) {
+    const std::string names = enumNames<T>();
+    return names.empty() ? "a name such as '" + std::string(toString(T{})) + "'" : "one of " + names;
+  } else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings such as [a, b]";
+  else return "a string";
+}
+
+inline std::string describeNode(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  return node.IsMap() ? "a map" : "a list";
+}
+
+template <class T>
+[[noreturn]] void failParse(const YAML::Node& node, const std::string& source, const std::string& key) {
+  throw YamlConfigError(source + ": key '" + key + "': expected " + expectedForm<T>() + ", got " + describeNode(node));
+}
+
+// Parses one leaf field of type T from `node`; `key` is the full dotted key for messages.
+template <class T>
 void parseScalar(const YAML::Node& node, T& out, const std::string& source, const std::string& key) {
-  auto fail = [&]() {
-    const std::string text = node.IsScalar() ? "'" + node.Scalar() + "'" : "a " + std::string(node.IsMap() ? "map" : "list");
-    throw YamlConfigError(source + ": key '" + key + "': expected " + expectedForm<T>() + ", got " + text);
-  };
-  if (!node.IsScalar()) fail();
-  try {
+  if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+    if (!node.IsSequence()) failParse<T>(node, source, key);
+    std::vector<std::string> items;
+    for (const auto& item : node) {
+      if (!item.IsScalar()) failParse<T>(node, source, key);
+      items.push_back(item.Scalar());
+    }
+    out = std::move(items);
+  } else {
+    if (!node.IsScalar()) failParse<T>(node, source, key);
     if constexpr (std::is_same_v<T, std::string>) {
       out = node.Scalar();
-    } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      // yaml-cpp accepts "1.5" for int by truncation in some versions: insist on an integer.
-      const double value = node.as<double>();
-      if (value != std::floor(value)) fail();
-      out = node.as<T>();
+    } else if constexpr (NamedEnum<T>) {
+      if (!parse(node.Scalar(), out)) failParse<T>(node, source, key);
     } else {
-      out = node.as<T>();
-      if constexpr (std::is_floating_point_v<T>)
-        if (!std::isfinite(out)) fail();
+      try {
+        if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+          // yaml-cpp accepts "1.5" for int by truncation in some versions: insist on an integer.
+          const double value = node.as<double>();
+          if (value != std::floor(value)) failParse<T>(node, source, key);
+          if (std::is_unsigned_v<T> && (value < 0 || node.Scalar().find('-') != std::string::npos))
+            failParse<T>(node, source, key);
+          out = node.as<T>();
+        } else {
+          const T value = node.as<T>();
+          if constexpr (std::is_floating_point_v<T>)
+            if (!std::isfinite(value)) failParse<T>(node, source, key);
+          out = value;
+        }
+      } catch (const YAML::Exception&) {
+        failParse<T>(node, source, key);
+      }
     }
-  } catch (const YAML::Exception&) {
-    fail();
   }
+}
+
+inline std::string joinKey(const std::string& prefix, const char* key) {
+  return prefix.empty() ? std::string(key) : prefix + "." + key;
 }
 
 }  // namespace yaml_detail
 
 // Reads the keys of `node` (a map) into `config`. `prefix` is the dotted section ("scene") used in
-// error messages. Keys absent from `node` keep their defaults.
+// error messages; nested structs read the map under their key with prefix "scene.sub". Keys
+// absent from `node` keep their defaults.
 template <class Config>
 void readYaml(const YAML::Node& node, Config& config, const std::string& source, const std::string& prefix) {
   if (!node || node.IsNull()) return;
-  const std::string where = prefix.empty() ? "" : prefix + ".";
-  if (!node.IsMap()) throw YamlConfigError(source + ": key '" + prefix + "': expected a map of keys");
+  if (!node.IsMap()) throw YamlConfigError(source + ": key '" + prefix + "': expected a map of keys, got " +
+                                           yaml_detail::describeNode(node));
   std::set<std::string> known;
   visitFields(config, [&](const char* key, auto& field) {
     known.insert(key);
     const YAML::Node child = node[key];
-    if (child) yaml_detail::parseScalar(child, field, source, where + key);
+    if (!child) return;
+    if constexpr (HasFieldList<std::decay_t<decltype(field)>>)
+      readYaml(child, field, source, yaml_detail::joinKey(prefix, key));
+    else
+      yaml_detail::parseScalar(child, field, source, yaml_detail::joinKey(prefix, key));
   });
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     if (!known.count(key)) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw YamlConfigError(source + ": unknown key '" + where + key + "' (expected one of: " + list + ")");
+      throw YamlConfigError(source + ": unknown key '" + (prefix.empty() ? key : prefix + "." + key) +
+                            "' (expected one of: " + list + ")");
     }
   }
+}
+
+// Calls f(dotted_key, field) for every leaf of `config`, descending into nested structs, in visit
+// order. `prefix` is prepended to every key ("stabilizer" gives "stabilizer.dcm.kp").
+template <class Config, class F>
+void visitLeaves(Config& config, const std::string& prefix, F&& f) {
+  visitFields(config, [&](const char* key, auto& field) {
+    if constexpr (HasFieldList<std::decay_t<decltype(field)>>)
+      visitLeaves(field, yaml_detail::joinKey(prefix, key), f);
+    else
+      f(yaml_detail::joinKey(prefix, key), field);
+  });
 }
 
 // Loads a YAML file; a missing file or a syntax error throws a one-line YamlConfigError.

@@ -12,6 +12,7 @@ packages=(
   libcli11-dev                         # command line
   libgtest-dev                         # tests
   libbenchmark-dev                     # benchmarks
+  libalglib-dev                        # second QP solver, tests only
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -22,9 +22,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // A new normal is taken as linearly dependent on the active ones when the part of J' n_p
-// outside the active span, |d2|, is below this fraction of |d|. Independent rows of our problems
-// keep |d2| / |d| above 1e-6 even with the 1e8 weight spread of the wrench QP; rounding noise
-// on a dependent row is ~ n eps.
+// outside the active span, |d2|, is below this fraction of |d|: rounding noise on a dependent
+// row (duplicate constraint, redundant equality) is ~ n eps, far below it, while independent
+// rows stay far above it even with the 1e8 weight spread of the wrench QP.
 constexpr double kDependenceTol = 1e-10;
 
 // Cholesky pivots below this multiple of n eps max(diag H) mean H is not (numerically) positive

@@ -32,7 +32,7 @@ void visitFields(WrenchDistributionConfig& c, V&& v) {
   v("ankle_torque_weight", c.ankle_torque_weight);
   v("pressure_ratio_weight", c.pressure_ratio_weight);
   v("min_pressure_n", c.min_pressure_n);
-  v("friction", c.friction);
+  v("wrench_friction", c.friction);  // `scene.friction` is the simulated one
   v("ankle_weight_torque_xy", c.ankle_weight_torque_xy);
   v("ankle_weight_torque_z", c.ankle_weight_torque_z);
   v("ankle_weight_force_xy", c.ankle_weight_force_xy);
