@@ -10,7 +10,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointFeedback.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -55,6 +54,9 @@ PrincipalFrame principalFrame(const RobotModel::Body& body) {
 }  // namespace
 
 struct BulletWorld::Impl {
+  explicit Impl(const RobotModel& model)
+      : kinematics(model), velocity(Eigen::VectorXd::Zero(model.numVelocities())),
+        point_jacobian(3, model.numVelocities()) {}
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
@@ -68,7 +70,11 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::vector<PrincipalFrame> principal;  // per sim body
   std::vector<int> joint_link;            // joint index -> Bullet link index
-  btMultiBodyJointFeedback left_feedback, right_feedback;
+  KinematicsData kinematics;
+  Eigen::VectorXd velocity;
+  Eigen::MatrixXd point_jacobian;
+  Eigen::Vector3d previous_left_foot_velocity_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_right_foot_velocity_W = Eigen::Vector3d::Zero();
   int left_foot_body = -1, right_foot_body = -1;
   int left_sole_frame = -1, right_sole_frame = -1;
   int left_sensor_frame = -1, right_sensor_frame = -1;
@@ -95,7 +101,7 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
       sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}})),
       dt_(1.0 / scene.physics_rate_hz),
       rng_(noise.noise_seed),
-      impl_(std::make_unique<Impl>()) {
+      impl_(std::make_unique<Impl>(sim_model_)) {
   validate(scene, urdf_path);
   Impl& w = *impl_;
   w.left_foot_body = sim_model_.bodyIndex("l_foot");
@@ -165,8 +171,6 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
     }
     w.body->getLink(b - 1).m_linkName = body.name.c_str();
   }
-  w.body->getLink(w.left_foot_body - 1).m_jointFeedback = &w.left_feedback;
-  w.body->getLink(w.right_foot_body - 1).m_jointFeedback = &w.right_feedback;
   w.body->finalizeMultiDof();
   w.body->setLinearDamping(0.0);
   w.body->setAngularDamping(0.0);
@@ -343,6 +347,7 @@ void BulletWorld::refresh() {
         (left ? truth_.left_contact_points : truth_.right_contact_points)++;
       } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
         truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
+        truth_.non_foot_contact_point_W = point;
       }
     }
   }
@@ -355,20 +360,30 @@ void BulletWorld::refresh() {
     truth_.joint_torques_nm[j] = time_s_ > 0.0 ? w.motors[j]->getAppliedImpulse(0) / dt_ : 0.0;
   }
 
-  // Ankle force sensors: joint feedback of the fixed ankle-to-foot joint, expressed at the sensor
-  // frame. Bullet reports the wrench the ankle applies to the foot, about the foot CoM, in the foot
-  // CoM frame; the ground's wrench on the foot is its opposite minus the foot's weight (static
-  // gravity compensation, as done with real sensors), up to the foot's own inertial forces.
-  auto ankleWrench = [&](int foot_body, int sensor_frame, const btMultiBodyJointFeedback& feedback) {
-    const btTransform& T_com = w.body->getLink(foot_body - 1).m_cachedWorldTransform;
-    const Eigen::Matrix3d R_W_com = toEigen(T_com.getRotation()).toRotationMatrix();
-    const Eigen::Vector3d com_W = toEigen(T_com.getOrigin());
+  // Ankle force sensors. Bullet's joint feedback on the ankle-to-foot joint was measured to agree
+  // with the manifolds at rest but to drift by up to 100 N while walking, so the sensor is modelled
+  // from the foot's own Newton equation: what crosses the sensor is the ground's wrench on the foot
+  // minus the foot's inertial force m a (its static weight removed, as a calibrated sensor does);
+  // the foot's rotational inertia (< 0.05 N m at the accelerations seen) is neglected.
+  const Configuration q_now = configuration();
+  forwardKinematics(sim_model_, q_now, w.kinematics);
+  w.velocity.head<3>() = omega_W;
+  w.velocity.segment<3>(3) = truth_.base_velocity_W;
+  for (int j = 0; j < sim_model_.numJoints(); ++j) w.velocity[6 + j] = w.body->getJointVel(w.joint_link[j]);
+  auto ankleWrench = [&](int foot_body, int sensor_frame, const Vector6d& contact_W, const Eigen::Vector3d& sole_W,
+                         Eigen::Vector3d& previous_velocity) {
+    const Eigen::Vector3d com_W = w.kinematics.com_W[foot_body];
+    pointJacobian(sim_model_, w.kinematics, foot_body, com_W, w.point_jacobian);
+    const Eigen::Vector3d velocity = w.point_jacobian * w.velocity;
+    const Eigen::Vector3d accel = w.has_previous_velocity ? Eigen::Vector3d((velocity - previous_velocity) / dt_)
+                                                          : Eigen::Vector3d::Zero();
+    previous_velocity = velocity;
     const double mass = sim_model_.bodies[foot_body].mass_kg;
-    const Eigen::Vector3d force_W = -R_W_com * toEigen(feedback.m_reactionForces.m_topVec) -
-                                    mass * Eigen::Vector3d(0, 0, -kGravity);
-    const Eigen::Vector3d torque_com_W = -R_W_com * toEigen(feedback.m_reactionForces.m_bottomVec);
-    const Eigen::Isometry3d X_W_sensor = bodyPose(foot_body) * sim_model_.frames[sensor_frame].X_body_frame;
-    const Eigen::Vector3d torque_W = torque_com_W + (com_W - X_W_sensor.translation()).cross(force_W);
+    const Eigen::Isometry3d X_W_sensor = w.kinematics.X_W_body[foot_body] * sim_model_.frames[sensor_frame].X_body_frame;
+    const Eigen::Vector3d s = X_W_sensor.translation();
+    const Eigen::Vector3d force_W = contact_W.tail<3>() - mass * accel;
+    const Eigen::Vector3d torque_W = contact_W.head<3>() + (sole_W - s).cross(contact_W.tail<3>()) -
+                                     (com_W - s).cross(mass * accel);
     Vector6d wrench;
     wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
     wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
@@ -378,8 +393,10 @@ void BulletWorld::refresh() {
     }
     return wrench;
   };
-  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_feedback);
-  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_feedback);
+  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, truth_.left_contact_wrench_W,
+                                           X_W_lsole.translation(), w.previous_left_foot_velocity_W);
+  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, truth_.right_contact_wrench_W,
+                                            X_W_rsole.translation(), w.previous_right_foot_velocity_W);
 
   // IMU on the root body: orientation, angular velocity and proper acceleration in its frame.
   const Eigen::Isometry3d X_W_imu = X_W_root * sim_model_.frames[w.imu_frame].X_body_frame;

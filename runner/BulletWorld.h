@@ -43,7 +43,7 @@ void visitFields(SensorNoiseConfig& c, V&& v) {
 // Joint servos: Bullet motors solving for the joint velocity gain * (target - q) / dt, with the
 // impulse bounded by the URDF effort limit times dt.
 struct ServoConfig {
-  double servo_position_gain = 0.5;  // fraction of the position error corrected per physics step
+  double servo_position_gain = 0.1;  // fraction of the position error corrected per physics step (100 /s at 1 kHz)
   double servo_velocity_gain = 1.0;
 };
 
@@ -80,6 +80,7 @@ struct GroundTruth {
   int left_contact_points = 0;
   int right_contact_points = 0;
   std::string non_foot_contact;  // name of a non-foot link touching the world, or empty
+  Eigen::Vector3d non_foot_contact_point_W = Eigen::Vector3d::Zero();
   Eigen::VectorXd joint_torques_nm;  // motor torques applied over the last step
 };
 

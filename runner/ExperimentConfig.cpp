@@ -67,21 +67,41 @@ std::string leafName(const std::string& key) {
   return dot == std::string::npos ? key : key.substr(dot + 1);
 }
 
-// Closest known key: same leaf name first (leaf names are unique), else the smallest edit distance
-// if it is small compared to the key.
+// Closest known key: one with the same leaf name (leaf names are unique), else the nearest by
+// edit distance if at most a third of the leaf's length (1 to 3 edits) away; "" if none.
 std::string closestKey(const std::string& key, const std::vector<std::string>& keys) {
   for (const auto& k : keys)
     if (leafName(k) == leafName(key)) return k;
   std::string best;
-  size_t best_distance = std::max<size_t>(3, key.size() / 3) + 1;
+  size_t best_distance = std::clamp<size_t>(leafName(key).size() / 3, 1, 3) + 1;
   for (const auto& k : keys) {
-    const size_t d = std::min(editDistance(key, k), editDistance(leafName(key), leafName(k)) + 1);
+    const size_t d = editDistance(key, k);
     if (d < best_distance) {
       best_distance = d;
       best = k;
     }
   }
   return best;
+}
+
+// "(did you mean 'k'?)", else the keys of the deepest known group the key is under, else an example.
+std::string unknownKeyHint(const std::string& key, const std::vector<std::string>& keys) {
+  if (const std::string suggestion = closestKey(key, keys); !suggestion.empty())
+    return "(did you mean '" + suggestion + "'?)";
+  for (std::string group = key; group.find('.') != std::string::npos;) {
+    group = group.substr(0, group.rfind('.'));
+    std::vector<std::string> children;  // direct children, subgroups as "name.*"
+    for (const auto& k : keys) {
+      if (k.rfind(group + ".", 0) != 0) continue;
+      const std::string rest = k.substr(group.size() + 1);
+      const std::string child = rest.find('.') == std::string::npos ? rest : rest.substr(0, rest.find('.')) + ".*";
+      if (std::find(children.begin(), children.end(), child) == children.end()) children.push_back(child);
+    }
+    std::string list;
+    for (const auto& child : children) list += (list.empty() ? "" : ", ") + child;
+    if (!list.empty()) return "(keys under '" + group + "': " + list + ")";
+  }
+  return "(expected section.key with a section among robot, scene, gait, stabilizer, simulation)";
 }
 
 struct Override {
@@ -367,10 +387,7 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
     });
     if (!found) {
       if (keys.empty()) keys = experimentKeys();
-      const std::string suggestion = closestKey(o.key, keys);
-      throw YamlConfigError(std::string(kCommandLine) + ": unknown key '" + o.key + "'" +
-                            (suggestion.empty() ? " (expected section.key, e.g. 'stabilizer.dcm.kp')"
-                                                : " (did you mean '" + suggestion + "'?)"));
+      throw YamlConfigError(std::string(kCommandLine) + ": unknown key '" + o.key + "' " + unknownKeyHint(o.key, keys));
     }
   }
 

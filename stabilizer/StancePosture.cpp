@@ -1,6 +1,7 @@
 #include "stabilizer/StancePosture.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace stairlab {
 namespace {
@@ -13,9 +14,10 @@ Eigen::Vector3d rotationError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R
 }  // namespace
 
 StanceResult solveStance(const RobotModel& model, const std::vector<StanceTarget>& targets,
-                         const Eigen::Vector2d& com_xy_W, Configuration& q, int max_iterations) {
+                         const Eigen::Vector2d& com_xy_W, Configuration& q, int max_iterations, double com_z_W) {
   const int nv = model.numVelocities();
-  const int rows = 6 * static_cast<int>(targets.size()) + 2 + 3;
+  const int com_rows = std::isfinite(com_z_W) ? 3 : 2;
+  const int rows = 6 * static_cast<int>(targets.size()) + com_rows + 3;
   KinematicsData data(model);
   Eigen::MatrixXd A(rows, nv), J6(6, nv), Jc(3, nv);
   Eigen::VectorXd e(rows);
@@ -35,15 +37,17 @@ StanceResult solveStance(const RobotModel& model, const std::vector<StanceTarget
       r += 6;
     }
     comJacobian(model, data, Jc);
-    A.middleRows(r, 2) = Jc.topRows<2>();
+    A.middleRows(r, com_rows) = Jc.topRows(com_rows);
     e.segment<2>(r) = com_xy_W - centerOfMass(data).head<2>();
-    r += 2;
+    if (com_rows == 3) e[r + 2] = com_z_W - centerOfMass(data).z();
+    const int com_row = r;
+    r += com_rows;
     A.middleRows(r, 3).setZero();
     A.middleRows(r, 3).leftCols<3>().setIdentity();
     e.segment<3>(r) = rotationError(q.base_orientation_W.toRotationMatrix(), Eigen::Matrix3d::Identity());
     result.iterations = it;
     result.residual = e.norm();
-    if (frame_error < 1e-9 && e.segment<2>(rows - 5).norm() < 1e-9) {
+    if (frame_error < 1e-9 && e.segment(com_row, com_rows).norm() < 1e-9) {
       result.converged = true;
       break;
     }

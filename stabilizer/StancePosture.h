@@ -3,6 +3,7 @@
 // initial posture. Used to place the robot on a scene (e.g. one foot on a step) before a run.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "stabilizer/Kinematics.h"
@@ -22,7 +23,9 @@ struct StanceResult {
 
 // Refines `q` in place by damped Gauss-Newton steps, so that directions the tasks leave free keep
 // their initial (reference posture) values. Joint limits are respected by clamping each step. Converged when every frame is within 1e-9 of its target.
+// A finite `com_z_W` also sets the CoM height.
 StanceResult solveStance(const RobotModel& model, const std::vector<StanceTarget>& targets,
-                         const Eigen::Vector2d& com_xy_W, Configuration& q, int max_iterations = 200);
+                         const Eigen::Vector2d& com_xy_W, Configuration& q, int max_iterations = 200,
+                         double com_z_W = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace stairlab

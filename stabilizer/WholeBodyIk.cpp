@@ -227,9 +227,9 @@ void WholeBodyIk::setFootContact(Foot f, const Eigen::Isometry3d& pose_W, const 
   task.active = true;
   task.yaw_mode = YawMode::kTarget;
   task.weight.setConstant(config_.contact_weight);
-  task.stiffness.setConstant(config_.contact_stiffness);
+  task.stiffness.setConstant(config_.foot_contact_stiffness);
   if (single_support) task.stiffness.tail<3>().setConstant(config_.support_foot_linear_stiffness);
-  task.damping.setConstant(config_.contact_damping);
+  task.damping.setConstant(config_.foot_contact_damping);
   task.target_pose_W = pose_W;
   task.target_velocity_W = velocity_W;
   task.target_acceleration_W.setZero();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -22,12 +23,15 @@ namespace stairlab {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 // Task weights w, stiffnesses K (Hz^2) and dampings B (Hz) of Sec. III-D. B = 2 sqrt(K) (critical)
-// wherever the paper gives no value. Controller-facts values where the paper is silent: the CoM
-// stiffness and the single-support support-foot translation stiffness.
+// wherever the paper gives no value. The weights, the contact gains and the support-foot translation
+// stiffness are the paper's; the other stiffnesses, which the paper does not give, are
+// controller-facts values.
 struct IkConfig {
   double contact_weight = 10000.0;               // foot contact tasks
-  double contact_stiffness = 1.0;                // K of foot contact tasks
-  double contact_damping = 300.0;                // B of foot contact tasks
+  // K and B of foot contact tasks ("foot_" because the scene's Bullet contact already owns the
+  // keys contact_stiffness / contact_damping, and leaf keys are unique across the config).
+  double foot_contact_stiffness = 1.0;
+  double foot_contact_damping = 300.0;
   double support_foot_linear_stiffness = 1000.0; // translation K of the support foot in single support
   double com_weight = 1000.0;
   double com_stiffness_xy = 1000.0;
@@ -54,8 +58,8 @@ struct IkConfig {
 template <class V>
 void visitFields(IkConfig& c, V&& v) {
   v("contact_weight", c.contact_weight);
-  v("contact_stiffness", c.contact_stiffness);
-  v("contact_damping", c.contact_damping);
+  v("foot_contact_stiffness", c.foot_contact_stiffness);
+  v("foot_contact_damping", c.foot_contact_damping);
   v("support_foot_linear_stiffness", c.support_foot_linear_stiffness);
   v("com_weight", c.com_weight);
   v("com_stiffness_xy", c.com_stiffness_xy);
@@ -190,8 +194,8 @@ class WholeBodyIk {
   PostureTask& posture() { return posture_; }
 
   // Phase helpers: gains from the config, targets as given, task active.
-  // Contact: K = contact_stiffness (translation K = support_foot_linear_stiffness when
-  // single_support), B = contact_damping, w = contact_weight; target acceleration zero (paper).
+  // Contact: K = foot_contact_stiffness (translation K = support_foot_linear_stiffness when
+  // single_support), B = foot_contact_damping, w = contact_weight; target acceleration zero (paper).
   void setFootContact(Foot f, const Eigen::Isometry3d& pose_W, const Vector6d& velocity_W, bool single_support);
   // Swing: K = swing_foot_stiffness, B = 2 sqrt(K), w = swing_foot_weight.
   void setFootSwing(Foot f, const Eigen::Isometry3d& pose_W, const Vector6d& velocity_W,

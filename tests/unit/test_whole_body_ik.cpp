@@ -3,8 +3,9 @@
 // tasks, finite differences of J v for J̇ v, and the HRP-4 CoM-shift claim of the brief.
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
-#include <sstream>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -112,8 +113,8 @@ TEST(WholeBodyIk, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.pelvis_weight, 10.0);
   EXPECT_EQ(c.posture_weight, 10.0);
   // Contact gains (K = 1 Hz^2, B = 300 Hz) and the single-support translation stiffness 1000 Hz^2.
-  EXPECT_EQ(c.contact_stiffness, 1.0);
-  EXPECT_EQ(c.contact_damping, 300.0);
+  EXPECT_EQ(c.foot_contact_stiffness, 1.0);
+  EXPECT_EQ(c.foot_contact_damping, 300.0);
   EXPECT_EQ(c.support_foot_linear_stiffness, 1000.0);
   // Controller-facts stiffnesses.
   EXPECT_EQ(c.com_stiffness_xy, 1000.0);
@@ -123,6 +124,15 @@ TEST(WholeBodyIk, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.pelvis_stiffness, 10.0);
   EXPECT_EQ(c.posture_stiffness, 1.0);
   EXPECT_EQ(c.ik_dt_s, 0.005);
+  // Leaf keys are unique (the YAML loader reads the config through this list).
+  IkConfig mutable_config;
+  std::set<std::string> keys;
+  int count = 0;
+  visitFields(mutable_config, [&](const char* key, auto&) {
+    keys.insert(key);
+    ++count;
+  });
+  EXPECT_EQ(static_cast<int>(keys.size()), count);
 
   // The tasks built from the defaults carry them, with B = 2 sqrt(K) where the paper gives no B.
   const RobotModel model = loadRobotModel(kHrp4Urdf);
@@ -218,8 +228,7 @@ TEST(WholeBodyIk, TaskErrorFollowsTheTrackingLaw) {
 
   // The IK integrates semi-implicitly (v+ = v + vdot dt, q+ = q + v+ dt), a first-order scheme:
   // its trajectory deviates from the continuous one by O(dt max(B, sqrt(K))) = 0.05 of |e0| at
-  // most over the transient; a wrong K, B or J̇v shifts the response by far more (a 10% error in
-  // K moves the first undershoot by ~5% of e0, a missing J̇v by more).
+  // most over the transient (a 10% error in K already exceeds it).
   const double tol = 0.05;
   // Tighter: the same semi-implicit recursion run on the task errors directly,
   //   e'+ = e' + dt (-K e - B e'),  e+ = e + dt e'+.
@@ -337,6 +346,40 @@ TEST(WholeBodyIk, SolverFailureKeepsTargetsAndIsCounted) {
   ik.posture().target_rad[1] = before[1];
   EXPECT_EQ(ik.solve(), IkStatus::kSolved);
   EXPECT_EQ(ik.failureCount(), 1);
+}
+
+// Pelvis upright (Sec. III-D) with its yaw rule: from a tilted, yawed root, the pelvis task alone
+// (default gains K = 10, B = 2 sqrt(10)) brings roll and pitch to zero and the yaw to the feet's
+// mean yaw (kFeetMean) or leaves it free (kCurrent). The root's angular acceleration is a
+// QP variable, so the error follows the critically damped law: after 4 s it is below
+// (1 + 4 w) exp(-4 w) = 1.5e-4 of the initial 0.3 rad, w = sqrt(10); tolerance 1e-4 rad.
+TEST(WholeBodyIk, PelvisUprightWithFeetMeanOrFreeYaw) {
+  const RobotModel model = loadRobotModel(kHrp4Urdf);
+  for (YawMode mode : {YawMode::kFeetMean, YawMode::kCurrent}) {
+    Configuration q0(model);
+    q0.base_orientation_W = Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(-0.15, Eigen::Vector3d::UnitX());
+    WholeBodyIk ik(model, IkConfig{}, q0);
+    ik.leftFoot().active = false;
+    ik.rightFoot().active = false;
+    ik.leftFoot().target_pose_W.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    ik.rightFoot().target_pose_W.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    ik.com().active = false;
+    ik.chest().active = false;
+    ik.posture().active = false;
+    ik.pelvis().yaw_mode = mode;
+    for (int k = 0; k < 800; ++k) ASSERT_EQ(ik.solve(), IkStatus::kSolved);
+    const Eigen::Matrix3d R = ik.configuration().base_orientation_W.toRotationMatrix();
+    // Upright: the root's z axis is vertical.
+    EXPECT_LT(std::acos(std::min(1.0, R(2, 2))), 1e-4) << static_cast<int>(mode);
+    if (mode == YawMode::kFeetMean) {
+      const Eigen::Matrix3d expected = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      EXPECT_LT(Eigen::AngleAxisd(R * expected.transpose()).angle(), 1e-4);
+    }
+    // kCurrent leaves the yaw uncontrolled: levelling about tilted axes shifts it, so no value is
+    // asserted for it.
+  }
 }
 
 // Joint name -> rad lines of half_sitting.yaml ("NAME: value", '#' comments).

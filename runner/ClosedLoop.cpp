@@ -1,0 +1,284 @@
+#include "runner/ClosedLoop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include "runner/HalfSitting.h"
+#include "stabilizer/StancePosture.h"
+#include "stabilizer/WalkingController.h"
+
+namespace stairlab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0.0;
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * static_cast<double>(values.size())));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+// The plan's contacts put the first riser at half a run; the scene may place it elsewhere.
+FootstepPlan makePlanFor(const SceneConfig& scene, const GaitSection& gait, const std::string& source) {
+  if (gait.footsteps == "flat") return makeFlatPlan(gait.plan.num_flat_steps, gait.plan.step_length_m, gait.plan);
+  if (gait.footsteps != "stairs")
+    throw std::invalid_argument(source + ": key 'gait.footsteps': expected 'stairs' or 'flat', got '" + gait.footsteps + "'");
+  if (scene.num_steps < 1)
+    throw std::invalid_argument(source + ": key 'gait.footsteps': 'stairs' needs scene.num_steps >= 1 (or use 'flat')");
+  StairGeometry stairs;
+  stairs.num_steps = scene.num_steps;
+  stairs.step_height_m = scene.step_height_m;
+  stairs.step_length_m = scene.step_length_m;
+  FootstepPlan plan = makeStairPlan(stairs, gait.plan);
+  const double shift = scene.first_riser_x_m - riserX(stairs, 1);
+  std::vector<Contact> contacts = plan.contacts;
+  for (auto& c : contacts) c.pose_W.translation().x() += shift;
+  return makePlan(std::move(contacts), gait.plan);
+}
+
+Eigen::Isometry3d solePose(const BulletWorld& world, int frame) {
+  const RobotModel& m = world.simModel();
+  return world.bodyPose(m.frames[frame].body) * m.frames[frame].X_body_frame;
+}
+
+}  // namespace
+
+ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
+  const auto wall_start = Clock::now();
+  const RobotModel model = loadRobotModel(setup.urdf_path);
+  const Eigen::VectorXd half_sitting = loadHalfSitting(model, setup.half_sitting_path);
+  const FootstepPlan plan = makePlanFor(setup.scene, setup.gait, setup.urdf_path);
+
+  // Start: half-sitting with the soles on the plan's first two contacts, CoM over their middle at
+  // the pattern's height.
+  Configuration q0 = halfSittingOnGround(model, half_sitting);
+  const Contact& first = plan.contacts[0];
+  const Contact& second = plan.contacts[1];
+  const int lsole = model.requireFrame("l_sole"), rsole = model.requireFrame("r_sole");
+  const Contact& left0 = first.foot == Foot::kLeft ? first : second;
+  const Contact& right0 = first.foot == Foot::kLeft ? second : first;
+  const Eigen::Vector3d mid = 0.5 * (left0.pose_W.translation() + right0.pose_W.translation());
+  q0.base_position_W.head<2>() += mid.head<2>();
+  const StanceResult stance = solveStance(model, {{lsole, left0.pose_W}, {rsole, right0.pose_W}}, mid.head<2>(), q0,
+                                          200, mid.z() + setup.gait.plan.com_height_m);
+  if (!stance.converged)
+    throw std::runtime_error(setup.urdf_path + ": cannot place the robot at the plan's start (residual " +
+                             std::to_string(stance.residual) + ")");
+
+  BulletWorld world(setup.urdf_path, setup.scene, setup.noise, setup.servo);
+  world.reset(q0);
+  WalkingController controller(model, plan, half_sitting, setup.gait, setup.stabilizer, setup.control_period_s);
+  controller.reset(q0);
+
+  const double duration = setup.duration_s > 0.0 ? setup.duration_s : plan.duration_s() + 2.0;
+  const int physics_per_control = std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())));
+  const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));
+  const RobotModel& sim = world.simModel();
+  const int sim_lsole = sim.requireFrame("l_sole"), sim_rsole = sim.requireFrame("r_sole");
+  std::vector<int> knees;
+  for (const char* name : {"L_KNEE_P", "R_KNEE_P"}) knees.push_back(model.jointIndex(name));
+
+  std::unique_ptr<std::ofstream> trace;
+  if (!setup.trace_path.empty()) {
+    trace = std::make_unique<std::ofstream>(setup.trace_path + ".tmp");
+    if (!*trace) throw std::runtime_error(setup.trace_path + ": cannot write trace");
+    *trace << "time_s,phase,step,dcm_ref_x,dcm_ref_y,dcm_x,dcm_y,zmp_ref_x,zmp_ref_y,zmp_cmd_x,zmp_cmd_y,zmp_qp_x,zmp_qp_y,"
+              "zmp_x,zmp_y,zmp_valid,com_ref_x,com_ref_y,com_ref_z,com_x,com_y,com_z,"
+              "left_fz_target_n,right_fz_target_n,left_fz_n,right_fz_n,left_fz_truth_n,right_fz_truth_n";
+    for (const auto& j : model.joints) *trace << ",tau_" << j.name;
+    *trace << "\n";
+  }
+
+  ClosedLoopMetrics m;
+  m.steps_planned = plan.numSteps();
+  m.plan_duration_s = plan.duration_s();
+  std::vector<double> cycle_ms, physics_ms;
+  cycle_ms.reserve(control_steps);
+  physics_ms.reserve(static_cast<size_t>(control_steps) * physics_per_control);
+  double dcm_sq = 0.0, zmp_sq = 0.0, offset_sq = 0.0, com_sq = 0.0, controller_s = 0.0;
+  int samples = 0, zmp_samples = 0;
+  int last_phase_index = -1;
+  GaitPhase previous{};
+  Eigen::Vector3d slip_anchor_left = solePose(world, sim_lsole).translation();
+  Eigen::Vector3d slip_anchor_right = solePose(world, sim_rsole).translation();
+  int left_contact_id = -2, right_contact_id = -2;
+  ControllerInput input;
+  input.joint_positions_rad = world.sensors().joint_positions_rad;
+  Eigen::VectorXd previous_targets = q0.joints_rad, interpolated = q0.joints_rad;
+
+  for (int k = 0; k < control_steps; ++k) {
+    const SensorReadings& s = world.sensors();
+    input.joint_positions_rad = s.joint_positions_rad;
+    input.imu_orientation_W = s.imu_orientation_W;
+    input.left_ankle_wrench = s.left_ankle_wrench;
+    input.right_ankle_wrench = s.right_ankle_wrench;
+    const auto t0 = Clock::now();
+    const Eigen::VectorXd& targets = controller.step(input);
+    const double cycle = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    controller_s += cycle * 1e-3;
+    cycle_ms.push_back(cycle);
+    // The servos interpolate each new target linearly over the control period (1 kHz servo loop).
+    for (int p = 0; p < physics_per_control; ++p) {
+      const double s = static_cast<double>(p + 1) / physics_per_control;
+      interpolated = previous_targets + s * (targets - previous_targets);
+      world.setJointTargets(interpolated);
+      const auto p0 = Clock::now();
+      world.step();
+      physics_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
+    }
+    previous_targets = targets;
+
+    const ControllerDiagnostics& d = controller.diagnostics();
+    const GroundTruth& truth = world.truth();
+    const double t = world.time();
+
+    // Tracking metrics.
+    const double dcm_err = (d.dcm_ref_W - d.dcm_measured_W).head<2>().norm();
+    dcm_sq += dcm_err * dcm_err;
+    m.dcm_error_max_m = std::max(m.dcm_error_max_m, dcm_err);
+    const double offset = (d.zmp_qp_W - d.zmp_ref_W).head<2>().norm();
+    offset_sq += offset * offset;
+    const double com_err = (d.com_ref_W - d.com_measured_W).norm();
+    com_sq += com_err * com_err;
+    ++samples;
+    if (d.zmp_measured_valid) {
+      const double zmp_err = (d.zmp_measured_W - d.zmp_qp_W).head<2>().norm();
+      zmp_sq += zmp_err * zmp_err;
+      m.zmp_error_max_m = std::max(m.zmp_error_max_m, zmp_err);
+      ++zmp_samples;
+    }
+    double power = 0.0;
+    for (int j = 0; j < model.numJoints(); ++j)
+      power += std::max(0.0, truth.joint_torques_nm[j] * s.joint_velocities_rad_s[j]);
+    m.peak_mech_power_w = std::max(m.peak_mech_power_w, power);
+    for (int j : knees) m.max_knee_torque_nm = std::max(m.max_knee_torque_nm, std::abs(truth.joint_torques_nm[j]));
+
+    // Steps: a single support that ends with its swing sole within 3 cm of the planned contact.
+    const GaitPhase phase = phaseAt(plan, std::min(t, plan.duration_s() - 1e-9));
+    if (phase.index != last_phase_index) {
+      if (last_phase_index >= 0 && previous.kind == PhaseKind::kSingleSupport) {
+        const int frame = previous.swing_foot == Foot::kLeft ? sim_lsole : sim_rsole;
+        const double miss = (solePose(world, frame).translation() -
+                             plan.contacts[previous.swing_to_contact].pose_W.translation()).norm();
+        if (miss < 0.03) {
+          ++m.steps_completed;
+          if (m.steps_completed == m.steps_planned) m.climb_time_s = t;
+        }
+      }
+      last_phase_index = phase.index;
+      previous = phase;
+    }
+    // Slip: horizontal drift of each sole since its current contact began (plus 0.1 s to settle).
+    auto slip = [&](int contact, int& current, Eigen::Vector3d& anchor, int frame) {
+      const Eigen::Vector3d p = solePose(world, frame).translation();
+      if (contact != current) {
+        current = contact;
+        anchor = p;
+        return;
+      }
+      if (contact >= 0) m.foot_slip_max_m = std::max(m.foot_slip_max_m, (p - anchor).head<2>().norm());
+    };
+    const GaitPhase settled = phaseAt(plan, std::max(0.0, t - 0.1));
+    const int lc = phase.left_contact == settled.left_contact ? phase.left_contact : -1;
+    const int rc = phase.right_contact == settled.right_contact ? phase.right_contact : -1;
+    slip(lc, left_contact_id, slip_anchor_left, sim_lsole);
+    slip(rc, right_contact_id, slip_anchor_right, sim_rsole);
+
+    if (trace) {
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "%.3f,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+                    "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f",
+                    d.time_s, toString(d.phase), d.step, d.dcm_ref_W.x(), d.dcm_ref_W.y(), d.dcm_measured_W.x(),
+                    d.dcm_measured_W.y(), d.zmp_ref_W.x(), d.zmp_ref_W.y(), d.zmp_commanded_W.x(), d.zmp_commanded_W.y(),
+                    d.zmp_qp_W.x(), d.zmp_qp_W.y(), d.zmp_measured_W.x(), d.zmp_measured_W.y(), d.zmp_measured_valid ? 1 : 0,
+                    d.com_ref_W.x(), d.com_ref_W.y(), d.com_ref_W.z(), d.com_measured_W.x(), d.com_measured_W.y(),
+                    d.com_measured_W.z(), d.left_wrench_target_W[5], d.right_wrench_target_W[5],
+                    d.left_wrench_measured_W[5], d.right_wrench_measured_W[5], truth.left_contact_wrench_W[5],
+                    truth.right_contact_wrench_W[5]);
+      *trace << line;
+      for (int j = 0; j < model.numJoints(); ++j) {
+        std::snprintf(line, sizeof line, ",%.3f", truth.joint_torques_nm[j]);
+        *trace << line;
+      }
+      *trace << "\n";
+    }
+
+    // Falls end the run as a result.
+    const Eigen::Vector3d z_axis = truth.base_orientation_W * Eigen::Vector3d::UnitZ();
+    const double surface = surfaceHeightAt(setup.scene, truth.base_position_W.x());
+    if (!truth.base_position_W.allFinite() || !targets.allFinite()) m.fall_reason = "nan";
+    else if (truth.base_position_W.z() - surface < 0.45) m.fall_reason = "base_low";
+    else if (std::acos(std::clamp(z_axis.z(), -1.0, 1.0)) > 0.5) m.fall_reason = "base_tilt";
+    else if (!truth.non_foot_contact.empty()) {
+      char where[96];
+      const Eigen::Vector3d& p = truth.non_foot_contact_point_W;
+      std::snprintf(where, sizeof where, "@(%.3f,%.3f,%.3f)", p.x(), p.y(), p.z());
+      m.fall_reason = "body_contact:" + truth.non_foot_contact + where;
+    }
+    if (!m.fall_reason.empty()) {
+      m.fell = 1;
+      m.fall_time_s = t;
+      break;
+    }
+  }
+  if (trace) {
+    trace->close();
+    std::rename((setup.trace_path + ".tmp").c_str(), setup.trace_path.c_str());
+  }
+  const ControllerDiagnostics& d = controller.diagnostics();
+  m.qp_failures = d.wrench_qp_failures;
+  m.mpc_failures = d.mpc_failures;
+  m.ik_failures = d.ik_failures;
+  if (samples > 0) {
+    m.dcm_error_rms_m = std::sqrt(dcm_sq / samples);
+    m.zmp_offset_rms_m = std::sqrt(offset_sq / samples);
+    m.com_error_rms_m = std::sqrt(com_sq / samples);
+  }
+  if (zmp_samples > 0) m.zmp_error_rms_m = std::sqrt(zmp_sq / zmp_samples);
+  m.ctrl_cycle_median_ms = percentile(cycle_ms, 0.5);
+  m.ctrl_cycle_p99_ms = percentile(cycle_ms, 0.99);
+  m.physics_step_median_ms = percentile(physics_ms, 0.5);
+  m.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  m.realtime_factor = m.wall_time_s > 0 ? world.time() / m.wall_time_s : 0.0;
+  m.controller_share = m.wall_time_s > 0 ? controller_s / m.wall_time_s : 0.0;
+  return m;
+}
+
+JsonObject ClosedLoopMetrics::toJson() const {
+  JsonObject j;
+  j.add("fell", fell)
+      .add("fall_time_s", fall_time_s)
+      .add("fall_reason", fall_reason)
+      .add("steps_planned", steps_planned)
+      .add("steps_completed", steps_completed)
+      .add("climb_time_s", climb_time_s)
+      .add("plan_duration_s", plan_duration_s)
+      .add("dcm_error_rms_m", dcm_error_rms_m)
+      .add("dcm_error_max_m", dcm_error_max_m)
+      .add("zmp_error_rms_m", zmp_error_rms_m)
+      .add("zmp_error_max_m", zmp_error_max_m)
+      .add("zmp_offset_rms_m", zmp_offset_rms_m)
+      .add("com_error_rms_m", com_error_rms_m)
+      .add("foot_slip_max_m", foot_slip_max_m)
+      .add("max_knee_torque_nm", max_knee_torque_nm)
+      .add("peak_mech_power_w", peak_mech_power_w)
+      .add("qp_failures", qp_failures)
+      .add("mpc_failures", mpc_failures)
+      .add("ik_failures", ik_failures)
+      .add("ctrl_cycle_median_ms", ctrl_cycle_median_ms)
+      .add("ctrl_cycle_p99_ms", ctrl_cycle_p99_ms)
+      .add("physics_step_median_ms", physics_step_median_ms)
+      .add("realtime_factor", realtime_factor)
+      .add("wall_time_s", wall_time_s)
+      .add("controller_share", controller_share);
+  return j;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,62 @@
+// One closed-loop experiment: HRP-4 in Bullet driven by the walking controller through its
+// sensors, from half-sitting at the plan's start to the end of the plan, with every metric the
+// sweeps compare. A fall ends the run as a result, never as a crash.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runner/BulletWorld.h"
+#include "runner/Json.h"
+#include "runner/SceneConfig.h"
+#include "stabilizer/StabilizerConfig.h"
+
+namespace stairlab {
+
+struct ClosedLoopSetup {
+  std::string urdf_path;
+  std::string half_sitting_path;
+  SceneConfig scene;
+  GaitSection gait;
+  StabilizerConfig stabilizer;
+  double control_period_s = 0.005;
+  double duration_s = 0.0;  // 0: the plan's duration + 2 s
+  SensorNoiseConfig noise;
+  ServoConfig servo;
+  std::string trace_path;   // CSV at the control rate when not empty
+};
+
+// Metrics of one run (names are the database's; SI units as suffixed).
+struct ClosedLoopMetrics {
+  int fell = 0;
+  double fall_time_s = 0.0;
+  std::string fall_reason;         // "", "base_low", "base_tilt", "body_contact:<link>", "nan"
+  int steps_planned = 0;
+  int steps_completed = 0;         // swing feet that landed within 3 cm of their planned contact
+  double climb_time_s = 0.0;       // time the last swing foot landed (0 if it did not)
+  double plan_duration_s = 0.0;
+  double dcm_error_rms_m = 0.0;    // horizontal |xi_d - xi_m|
+  double dcm_error_max_m = 0.0;
+  double zmp_error_rms_m = 0.0;    // horizontal |z_m - z_qp|, while the measured ZMP is valid
+  double zmp_error_max_m = 0.0;
+  double zmp_offset_rms_m = 0.0;   // horizontal |z_qp - z_d|
+  double com_error_rms_m = 0.0;    // |c_d - c_m|
+  double foot_slip_max_m = 0.0;    // horizontal drift of a sole while its contact lasts (truth)
+  double max_knee_torque_nm = 0.0;
+  double peak_mech_power_w = 0.0;  // max over time of sum_j max(tau_j qdot_j, 0)
+  int qp_failures = 0;
+  int mpc_failures = 0;
+  int ik_failures = 0;
+  double ctrl_cycle_median_ms = 0.0;
+  double ctrl_cycle_p99_ms = 0.0;
+  double physics_step_median_ms = 0.0;
+  double realtime_factor = 0.0;
+  double wall_time_s = 0.0;
+  double controller_share = 0.0;   // controller time / wall time
+
+  JsonObject toJson() const;
+};
+
+ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup);
+
+}  // namespace stairlab

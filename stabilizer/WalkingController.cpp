@@ -1,0 +1,312 @@
+#include "stabilizer/WalkingController.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace stairlab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microseconds(Clock::time_point since) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - since).count();
+}
+
+SoleRectangle soleOf(const Contact& c) {
+  SoleRectangle r;
+  r.center_W = c.pose_W.translation().head<2>();
+  const Eigen::Vector3d x = c.pose_W.linear().col(0);
+  r.yaw_rad = std::atan2(x.y(), x.x());
+  r.half_length_m = c.half_length_m;
+  r.half_width_m = c.half_width_m;
+  return r;
+}
+
+Eigen::Vector3d lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double s) { return a + s * (b - a); }
+
+}  // namespace
+
+WalkingController::WalkingController(const RobotModel& model, const FootstepPlan& plan,
+                                     const Eigen::VectorXd& half_sitting, const GaitSection& gait,
+                                     const StabilizerConfig& config, double control_period_s)
+    : model_(model),
+      plan_(plan),
+      gait_(gait),
+      config_(config),
+      dt_(control_period_s),
+      omega_(lipmOmega(gait.plan.com_height_m)),
+      left_sole_(model.requireFrame(config.ik.ik_left_foot_frame)),
+      right_sole_(model.requireFrame(config.ik.ik_right_foot_frame)),
+      mpc_(config.mpc, gait.plan.com_height_m),
+      observer_(model, config.observer),
+      observer_input_(model),
+      distributor_(config.wrench, plan.contacts.front().half_length_m, plan.contacts.front().half_width_m),
+      ik_(model, [&] {
+        IkConfig ik = config.ik;
+        ik.ik_dt_s = control_period_s;
+        return ik;
+      }(), Configuration(model)),
+      targets_rad_(half_sitting) {
+  validate(config.dcm);
+  validate(config.admittance);
+  validate(config.observer);
+  preview_.resize(config.mpc.mpc_horizon_steps);
+  const auto& c = plan.contacts;
+  initial_surface_z_m_ = std::min(c[0].pose_W.translation().z(), c[1].pose_W.translation().z());
+  for (int k = 0; k < plan.numPhases(); ++k) {
+    const GaitPhase phase = phaseAt(plan, k == 0 ? 0.0 : plan.phase_end_s[k - 1]);
+    if (phase.kind != PhaseKind::kDoubleSupport) continue;
+    const double dz = c[phase.step + 1].pose_W.translation().z() - c[phase.step].pose_W.translation().z();
+    if (std::abs(dz) < 1e-6) continue;
+    lifts_.push_back({phase.start_s - config.walking.com_lift_before_s, phase.end_s + config.walking.com_lift_after_s, dz});
+  }
+  ik_.posture().target_rad = half_sitting;
+}
+
+WalkingController::ZmpReference WalkingController::zmpReferenceAt(double t_s) const {
+  // Reference ZMP z_ideal: straight lines between ankle (sole centre) frames during double
+  // supports, the support sole's centre during single supports (paper appendix).
+  const GaitPhase phase = phaseAt(plan_, t_s);
+  const auto& c = plan_.contacts;
+  const int last = static_cast<int>(c.size()) - 1;
+  ZmpReference ref;
+  auto centre = [&](int i) { return Eigen::Vector3d(c[i].pose_W.translation()); };
+  switch (phase.kind) {
+    case PhaseKind::kSingleSupport:
+      ref.zmp_W = centre(phase.support_contact);
+      ref.support = supportPolygon(soleOf(c[phase.support_contact]));
+      return ref;
+    case PhaseKind::kInitialDoubleSupport:
+      ref.zmp_W = lerp(0.5 * (centre(0) + centre(1)), centre(1), phase.progress);
+      break;
+    case PhaseKind::kDoubleSupport:
+      ref.zmp_W = lerp(centre(phase.step), centre(phase.step + 1), phase.progress);
+      break;
+    case PhaseKind::kFinalDoubleSupport:
+      ref.zmp_W = lerp(centre(last - 1), 0.5 * (centre(last - 1) + centre(last)), phase.progress);
+      break;
+  }
+  ref.support = supportPolygon(soleOf(c[phase.left_contact]), soleOf(c[phase.right_contact]));
+  return ref;
+}
+
+ComHeightReference WalkingController::comHeightAt(double t_s) const {
+  // LIPM height h above the surface under the CoM, which moves from one tread to the next with
+  // the weight, during the double support where the new support foot takes the load, spread and
+  // delayed into the following single support (the paper's mitigation, Sec. IV-B).
+  ComHeightReference ref;
+  ref.height_W_m = initial_surface_z_m_ + gait_.plan.com_height_m;
+  for (const ComLift& lift : lifts_) {
+    if (t_s >= lift.end_s) {
+      ref.height_W_m += lift.delta_z_m;
+      continue;
+    }
+    if (t_s <= lift.start_s) break;
+    const double T = lift.end_s - lift.start_s;
+    const double s = (t_s - lift.start_s) / T;
+    const double s3 = s * s * s;
+    ref.height_W_m += lift.delta_z_m * s3 * (10.0 - 15.0 * s + 6.0 * s * s);
+    ref.velocity_mps = lift.delta_z_m * 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
+    ref.acceleration_mps2 = lift.delta_z_m * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
+    break;
+  }
+  return ref;
+}
+
+void WalkingController::solvePattern() {
+  // Preview from the current reference state (open-loop pattern, not the measured CoM).
+  const double T = config_.mpc.mpc_sampling_s;
+  preview_.start_time_s = time_s_;
+  preview_.initial = mpc_.numSolves() > 0 ? mpc_.stateAt(time_s_) : preview_.initial;
+  Eigen::Vector2d previous = zmpReferenceAt(time_s_).zmp_W.head<2>();
+  for (int k = 0; k < preview_.numSteps(); ++k) {
+    const ZmpReference ref = zmpReferenceAt(time_s_ + (k + 1) * T);
+    preview_.zmp_ref_W.col(k) = ref.zmp_W.head<2>();
+    preview_.com_velocity_ref_W.col(k) = (ref.zmp_W.head<2>() - previous) / T;
+    preview_.support[k] = ref.support;
+    previous = ref.zmp_W.head<2>();
+  }
+  const auto start = Clock::now();
+  diag_.mpc_status = mpc_.solve(preview_);
+  diag_.mpc_solve_us = microseconds(start);
+  diag_.mpc_solved_this_cycle = true;
+}
+
+void WalkingController::reset(const Configuration& q) {
+  time_s_ = 0.0;
+  ik_.reset(q);
+  observer_.reset();
+  dcm_state_ = DcmFeedbackState{};
+  com_offset_W_.setZero();
+  comd_offset_W_.setZero();
+  swing_phase_index_ = -1;
+  targets_rad_ = q.joints_rad;
+  KinematicsData data(model_);
+  forwardKinematics(model_, q, data);
+  preview_.initial = HorizontalComState{};
+  preview_.initial.com_W = centerOfMass(data).head<2>();
+  next_mpc_time_s_ = 0.0;
+  diag_ = ControllerDiagnostics{};
+}
+
+const Eigen::VectorXd& WalkingController::step(const ControllerInput& input) {
+  const auto cycle_start = Clock::now();
+  const GaitPhase phase = phaseAt(plan_, time_s_);
+  const double rho = pressureRatio(plan_, phase);
+  const bool single_support = phase.kind == PhaseKind::kSingleSupport;
+  diag_.time_s = time_s_;
+  diag_.phase = phase.kind;
+  diag_.step = phase.step;
+  diag_.pressure_ratio = rho;
+  diag_.mpc_solved_this_cycle = false;
+  diag_.mpc_solve_us = 0.0;
+
+  // Walking pattern: MPC re-solved every sampling period, read open-loop in between.
+  if (time_s_ >= next_mpc_time_s_ - 1e-9) {
+    solvePattern();
+    next_mpc_time_s_ += config_.mpc.mpc_sampling_s;
+  }
+  const HorizontalComState pattern = mpc_.stateAt(time_s_);
+  const ComHeightReference height = comHeightAt(time_s_);
+  const Eigen::Vector3d com_ref(pattern.com_W.x(), pattern.com_W.y(), height.height_W_m);
+  const Eigen::Vector3d comd_ref(pattern.comd_W.x(), pattern.comd_W.y(), height.velocity_mps);
+  const Eigen::Vector3d comdd_ref(pattern.comdd_W.x(), pattern.comdd_W.y(), height.acceleration_mps2);
+  const Eigen::Vector2d zmp_xy = zmpOf(pattern, omega_);
+  const double surface_z = zmpReferenceAt(time_s_).zmp_W.z();
+  const Eigen::Vector3d zmp_ref(zmp_xy.x(), zmp_xy.y(), surface_z);
+  const Eigen::Vector2d dcm_xy = dcmOf(pattern, omega_);
+  const Eigen::Vector3d dcm_ref(dcm_xy.x(), dcm_xy.y(), com_ref.z());
+
+  // Contacts in use: planned poses (a swinging foot keeps its takeoff pose for the observer).
+  const int left_contact = phase.left_contact >= 0 ? phase.left_contact : phase.swing_from_contact;
+  const int right_contact = phase.right_contact >= 0 ? phase.right_contact : phase.swing_from_contact;
+  const Eigen::Isometry3d& X_W_left = contactPose(left_contact);
+  const Eigen::Isometry3d& X_W_right = contactPose(right_contact);
+
+  // DCM observer.
+  auto start = Clock::now();
+  observer_input_.joints_rad = input.joint_positions_rad;
+  observer_input_.imu_orientation_W = input.imu_orientation_W;
+  observer_input_.reference_yaw_rad = meanContactYaw(X_W_left, X_W_right);
+  observer_input_.left_wrench_sensor = input.left_ankle_wrench;
+  observer_input_.right_wrench_sensor = input.right_ankle_wrench;
+  observer_input_.left_contact_W = X_W_left;
+  observer_input_.right_contact_W = X_W_right;
+  observer_input_.pressure_ratio = rho;
+  observer_input_.com_height_m = gait_.plan.com_height_m;
+  observer_input_.zmp_height_W_m = surface_z;
+  const DcmObserverState& measured = observer_.update(observer_input_, dt_);
+  diag_.observer_us = microseconds(start);
+  const bool zmp_valid = measured.zmp_status == ZmpStatus::kValid;
+
+  // DCM feedback (Sec. II-B): commanded ZMP, then the net wrench of eq. (wrench-pi) about z_d.
+  DcmFeedbackInput feedback;
+  feedback.dcm_ref_W = dcm_ref;
+  feedback.dcm_measured_W = measured.dcm_W;
+  feedback.zmp_ref_W = zmp_ref;
+  feedback.zmp_measured_W = zmp_valid ? measured.zmp_W : zmp_ref;
+  feedback.omega = omega_;
+  const Eigen::Vector3d zmp_cmd = runDcmFeedback(feedback, dt_, dcm_state_, config_.dcm);
+  Wrench desired = netWrenchAt(zmp_ref, com_ref, zmp_cmd, omega_, model_.mass_kg);
+  desired.tail<3>().z() += model_.mass_kg * comdd_ref.z();
+
+  // Wrench distribution (Sec. II-C).
+  start = Clock::now();
+  if (single_support) {
+    distributor_.distributeSingleSupport(phase.support_foot, desired, zmp_ref, contactPose(phase.support_contact),
+                                         distribution_);
+  } else {
+    distributor_.distributeDoubleSupport(desired, zmp_ref, X_W_left, X_W_right, rho, distribution_);
+  }
+  diag_.wrench_qp_us = microseconds(start);
+
+  // Whole-body admittance (Sec. III): foot damping and foot force difference control drive the
+  // contact tasks' velocities; CoM admittance shifts the CoM task.
+  auto contactVelocity = [&](Foot foot) {
+    const FootWrenchTarget& target = foot == Foot::kLeft ? distribution_.left : distribution_.right;
+    const FootWrenchEstimate& sensed = foot == Foot::kLeft ? measured.left : measured.right;
+    const Eigen::Isometry3d& X_W_C = foot == Foot::kLeft ? X_W_left : X_W_right;
+    const Eigen::Vector2d rates = footDampingVelocity(target.cop_C, sensed.wrench_sole, config_.admittance);
+    Vector6d v = Vector6d::Zero();
+    v.head<3>() = X_W_C.linear() * Eigen::Vector3d(rates.x(), rates.y(), 0.0);
+    return v;
+  };
+  if (single_support) {
+    ik_.setFootContact(phase.support_foot, contactPose(phase.support_contact), contactVelocity(phase.support_foot), true);
+    if (swing_phase_index_ != phase.index) {
+      swing_ = SwingFootTrajectory(contactPose(phase.swing_from_contact), contactPose(phase.swing_to_contact),
+                                   phase.end_s - phase.start_s, gait_.plan.swing_height_m, gait_.swing);
+      swing_phase_index_ = phase.index;
+    }
+    const SwingFootState s = swing_.evaluate(time_s_ - phase.start_s);
+    Vector6d v, a;
+    v << s.angular_velocity_W, s.velocity_W;
+    a << s.angular_acceleration_W, s.acceleration_W;
+    ik_.setFootSwing(phase.swing_foot, s.pose_W, v, a);
+  } else {
+    Vector6d v_left = contactVelocity(Foot::kLeft), v_right = contactVelocity(Foot::kRight);
+    FootForceDifferenceInput ffdc;
+    ffdc.left_force_target_N = distribution_.left.w_W[5];
+    ffdc.right_force_target_N = distribution_.right.w_W[5];
+    ffdc.left_force_measured_N = measured.left.wrench_W_at_sole[5];
+    ffdc.right_force_measured_N = measured.right.wrench_W_at_sole[5];
+    ffdc.left_height_ref_m = X_W_left.translation().z();
+    ffdc.right_height_ref_m = X_W_right.translation().z();
+    ffdc.left_height_commanded_m = framePose(model_, ik_.kinematics(), left_sole_).translation().z();
+    ffdc.right_height_commanded_m = framePose(model_, ik_.kinematics(), right_sole_).translation().z();
+    const FootVerticalVelocities vz = footForceDifferenceVelocities(ffdc, config_.admittance);
+    v_left[5] = vz.left_mps;
+    v_right[5] = vz.right_mps;
+    ik_.setFootContact(Foot::kLeft, X_W_left, v_left, false);
+    ik_.setFootContact(Foot::kRight, X_W_right, v_right, false);
+  }
+  Eigen::Vector3d comdd_cmd = comdd_ref;
+  if (zmp_valid) {
+    comdd_cmd = comAdmittanceAcceleration(comdd_ref, measured.zmp_W, distribution_.zmp_W, config_.admittance);
+    comd_offset_W_ += (comdd_cmd - comdd_ref) * dt_;
+    com_offset_W_ += comd_offset_W_ * dt_;
+    const double limit = config_.walking.com_admittance_offset_limit_m;
+    for (int i = 0; i < 2; ++i) {
+      if (std::abs(com_offset_W_[i]) > limit) {
+        com_offset_W_[i] = std::clamp(com_offset_W_[i], -limit, limit);
+        comd_offset_W_[i] = 0.0;
+      }
+    }
+  }
+  ComTask& com = ik_.com();
+  com.target_position_W = com_ref + com_offset_W_;
+  com.target_velocity_W = comd_ref + comd_offset_W_;
+  com.target_acceleration_W = comdd_cmd;
+  ik_.setChestPitch(config_.walking.chest_pitch_rad);
+
+  // Whole-body IK: integrated commanded configuration, whose joints are the servo targets.
+  start = Clock::now();
+  diag_.ik_status = ik_.solve();
+  diag_.ik_us = microseconds(start);
+  if (diag_.ik_status == IkStatus::kSolved) targets_rad_ = ik_.configuration().joints_rad;
+
+  diag_.dcm_ref_W = dcm_ref;
+  diag_.dcm_measured_W = measured.dcm_W;
+  diag_.zmp_ref_W = zmp_ref;
+  diag_.zmp_commanded_W = zmp_cmd;
+  diag_.zmp_qp_W = distribution_.zmp_W;
+  diag_.zmp_measured_W = measured.zmp_W;
+  diag_.zmp_measured_valid = zmp_valid;
+  diag_.com_ref_W = com_ref;
+  diag_.com_measured_W = measured.com_W;
+  diag_.com_admittance_offset_W = com_offset_W_;
+  diag_.left_wrench_target_W = distribution_.left.w_W;
+  diag_.right_wrench_target_W = distribution_.right.w_W;
+  diag_.left_wrench_measured_W = measured.left.wrench_W_at_sole;
+  diag_.right_wrench_measured_W = measured.right.wrench_W_at_sole;
+  diag_.wrench_status = distribution_.status;
+  diag_.wrench_qp_failures = distributor_.failureCount();
+  diag_.mpc_failures = mpc_.numFailedSolves();
+  diag_.ik_failures = ik_.failureCount();
+  time_s_ += dt_;
+  diag_.cycle_us = microseconds(cycle_start);
+  return targets_rad_;
+}
+
+}  // namespace stairlab
