@@ -12,7 +12,9 @@ build: deps
 
 run: build
 	mkdir -p results
-	$(BUILD)/stairlab stand --scene assets/scenes/flat.yaml --duration 10 --out results/stand-flat.json
+	$(BUILD)/stairlab run experiments/paper-airbus-staircase.yaml --out results/paper-airbus-staircase.json \
+	  --trace results/paper-airbus-staircase-trace.csv
+	$(BUILD)/stairlab plot results/paper-airbus-staircase-trace.csv --out results
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

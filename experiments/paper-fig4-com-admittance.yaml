@@ -15,6 +15,11 @@ gait:
   double_support_s: 0.2
   swing_height_m: 0.24
 stabilizer:
+  ik:
+    # The paper's code (v1.1, the Airbus demonstrator) weighs the pelvis-upright task 100; the
+    # paper says 10, the default. Measured here with 10: on 0.12-0.17 m rises the IK bows the
+    # pelvis past 0.5 rad while the swing leg clears the nosing, and the run ends as a fall.
+    pelvis_weight: 100
   admittance:
     com_x: 20
     com_y: 10

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
@@ -94,11 +96,11 @@ struct BulletWorld::Impl {
 };
 
 BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
-                         const ServoConfig& servo)
+                         const ServoConfig& servo, const std::vector<std::pair<std::string, double>>& locked_joints)
     : scene_(scene),
       noise_(noise),
       servo_(servo),
-      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}})),
+      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}, locked_joints})),
       dt_(1.0 / scene.physics_rate_hz),
       rng_(noise.noise_seed),
       impl_(std::make_unique<Impl>(sim_model_)) {
@@ -345,6 +347,10 @@ void BulletWorld::refresh() {
         wrench.head<3>() += (point - origin).cross(force);
         wrench.tail<3>() += force;
         (left ? truth_.left_contact_points : truth_.right_contact_points)++;
+        if (std::getenv("STAIRLAB_DEBUG_CONTACTS") && std::abs(pt.m_normalWorldOnB.z()) < 0.7)
+          std::fprintf(stderr, "t=%.3f %s foot side contact at (%.3f %.3f %.3f) n=(%.2f %.2f %.2f) f=%.1f\n", time_s_,
+                       left ? "left" : "right", point.x(), point.y(), point.z(), pt.m_normalWorldOnB.x(),
+                       pt.m_normalWorldOnB.y(), pt.m_normalWorldOnB.z(), force.norm());
       } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
         truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
         truth_.non_foot_contact_point_W = point;

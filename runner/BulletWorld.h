@@ -87,8 +87,9 @@ struct GroundTruth {
 class BulletWorld {
  public:
   // Loads the robot from `urdf_path` (feet kept as separate links behind the ankle sensors).
+  // `locked_joints` (name, rad) are welded at those angles, as in the controller's model.
   BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise = {},
-              const ServoConfig& servo = {});
+              const ServoConfig& servo = {}, const std::vector<std::pair<std::string, double>>& locked_joints = {});
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;

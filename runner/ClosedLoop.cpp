@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "runner/ExperimentConfig.h"
 #include "runner/HalfSitting.h"
 #include "stabilizer/StancePosture.h"
 #include "stabilizer/WalkingController.h"
@@ -47,16 +48,10 @@ Eigen::Isometry3d solePose(const BulletWorld& world, int frame) {
   return world.bodyPose(m.frames[frame].body) * m.frames[frame].X_body_frame;
 }
 
-}  // namespace
-
-ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
-  const auto wall_start = Clock::now();
-  const RobotModel model = loadRobotModel(setup.urdf_path);
-  const Eigen::VectorXd half_sitting = loadHalfSitting(model, setup.half_sitting_path);
-  const FootstepPlan plan = makePlanFor(setup.scene, setup.gait, setup.urdf_path);
-
-  // Start: half-sitting with the soles on the plan's first two contacts, CoM over their middle at
-  // the pattern's height.
+// Start: half-sitting with the soles on the plan's first two contacts, CoM over their middle at
+// the pattern's height.
+Configuration startConfiguration(const RobotModel& model, const Eigen::VectorXd& half_sitting, const FootstepPlan& plan,
+                                 const ClosedLoopSetup& setup) {
   Configuration q0 = halfSittingOnGround(model, half_sitting);
   const Contact& first = plan.contacts[0];
   const Contact& second = plan.contacts[1];
@@ -70,14 +65,74 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   if (!stance.converged)
     throw std::runtime_error(setup.urdf_path + ": cannot place the robot at the plan's start (residual " +
                              std::to_string(stance.residual) + ")");
+  return q0;
+}
 
-  BulletWorld world(setup.urdf_path, setup.scene, setup.noise, setup.servo);
-  world.reset(q0);
-  WalkingController controller(model, plan, half_sitting, setup.gait, setup.stabilizer, setup.control_period_s);
-  controller.reset(q0);
+// The closed loop's fixed parts, shared by runClosedLoop and recordControllerInputs: the
+// controller's model, posture and plan, the start configuration, and Bullet and the controller,
+// both reset to that start. Not copyable: the controller refers to the model and the plan.
+struct LoopRig {
+  explicit LoopRig(const ClosedLoopSetup& setup)
+      : locked(halfSittingAngles(setup.locked_joints, setup.half_sitting_path)),
+        model(loadRobotModel(setup.urdf_path, RobotModelOptions{{}, locked})),
+        half_sitting(loadHalfSitting(model, setup.half_sitting_path)),
+        plan(makePlanFor(setup.scene, setup.gait, setup.urdf_path)),
+        q0(startConfiguration(model, half_sitting, plan, setup)),
+        world(setup.urdf_path, setup.scene, setup.noise, setup.servo, locked),
+        controller(model, plan, half_sitting, setup.gait, setup.stabilizer, setup.control_period_s),
+        physics_per_control(std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())))) {
+    world.reset(q0);
+    controller.reset(q0);
+  }
+  LoopRig(const LoopRig&) = delete;
+  LoopRig& operator=(const LoopRig&) = delete;
+
+  const std::vector<std::pair<std::string, double>> locked;
+  const RobotModel model;
+  const Eigen::VectorXd half_sitting;
+  const FootstepPlan plan;
+  const Configuration q0;
+  BulletWorld world;
+  WalkingController controller;
+  const int physics_per_control;
+};
+
+void readSensors(const SensorReadings& s, ControllerInput& input) {
+  input.joint_positions_rad = s.joint_positions_rad;
+  input.imu_orientation_W = s.imu_orientation_W;
+  input.left_ankle_wrench = s.left_ankle_wrench;
+  input.right_ankle_wrench = s.right_ankle_wrench;
+}
+
+// The servos interpolate each new target linearly over the control period (1 kHz servo loop):
+// physics_per_control physics steps from `previous_targets` to `targets`, each one's wall time
+// appended to `physics_ms`. `previous_targets` becomes `targets`; `interpolated` is scratch.
+void driveServos(BulletWorld& world, const Eigen::VectorXd& targets, int physics_per_control,
+                 Eigen::VectorXd& previous_targets, Eigen::VectorXd& interpolated, std::vector<double>& physics_ms) {
+  for (int p = 0; p < physics_per_control; ++p) {
+    const double s = static_cast<double>(p + 1) / physics_per_control;
+    interpolated = previous_targets + s * (targets - previous_targets);
+    world.setJointTargets(interpolated);
+    const auto p0 = Clock::now();
+    world.step();
+    physics_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
+  }
+  previous_targets = targets;
+}
+
+}  // namespace
+
+ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
+  const auto wall_start = Clock::now();
+  LoopRig rig(setup);
+  const RobotModel& model = rig.model;
+  const FootstepPlan& plan = rig.plan;
+  const Configuration& q0 = rig.q0;
+  BulletWorld& world = rig.world;
+  WalkingController& controller = rig.controller;
 
   const double duration = setup.duration_s > 0.0 ? setup.duration_s : plan.duration_s() + 2.0;
-  const int physics_per_control = std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())));
+  const int physics_per_control = rig.physics_per_control;
   const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));
   const RobotModel& sim = world.simModel();
   const int sim_lsole = sim.requireFrame("l_sole"), sim_rsole = sim.requireFrame("r_sole");
@@ -90,7 +145,8 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     if (!*trace) throw std::runtime_error(setup.trace_path + ": cannot write trace");
     *trace << "time_s,phase,step,dcm_ref_x,dcm_ref_y,dcm_x,dcm_y,zmp_ref_x,zmp_ref_y,zmp_cmd_x,zmp_cmd_y,zmp_qp_x,zmp_qp_y,"
               "zmp_x,zmp_y,zmp_valid,com_ref_x,com_ref_y,com_ref_z,com_x,com_y,com_z,"
-              "left_fz_target_n,right_fz_target_n,left_fz_n,right_fz_n,left_fz_truth_n,right_fz_truth_n";
+              "left_fz_target_n,right_fz_target_n,left_fz_n,right_fz_n,left_fz_truth_n,right_fz_truth_n,base_tilt_rad,"
+              "commanded_base_tilt_rad";
     for (const auto& j : model.joints) *trace << ",tau_" << j.name;
     *trace << "\n";
   }
@@ -114,25 +170,13 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
 
   for (int k = 0; k < control_steps; ++k) {
     const SensorReadings& s = world.sensors();
-    input.joint_positions_rad = s.joint_positions_rad;
-    input.imu_orientation_W = s.imu_orientation_W;
-    input.left_ankle_wrench = s.left_ankle_wrench;
-    input.right_ankle_wrench = s.right_ankle_wrench;
+    readSensors(s, input);
     const auto t0 = Clock::now();
     const Eigen::VectorXd& targets = controller.step(input);
     const double cycle = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     controller_s += cycle * 1e-3;
     cycle_ms.push_back(cycle);
-    // The servos interpolate each new target linearly over the control period (1 kHz servo loop).
-    for (int p = 0; p < physics_per_control; ++p) {
-      const double s = static_cast<double>(p + 1) / physics_per_control;
-      interpolated = previous_targets + s * (targets - previous_targets);
-      world.setJointTargets(interpolated);
-      const auto p0 = Clock::now();
-      world.step();
-      physics_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
-    }
-    previous_targets = targets;
+    driveServos(world, targets, physics_per_control, previous_targets, interpolated, physics_ms);
 
     const ControllerDiagnostics& d = controller.diagnostics();
     const GroundTruth& truth = world.truth();
@@ -194,14 +238,16 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
       char line[512];
       std::snprintf(line, sizeof line,
                     "%.3f,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
-                    "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f",
+                    "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.5f",
                     d.time_s, toString(d.phase), d.step, d.dcm_ref_W.x(), d.dcm_ref_W.y(), d.dcm_measured_W.x(),
                     d.dcm_measured_W.y(), d.zmp_ref_W.x(), d.zmp_ref_W.y(), d.zmp_commanded_W.x(), d.zmp_commanded_W.y(),
                     d.zmp_qp_W.x(), d.zmp_qp_W.y(), d.zmp_measured_W.x(), d.zmp_measured_W.y(), d.zmp_measured_valid ? 1 : 0,
                     d.com_ref_W.x(), d.com_ref_W.y(), d.com_ref_W.z(), d.com_measured_W.x(), d.com_measured_W.y(),
                     d.com_measured_W.z(), d.left_wrench_target_W[5], d.right_wrench_target_W[5],
                     d.left_wrench_measured_W[5], d.right_wrench_measured_W[5], truth.left_contact_wrench_W[5],
-                    truth.right_contact_wrench_W[5]);
+                    truth.right_contact_wrench_W[5],
+                    std::acos(std::clamp((truth.base_orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)),
+                    std::acos(std::clamp((controller.ik().configuration().base_orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)));
       *trace << line;
       for (int j = 0; j < model.numJoints(); ++j) {
         std::snprintf(line, sizeof line, ",%.3f", truth.joint_torques_nm[j]);
@@ -228,6 +274,16 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
       break;
     }
   }
+  {
+    const auto& c = plan.contacts;
+    const Contact& a = c[c.size() - 2];
+    const Contact& b = c[c.size() - 1];
+    auto near = [&](const Contact& contact) {
+      const int frame = contact.foot == Foot::kLeft ? sim_lsole : sim_rsole;
+      return (solePose(world, frame).translation() - contact.pose_W.translation()).norm() < 0.03;
+    };
+    m.feet_on_final_contacts = !m.fell && near(a) && near(b) ? 1 : 0;
+  }
   if (trace) {
     trace->close();
     std::rename((setup.trace_path + ".tmp").c_str(), setup.trace_path.c_str());
@@ -251,6 +307,43 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   return m;
 }
 
+ClosedLoopSetup closedLoopSetup(const ExperimentConfig& e) {
+  ClosedLoopSetup s;
+  s.urdf_path = e.robot.urdf;
+  s.half_sitting_path = e.robot.half_sitting;
+  s.locked_joints = e.robot.locked_joints;
+  s.scene = e.scene;
+  s.gait = e.gait;
+  s.stabilizer = e.stabilizer;
+  s.control_period_s = e.simulation.control_period_s;
+  s.duration_s = e.simulation.duration_s;
+  s.noise = e.simulation.noise;
+  s.noise.noise_seed = e.simulation.noise.noise_seed ^ (e.simulation.seed * 2654435761u);
+  s.servo = e.simulation.servo;
+  return s;
+}
+
+ClosedLoopRecording recordControllerInputs(const ClosedLoopSetup& setup, double duration_s) {
+  LoopRig rig(setup);
+  const double duration = duration_s > 0.0 ? duration_s : rig.plan.duration_s();
+  const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));
+  ClosedLoopRecording rec{rig.model, rig.half_sitting, rig.plan, rig.q0, {}, {}};
+  rec.inputs.reserve(control_steps);
+  std::vector<double> physics_ms;
+  physics_ms.reserve(static_cast<size_t>(control_steps) * rig.physics_per_control);
+  ControllerInput input;
+  Eigen::VectorXd previous_targets = rig.q0.joints_rad, interpolated = rig.q0.joints_rad;
+  for (int k = 0; k < control_steps; ++k) {
+    readSensors(rig.world.sensors(), input);
+    rec.inputs.push_back(input);
+    const Eigen::VectorXd& targets = rig.controller.step(input);
+    driveServos(rig.world, targets, rig.physics_per_control, previous_targets, interpolated, physics_ms);
+  }
+  rec.physics_step_us.reserve(physics_ms.size());
+  for (double ms : physics_ms) rec.physics_step_us.push_back(1e3 * ms);
+  return rec;
+}
+
 JsonObject ClosedLoopMetrics::toJson() const {
   JsonObject j;
   j.add("fell", fell)
@@ -259,6 +352,7 @@ JsonObject ClosedLoopMetrics::toJson() const {
       .add("steps_planned", steps_planned)
       .add("steps_completed", steps_completed)
       .add("climb_time_s", climb_time_s)
+      .add("feet_on_final_contacts", feet_on_final_contacts)
       .add("plan_duration_s", plan_duration_s)
       .add("dcm_error_rms_m", dcm_error_rms_m)
       .add("dcm_error_max_m", dcm_error_max_m)

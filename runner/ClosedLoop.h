@@ -10,12 +10,14 @@
 #include "runner/Json.h"
 #include "runner/SceneConfig.h"
 #include "stabilizer/StabilizerConfig.h"
+#include "stabilizer/WalkingController.h"
 
 namespace stairlab {
 
 struct ClosedLoopSetup {
   std::string urdf_path;
   std::string half_sitting_path;
+  std::vector<std::string> locked_joints;  // held at half-sitting, merged into their parents
   SceneConfig scene;
   GaitSection gait;
   StabilizerConfig stabilizer;
@@ -34,6 +36,7 @@ struct ClosedLoopMetrics {
   int steps_planned = 0;
   int steps_completed = 0;         // swing feet that landed within 3 cm of their planned contact
   double climb_time_s = 0.0;       // time the last swing foot landed (0 if it did not)
+  int feet_on_final_contacts = 0;  // both soles within 3 cm of the plan's last two contacts at the end
   double plan_duration_s = 0.0;
   double dcm_error_rms_m = 0.0;    // horizontal |xi_d - xi_m|
   double dcm_error_max_m = 0.0;
@@ -58,5 +61,25 @@ struct ClosedLoopMetrics {
 };
 
 ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup);
+
+// What the controller saw at each control cycle of one closed-loop run, to replay it offline
+// (benchmarks): the controller's fixed inputs and the sensor readings, in order.
+struct ClosedLoopRecording {
+  RobotModel model;                      // the controller's model (locked joints merged)
+  Eigen::VectorXd half_sitting;          // posture target [rad], model joint order
+  FootstepPlan plan;
+  Configuration initial;                 // what WalkingController::reset() was given
+  std::vector<ControllerInput> inputs;   // one per control cycle (setup.control_period_s apart)
+  std::vector<double> physics_step_us;   // wall time of every physics step [us]
+};
+
+// Runs the closed loop of runClosedLoop (same set-up, sensors and servos) for duration_s (<= 0:
+// the plan's duration; setup.duration_s is ignored) without its metrics, trace or fall detection.
+ClosedLoopRecording recordControllerInputs(const ClosedLoopSetup& setup, double duration_s);
+
+struct ExperimentConfig;
+// The closed-loop set-up of an experiment file (the sensor-noise RNG is seeded from both
+// `simulation.seed` and `simulation.noise_seed`).
+ClosedLoopSetup closedLoopSetup(const ExperimentConfig& experiment);
 
 }  // namespace stairlab

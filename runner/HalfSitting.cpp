@@ -15,6 +15,9 @@ Eigen::VectorXd loadHalfSitting(const RobotModel& model, const std::string& yaml
   for (const auto& item : node) {
     const std::string name = item.first.as<std::string>();
     const int j = model.jointIndex(name);
+    bool locked = false;
+    for (const auto& entry : model.locked_joints) locked = locked || entry.first == name;
+    if (j < 0 && locked) continue;
     if (j < 0) throw YamlConfigError(yaml_path + ": unknown joint '" + name + "' (expected a joint of " + model.source + ")");
     double value = 0.0;
     yaml_detail::parseScalar(item.second, value, yaml_path, name);
@@ -39,6 +42,20 @@ Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd
   const Eigen::Vector3d mid = 0.5 * (left + right);
   q.base_position_W = Eigen::Vector3d(x_m - mid.x(), -mid.y(), -std::min(left.z(), right.z()));
   return q;
+}
+
+std::vector<std::pair<std::string, double>> halfSittingAngles(const std::vector<std::string>& joints,
+                                                              const std::string& yaml_path) {
+  std::vector<std::pair<std::string, double>> angles;
+  if (joints.empty()) return angles;
+  const YAML::Node node = loadYamlFile(yaml_path);
+  for (const auto& name : joints) {
+    if (!node.IsMap() || !node[name]) throw YamlConfigError(yaml_path + ": missing joint '" + name + "' (locked at half-sitting)");
+    double value = 0.0;
+    yaml_detail::parseScalar(node[name], value, yaml_path, name);
+    angles.emplace_back(name, value);
+  }
+  return angles;
 }
 
 std::string defaultUrdfPath() { return std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf"; }

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "runner/SceneConfig.h"
 #include "stabilizer/Kinematics.h"
@@ -16,6 +18,11 @@ Eigen::VectorXd loadHalfSitting(const RobotModel& model, const std::string& yaml
 // Half-sitting with the root link upright and placed so that both soles rest flat on the ground
 // under the origin (feet centred on x = x_m, y symmetric about 0).
 Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd& half_sitting, double x_m = 0.0);
+
+// The half-sitting angles of `joints` (names), read from the same file: what `robot.locked_joints`
+// holds them at. Throws a one-line error naming the file and a joint it lacks.
+std::vector<std::pair<std::string, double>> halfSittingAngles(const std::vector<std::string>& joints,
+                                                              const std::string& yaml_path);
 
 std::string defaultUrdfPath();
 std::string defaultHalfSittingPath();

@@ -4,9 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "runner/BenchCommand.h"
 #include "runner/BulletWorld.h"
+#include "runner/ClosedLoop.h"
+#include "runner/ExperimentConfig.h"
 #include "runner/HalfSitting.h"
 #include "runner/Json.h"
+#include "runner/PlotCommand.h"
 #include "runner/Stand.h"
 #include "runner/YamlConfig.h"
 
@@ -93,6 +97,38 @@ int commandStand(const std::string& urdf, const std::string& half_sitting_path, 
   return 0;
 }
 
+int commandRun(const std::string& experiment_path, const std::vector<std::string>& overrides, bool json,
+               const std::string& trace_path, const std::string& out_path) {
+  const ExperimentConfig experiment = loadExperiment(experiment_path, overrides);
+  ClosedLoopSetup setup = closedLoopSetup(experiment);
+  setup.trace_path = trace_path;
+  const ClosedLoopMetrics m = runClosedLoop(setup);
+  JsonObject params;
+  for (const auto& [key, value] : flattenedParameters(experiment)) params.add(key, value);
+  JsonObject result;
+  result.add("status", "done").add("experiment", experiment.name).add("params", params).add("metrics", m.toJson());
+  if (json) {
+    std::cout << result.str() << "\n";
+  } else {
+    std::printf("%s: %s\n", experiment.name.c_str(), m.fell ? ("fell at " + std::to_string(m.fall_time_s) + " s (" + m.fall_reason + ")").c_str()
+                                                          : "completed");
+    std::printf("  steps_completed      %d / %d\n  climb_time_s         %.3f (plan %.3f)\n", m.steps_completed, m.steps_planned,
+                m.climb_time_s, m.plan_duration_s);
+    std::printf("  dcm_error_rms_m      %.4f (max %.4f)\n  zmp_error_rms_m      %.4f (max %.4f)\n", m.dcm_error_rms_m,
+                m.dcm_error_max_m, m.zmp_error_rms_m, m.zmp_error_max_m);
+    std::printf("  zmp_offset_rms_m     %.4f\n  com_error_rms_m      %.4f\n  foot_slip_max_m      %.4f\n", m.zmp_offset_rms_m,
+                m.com_error_rms_m, m.foot_slip_max_m);
+    std::printf("  max_knee_torque_nm   %.1f\n  peak_mech_power_w    %.1f\n", m.max_knee_torque_nm, m.peak_mech_power_w);
+    std::printf("  qp/mpc/ik failures   %d / %d / %d\n", m.qp_failures, m.mpc_failures, m.ik_failures);
+    std::printf("  ctrl_cycle_median_ms %.4f (p99 %.4f)\n  physics_step_median_ms %.4f\n", m.ctrl_cycle_median_ms,
+                m.ctrl_cycle_p99_ms, m.physics_step_median_ms);
+    std::printf("  realtime_factor      %.2f\n  wall_time_s          %.2f\n  controller_share     %.3f\n", m.realtime_factor,
+                m.wall_time_s, m.controller_share);
+  }
+  if (!out_path.empty()) writeFileAtomically(out_path, result.str() + "\n");
+  return 0;
+}
+
 }  // namespace
 }  // namespace stairlab
 
@@ -121,10 +157,36 @@ int main(int argc, char** argv) {
   stand->add_option("--out", out_path, "also write the result as JSON to this file");
   stand->add_flag("--json", stand_json, "print JSON");
 
+  CLI::App* run = app.add_subcommand("run", "One closed-loop experiment: stand, walk to and climb the stairs; print its metrics");
+  std::string experiment_path, trace_path, run_out;
+  std::vector<std::string> overrides;
+  bool run_json = false;
+  run->add_option("experiment", experiment_path, "experiment file (YAML)")->required();
+  run->add_option("overrides", overrides, "overrides section.key=value, e.g. stabilizer.dcm.kp=8 scene.step_height_m=0.15");
+  run->add_flag("--json", run_json, "print {status, params, metrics} as JSON");
+  run->add_option("--trace", trace_path, "write the time series at the control rate to this CSV file");
+  run->add_option("--out", run_out, "also write the JSON result to this file");
+
+  CLI::App* bench = app.add_subcommand("bench", "Time the controller on HRP-4 with inputs recorded on the paper's staircase (medians, p99 in us)");
+  bool bench_json = false;
+  double bench_seconds = 0.0;
+  bench->add_flag("--json", bench_json, "print JSON");
+  bench->add_option("--seconds", bench_seconds, "record only this much of the climb (0: all of it)")->capture_default_str();
+
+  CLI::App* plot = app.add_subcommand("plot", "Plot traces like the paper's Figs. 4-6 (PNG, matplotlib)");
+  std::vector<std::string> plot_traces;
+  std::string plot_out = "results", plot_labels;
+  plot->add_option("traces", plot_traces, "trace CSV files written by `stairlab run --trace`")->required();
+  plot->add_option("--out", plot_out, "output directory")->capture_default_str();
+  plot->add_option("--labels", plot_labels, "comma-separated labels of the traces (comparison figure)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (model->parsed()) return commandModel(urdf, half_sitting, model_json);
     if (stand->parsed()) return commandStand(urdf, half_sitting, scene, duration_s, stand_json, out_path);
+    if (plot->parsed()) return runPlotCommand(plot_traces, plot_out, plot_labels);
+    if (bench->parsed()) return runBenchCommand(bench_json, bench_seconds);
+    if (run->parsed()) return commandRun(experiment_path, overrides, run_json, trace_path, run_out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return 2;

@@ -116,9 +116,22 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& sourc
     return static_cast<size_t>(std::find(order.begin(), order.end(), name) - order.begin());
   };
 
+  auto lockedAngle = [&](const std::string& name) -> const double* {
+    for (const auto& [locked, angle] : options.locked_joints)
+      if (locked == name) return &angle;
+    return nullptr;
+  };
+  for (const auto& [locked, angle] : options.locked_joints) {
+    const auto it = urdf->joints_.find(locked);
+    if (it == urdf->joints_.end() || (it->second->type != urdf::Joint::REVOLUTE && it->second->type != urdf::Joint::CONTINUOUS))
+      fail(source_name, "locked joint '" + locked + "' is not a revolute joint of the model");
+  }
+  model.locked_joints = options.locked_joints;
+
   // Revolute joints numbered in declaration order.
   std::vector<urdf::JointConstSharedPtr> revolute;
   for (const auto& [name, joint] : urdf->joints_) {
+    if (lockedAngle(name)) continue;
     switch (joint->type) {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
@@ -197,7 +210,12 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& sourc
                   [&](const auto& a, const auto& b) { return declared(a->name) < declared(b->name); });
         for (const auto& joint : child_joints) {
           const urdf::LinkConstSharedPtr child = urdf->getLink(joint->child_link_name);
-          const Eigen::Isometry3d X_body_joint = X_body_link * toIsometry(joint->parent_to_joint_origin_transform);
+          Eigen::Isometry3d X_body_joint = X_body_link * toIsometry(joint->parent_to_joint_origin_transform);
+          if (const double* angle = lockedAngle(joint->name)) {
+            X_body_joint.rotate(Eigen::AngleAxisd(*angle, Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z).normalized()));
+            visit(child, body, X_body_joint);
+            continue;
+          }
           const bool keep = std::find(options.keep_fixed_links.begin(), options.keep_fixed_links.end(),
                                       child->name) != options.keep_fixed_links.end();
           if (joint->type == urdf::Joint::FIXED && !keep) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,9 @@ struct RobotModelOptions {
   // Links whose fixed joint is kept as a separate rigid body instead of being merged (the
   // simulator keeps the feet apart so that the ankle force sensor sits on a real joint).
   std::vector<std::string> keep_fixed_links;
+  // Revolute joints locked at an angle (rad): treated as fixed joints and merged, so the model
+  // and the simulation have fewer bodies (e.g. arms and neck held at half-sitting).
+  std::vector<std::pair<std::string, double>> locked_joints;
 };
 
 struct CollisionShape {
@@ -59,6 +63,7 @@ struct RobotModel {
   std::vector<Joint> joints;      // revolute joints in URDF declaration order
   std::vector<Frame> frames;
   std::vector<CollisionShape> collisions;
+  std::vector<std::pair<std::string, double>> locked_joints;  // as given in the options
   double mass_kg = 0.0;
 
   int numJoints() const { return static_cast<int>(joints.size()); }

@@ -135,6 +135,7 @@ void WalkingController::solvePattern() {
 
 void WalkingController::reset(const Configuration& q) {
   time_s_ = 0.0;
+  mpc_ = ModelPredictiveControl(config_.mpc, gait_.plan.com_height_m);
   ik_.reset(q);
   observer_.reset();
   dcm_state_ = DcmFeedbackState{};

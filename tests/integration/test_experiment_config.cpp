@@ -122,11 +122,14 @@ TEST(ExperimentConfig, DefaultsAreThePapersGains) {
     EXPECT_EQ(c->simulation.duration_s, 0.0);
     EXPECT_EQ(c->simulation.seed, 0u);
   }
-  // The file writes the defaults out: every stabilizer leaf agrees.
+  // The file writes the defaults out: every stabilizer leaf agrees, except the pelvis-upright
+  // weight, which the file sets to the paper's code's 100 (the paper and the default: 10).
+  EXPECT_EQ(defaults.stabilizer.ik.pelvis_weight, 10.0);
+  EXPECT_EQ(file.stabilizer.ik.pelvis_weight, 100.0);
   const auto a = flattenedParameters(defaults), b = flattenedParameters(file);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i)
-    if (a[i].first.rfind("stabilizer.", 0) == 0) {
+    if (a[i].first.rfind("stabilizer.", 0) == 0 && a[i].first != "stabilizer.ik.pelvis_weight") {
       EXPECT_EQ(a[i], b[i]);
     }
 }

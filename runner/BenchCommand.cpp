@@ -1,0 +1,118 @@
+#include "runner/BenchCommand.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "runner/ClosedLoop.h"
+#include "runner/HalfSitting.h"
+#include "runner/Json.h"
+#include "runner/YamlConfig.h"
+#include "stabilizer/WalkingController.h"
+
+namespace stairlab {
+namespace {
+
+constexpr int kRepetitions = 3;  // timed replays, after one untimed warm-up replay
+
+// Per-cycle wall times [us] over all timed replays, each list holding the cycles it applies to.
+struct CycleTimes {
+  std::vector<double> ctrl_cycle;  // cycle_us of cycles without an MPC solve
+  std::vector<double> wrench_qp_ds;
+  std::vector<double> wrench_qp_ss;
+  std::vector<double> mpc_solve;   // cycles with an MPC solve
+  std::vector<double> ik;
+  std::vector<double> observer;
+};
+
+// Nearest-rank quantile (the k = floor(f n)-th smallest value); sorts `values`. 0 when empty.
+double quantile(std::vector<double>& values, double fraction) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * static_cast<double>(values.size())));
+  return values[k];
+}
+
+// One replay of the recorded inputs through a controller built afresh (the plan's start state).
+void replay(const ClosedLoopRecording& rec, const ClosedLoopSetup& setup, CycleTimes* times) {
+  WalkingController controller(rec.model, rec.plan, rec.half_sitting, setup.gait, setup.stabilizer,
+                               setup.control_period_s);
+  controller.reset(rec.initial);
+  for (const ControllerInput& input : rec.inputs) {
+    controller.step(input);
+    if (times == nullptr) continue;
+    const ControllerDiagnostics& d = controller.diagnostics();
+    if (d.mpc_solved_this_cycle) times->mpc_solve.push_back(d.mpc_solve_us);
+    else times->ctrl_cycle.push_back(d.cycle_us);
+    if (d.phase == PhaseKind::kSingleSupport) times->wrench_qp_ss.push_back(d.wrench_qp_us);
+    else times->wrench_qp_ds.push_back(d.wrench_qp_us);
+    times->ik.push_back(d.ik_us);
+    times->observer.push_back(d.observer_us);
+  }
+}
+
+struct Row {
+  const char* key;
+  double value_us;
+  const char* goal;
+  const char* paper;
+};
+
+}  // namespace
+
+int runBenchCommand(bool json, double seconds) {
+  const std::string scene_path = std::string(STAIRLAB_SOURCE_DIR) + "/assets/scenes/airbus-staircase.yaml";
+  ClosedLoopSetup setup;
+  setup.urdf_path = defaultUrdfPath();
+  setup.half_sitting_path = defaultHalfSittingPath();
+  readYaml(loadYamlFile(scene_path), setup.scene, scene_path, "scene");
+  validate(setup.scene, scene_path);
+
+  // The recording's plan comes from the setup alone, so its duration is known only afterwards:
+  // record the whole plan unless a shorter span is asked for.
+  const ClosedLoopRecording rec = recordControllerInputs(setup, seconds > 0.0 ? seconds : 0.0);
+  const int cycles = static_cast<int>(rec.inputs.size());
+
+  CycleTimes times;
+  const size_t capacity = static_cast<size_t>(cycles) * kRepetitions;
+  for (auto* list : {&times.ctrl_cycle, &times.wrench_qp_ds, &times.wrench_qp_ss, &times.mpc_solve, &times.ik,
+                     &times.observer})
+    list->reserve(capacity);
+  replay(rec, setup, nullptr);
+  for (int r = 0; r < kRepetitions; ++r) replay(rec, setup, &times);
+  std::vector<double> physics = rec.physics_step_us;
+
+  const std::vector<Row> rows = {
+      {"ctrl_cycle_median_us", quantile(times.ctrl_cycle, 0.5), "<= 100", "1000 +- 400"},
+      {"ctrl_cycle_p99_us", quantile(times.ctrl_cycle, 0.99), "<= 100", ""},
+      {"wrench_qp_ds_median_us", quantile(times.wrench_qp_ds, 0.5), "<= 10", "300 +- 100"},
+      {"wrench_qp_ds_p99_us", quantile(times.wrench_qp_ds, 0.99), "<= 10", ""},
+      {"wrench_qp_ss_median_us", quantile(times.wrench_qp_ss, 0.5), "", ""},
+      {"mpc_solve_median_us", quantile(times.mpc_solve, 0.5), "<= 100", "300 +- 100"},
+      {"mpc_solve_p99_us", quantile(times.mpc_solve, 0.99), "<= 100", ""},
+      {"ik_median_us", quantile(times.ik, 0.5), "<= 60", "400 +- 100"},
+      {"ik_p99_us", quantile(times.ik, 0.99), "<= 60", ""},
+      {"observer_median_us", quantile(times.observer, 0.5), "", ""},
+      {"physics_step_median_us", quantile(physics, 0.5), "", ""},
+  };
+
+  if (json) {
+    JsonObject out;
+    for (const Row& row : rows) out.add(row.key, row.value_us);
+    out.add("cycles", cycles).add("repetitions", kRepetitions);
+    std::cout << out.str() << std::endl;
+    return 0;
+  }
+  std::printf("bench: %s, %d control cycles (%.2f s of a %.2f s plan), %d replays after 1 warm-up\n",
+              scene_path.c_str(), cycles, cycles * setup.control_period_s, rec.plan.duration_s(), kRepetitions);
+  std::printf("ctrl_cycle: observer + DCM feedback + wrench QP + admittance + IK (cycles without an MPC solve)\n");
+  std::printf("%-24s %12s %10s %14s\n", "figure", "measured_us", "goal_us", "paper_us");
+  for (const Row& row : rows) std::printf("%-24s %12.2f %10s %14s\n", row.key, row.value_us, row.goal, row.paper);
+  std::printf("(paper: mean +- std on a consumer laptop, LSSOL and QLD solvers; timings are not pass/fail)\n");
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,80 @@
+// Acceptance of the closed loop: HRP-4 in Bullet with the paper's controller and gains climbs the
+// paper's staircase and others, walks on flat ground, and runs are deterministic.
+#include <gtest/gtest.h>
+
+#include "runner/ClosedLoop.h"
+#include "runner/ExperimentConfig.h"
+
+namespace stairlab {
+namespace {
+
+std::string experiment(const std::string& name) { return std::string(STAIRLAB_SOURCE_DIR) + "/experiments/" + name; }
+
+ClosedLoopMetrics run(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return runClosedLoop(closedLoopSetup(loadExperiment(experiment(name), overrides)));
+}
+
+void expectClimbed(const ClosedLoopMetrics& m) {
+  EXPECT_EQ(m.fell, 0) << m.fall_reason << " at " << m.fall_time_s << " s";
+  EXPECT_EQ(m.steps_completed, m.steps_planned);
+  EXPECT_EQ(m.feet_on_final_contacts, 1);
+  // The last swing foot lands at the end of the last single support, plan duration minus the
+  // final double support (0.6 s): within 10 % of the plan.
+  EXPECT_NEAR(m.climb_time_s, m.plan_duration_s, 0.1 * m.plan_duration_s);
+  EXPECT_EQ(m.qp_failures, 0);
+  EXPECT_EQ(m.mpc_failures, 0);
+}
+
+TEST(ClosedLoop, PaperStaircaseWithPaperGainsIsClimbed) {
+  const ClosedLoopMetrics m = run("paper-airbus-staircase.yaml");
+  EXPECT_EQ(m.steps_planned, 10);  // both feet on each of the five treads
+  expectClimbed(m);
+  EXPECT_LT(m.foot_slip_max_m, 0.01);
+}
+
+// A controller tuned to one staircase is not the paper's controller: other stairs, same gains.
+TEST(ClosedLoop, OtherStaircasesAreClimbedWithTheSameGains) {
+  expectClimbed(run("paper-airbus-staircase.yaml", {"scene.num_steps=2", "scene.step_height_m=0.12", "scene.step_length_m=0.30"}));
+  expectClimbed(run("paper-airbus-staircase.yaml", {"scene.num_steps=3", "scene.step_height_m=0.15"}));
+}
+
+TEST(ClosedLoop, FlatWalkDoesNotFall) {
+  const ClosedLoopMetrics m = run("flat-walk.yaml");
+  EXPECT_EQ(m.fell, 0) << m.fall_reason;
+  EXPECT_EQ(m.steps_completed, m.steps_planned);
+}
+
+TEST(ClosedLoop, SameFileTwiceGivesBitIdenticalMetrics) {
+  const ClosedLoopMetrics a = run("paper-fig4-com-admittance.yaml");
+  const ClosedLoopMetrics b = run("paper-fig4-com-admittance.yaml");
+  EXPECT_EQ(a.fell, b.fell);
+  EXPECT_EQ(a.steps_completed, b.steps_completed);
+  EXPECT_EQ(a.climb_time_s, b.climb_time_s);
+  EXPECT_EQ(a.dcm_error_rms_m, b.dcm_error_rms_m);
+  EXPECT_EQ(a.dcm_error_max_m, b.dcm_error_max_m);
+  EXPECT_EQ(a.zmp_error_rms_m, b.zmp_error_rms_m);
+  EXPECT_EQ(a.zmp_offset_rms_m, b.zmp_offset_rms_m);
+  EXPECT_EQ(a.com_error_rms_m, b.com_error_rms_m);
+  EXPECT_EQ(a.foot_slip_max_m, b.foot_slip_max_m);
+  EXPECT_EQ(a.max_knee_torque_nm, b.max_knee_torque_nm);
+  EXPECT_EQ(a.peak_mech_power_w, b.peak_mech_power_w);
+}
+
+// Feedforward only (every stabilizer gain zero) on the paper's staircase: measured to fall; the
+// fall must end the run as a result, with its time and reason, and finite metrics.
+TEST(ClosedLoop, ZeroStabilizerGainsGiveAValidResult) {
+  const ClosedLoopMetrics m =
+      run("paper-airbus-staircase.yaml", {"stabilizer.dcm.kp=0", "stabilizer.dcm.ki=0", "stabilizer.dcm.kz=0",
+                                          "stabilizer.admittance.cop_x=0", "stabilizer.admittance.cop_y=0",
+                                          "stabilizer.admittance.dfz=0", "stabilizer.admittance.com_x=0",
+                                          "stabilizer.admittance.com_y=0"});
+  EXPECT_EQ(m.fell, 1);
+  EXPECT_GT(m.fall_time_s, 0.0);
+  EXPECT_LT(m.fall_time_s, m.plan_duration_s + 2.0);
+  EXPECT_FALSE(m.fall_reason.empty());
+  EXPECT_TRUE(std::isfinite(m.dcm_error_rms_m));
+  EXPECT_LT(m.steps_completed, m.steps_planned);
+}
+
+}  // namespace
+}  // namespace stairlab
