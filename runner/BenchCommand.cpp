@@ -1,4 +1,5 @@
 #include "runner/BenchCommand.h"
+#include "runner/Statistics.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -26,14 +27,6 @@ struct CycleTimes {
   std::vector<double> ik;
   std::vector<double> observer;
 };
-
-// Nearest-rank quantile (the k = floor(f n)-th smallest value); sorts `values`. 0 when empty.
-double quantile(std::vector<double>& values, double fraction) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * static_cast<double>(values.size())));
-  return values[k];
-}
 
 // One replay of the recorded inputs through a controller built afresh (the plan's start state).
 void replay(const ClosedLoopRecording& rec, const ClosedLoopSetup& setup, CycleTimes* times) {

@@ -1,5 +1,7 @@
 #include "runner/BulletWorld.h"
 
+#include "stabilizer/Pendulum.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,8 +21,6 @@
 
 namespace stairlab {
 namespace {
-
-constexpr double kGravity = 9.81;
 
 btVector3 toBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d toEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -120,7 +120,7 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
   info.m_numIterations = scene.solver_iterations;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_SIMD;
   info.m_timeStep = dt_;
-  w.world.setGravity(btVector3(0, 0, -kGravity));
+  w.world.setGravity(btVector3(0, 0, -kGravity_mps2));
 
   // Static world: ground slab and one block per step, each from the ground up to its tread.
   auto addStaticBox = [&](const Eigen::Vector3d& half_extents, const Eigen::Vector3d& centre) {
@@ -413,7 +413,7 @@ void BulletWorld::refresh() {
   w.has_previous_velocity = true;
   const Eigen::Matrix3d R_imu_W = X_W_imu.linear().transpose();
   sensors_.imu_angular_velocity = R_imu_W * omega_W;
-  sensors_.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity));
+  sensors_.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
   Eigen::Quaterniond orientation(X_W_imu.linear());
   for (int i = 0; i < 3; ++i) {
     sensors_.imu_angular_velocity[i] += noisy(noise_.gyro_noise_rad_s);

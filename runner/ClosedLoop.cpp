@@ -10,6 +10,7 @@
 
 #include "runner/ExperimentConfig.h"
 #include "runner/HalfSitting.h"
+#include "runner/Statistics.h"
 #include "stabilizer/StancePosture.h"
 #include "stabilizer/WalkingController.h"
 
@@ -17,13 +18,6 @@ namespace stairlab {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * static_cast<double>(values.size())));
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
-}
 
 // The plan's contacts put the first riser at half a run; the scene may place it elsewhere.
 FootstepPlan makePlanFor(const SceneConfig& scene, const GaitSection& gait, const std::string& source) {
@@ -298,9 +292,9 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     m.com_error_rms_m = std::sqrt(com_sq / samples);
   }
   if (zmp_samples > 0) m.zmp_error_rms_m = std::sqrt(zmp_sq / zmp_samples);
-  m.ctrl_cycle_median_ms = percentile(cycle_ms, 0.5);
-  m.ctrl_cycle_p99_ms = percentile(cycle_ms, 0.99);
-  m.physics_step_median_ms = percentile(physics_ms, 0.5);
+  m.ctrl_cycle_median_ms = quantile(cycle_ms, 0.5);
+  m.ctrl_cycle_p99_ms = quantile(cycle_ms, 0.99);
+  m.physics_step_median_ms = quantile(physics_ms, 0.5);
   m.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   m.realtime_factor = m.wall_time_s > 0 ? world.time() / m.wall_time_s : 0.0;
   m.controller_share = m.wall_time_s > 0 ? controller_s / m.wall_time_s : 0.0;

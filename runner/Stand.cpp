@@ -5,28 +5,11 @@
 #include <cmath>
 #include <vector>
 
+#include "runner/Statistics.h"
+#include "stabilizer/ContactWrenchCone.h"
+#include "stabilizer/Pendulum.h"
+
 namespace stairlab {
-namespace {
-
-constexpr double kGravity = 9.81;
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto mid = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
-
-// Wrench [torque; force] about origin a, in frame a, re-expressed about origin b in frame b.
-Vector6d transformWrench(const Eigen::Isometry3d& X_b_a, const Vector6d& wrench_a) {
-  Vector6d out;
-  const Eigen::Vector3d force = X_b_a.linear() * wrench_a.tail<3>();
-  out.tail<3>() = force;
-  out.head<3>() = X_b_a.linear() * wrench_a.head<3>() + X_b_a.translation().cross(force);
-  return out;
-}
-
-}  // namespace
 
 Eigen::Vector2d copOf(const Vector6d& w) {
   const double fz = w[5];
@@ -52,7 +35,7 @@ StandResult runStand(BulletWorld& world, const Configuration& q0, double duratio
   std::vector<double> step_us;
   step_us.reserve(steps);
   int window = 0;
-  const double weight = model.mass_kg * kGravity;
+  const double weight = model.mass_kg * kGravity_mps2;
   const auto wall_start = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -68,8 +51,8 @@ StandResult runStand(BulletWorld& world, const Configuration& q0, double duratio
     if (i < steps / 2) continue;
     ++window;
     const SensorReadings& s = world.sensors();
-    const Vector6d left_sole = transformWrench(X_lsole_lsensor, s.left_ankle_wrench);
-    const Vector6d right_sole = transformWrench(X_rsole_rsensor, s.right_ankle_wrench);
+    const Vector6d left_sole = wrenchTransform(X_lsole_lsensor) * s.left_ankle_wrench;
+    const Vector6d right_sole = wrenchTransform(X_rsole_rsensor) * s.right_ankle_wrench;
     // Sensed vertical force: the sole-frame normal force turned to W's z (feet are flat here).
     const double sensed_fz = (X_W_lsole.linear() * left_sole.tail<3>()).z() + (X_W_rsole.linear() * right_sole.tail<3>()).z();
     r.force_ratio += sensed_fz / weight;
@@ -97,7 +80,7 @@ StandResult runStand(BulletWorld& world, const Configuration& q0, double duratio
     r.cop_right_m /= window;
   }
   r.base_drift_m = (world.truth().base_position_W - base0).norm();
-  r.physics_step_median_us = median(step_us);
+  r.physics_step_median_us = quantile(step_us, 0.5);
   r.realtime_factor = r.wall_time_s > 0 ? duration_s / r.wall_time_s : 0.0;
   return r;
 }

@@ -6,17 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "stabilizer/ConfigValidation.h"
+
 namespace stairlab {
-
-namespace {
-
-void requireNonNegative(const char* field, double value) {
-  if (!(value >= 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("validate: ") + field + " = " + std::to_string(value));
-  }
-}
-
-}  // namespace
 
 void validate(const AdmittanceConfig& config) {
   requireNonNegative("cop_x", config.cop_x);

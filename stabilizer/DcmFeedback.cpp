@@ -7,27 +7,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "stabilizer/ConfigValidation.h"
+
 namespace stairlab {
-
-namespace {
-
-void requireNonNegative(const char* field, double value) {
-  if (!(value >= 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("validate: ") + field + " = " + std::to_string(value));
-  }
-}
-
-}  // namespace
 
 void validate(const DcmFeedbackConfig& config) {
   requireNonNegative("kp", config.kp);
   requireNonNegative("ki", config.ki);
   requireNonNegative("kz", config.kz);
   requireNonNegative("integrator_saturation_m", config.integrator_saturation_m);
-  if (!(config.integrator_time_s > 0.0) || !std::isfinite(config.integrator_time_s)) {
-    throw std::invalid_argument("validate: integrator_time_s = " +
-                                std::to_string(config.integrator_time_s));
-  }
+  requirePositive("integrator_time_s", config.integrator_time_s);
 }
 
 void updateDcmErrorAverage(DcmFeedbackState& state, const Eigen::Vector2d& dcm_error_m,

@@ -6,15 +6,11 @@
 
 #include "stabilizer/Pendulum.h"
 
+#include "stabilizer/ConfigValidation.h"
+
 namespace stairlab {
 
 namespace {
-
-void requireNonNegative(const char* field, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw std::invalid_argument(std::string("validate: ") + field + " = " + std::to_string(value));
-  }
-}
 
 [[noreturn]] void badInput(const char* what, double value) {
   throw std::invalid_argument(std::string("DcmObserver::update: ") + what + " = " + std::to_string(value));
