@@ -1,0 +1,645 @@
+#include "runner/SweepSpec.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <set>
+#include <type_traits>
+
+#include <yaml-cpp/yaml.h>
+
+#include "runner/Json.h"
+#include "runner/YamlConfig.h"
+
+namespace stairlab {
+namespace {
+
+constexpr const char* kCommandLine = "command line";
+constexpr size_t kMaxValues = 100000;   // per axis
+constexpr size_t kMaxPoints = 1000000;  // per sweep, before replicates
+constexpr long long kMaxReplicates = 10000;
+const char* const kModes[] = {"grid", "zip", "random", "lhs"};
+const char* const kSectionKeys[] = {"mode", "parameters", "samples", "seed", "replicates"};
+
+[[noreturn]] void fail(const std::string& origin, const std::string& message) {
+  throw YamlConfigError(origin + ": " + message);
+}
+
+// How a key's values are written: numbers are canonicalized, text is kept, string lists are one value.
+enum class Kind { kNumber, kText, kStringList };
+
+const std::map<std::string, Kind>& keyKinds() {
+  static const std::map<std::string, Kind> kinds = [] {
+    ExperimentConfig config;
+    std::map<std::string, Kind> out{{"scene.file", Kind::kText}};
+    visitLeaves(config, "", [&](const std::string& key, auto& field) {
+      using T = std::decay_t<decltype(field)>;
+      if constexpr (std::is_same_v<T, bool>) out[key] = Kind::kText;
+      else if constexpr (std::is_integral_v<T> || std::is_floating_point_v<T>) out[key] = Kind::kNumber;
+      else if constexpr (std::is_same_v<T, std::vector<std::string>>) out[key] = Kind::kStringList;
+      else out[key] = Kind::kText;
+    });
+    return out;
+  }();
+  return kinds;
+}
+
+Kind kindOf(const std::string& key) {
+  const auto it = keyKinds().find(key);
+  return it == keyKinds().end() ? Kind::kText : it->second;
+}
+
+std::string trim(const std::string& text) {
+  const size_t begin = text.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
+}
+
+// A finite number written in full (no trailing characters).
+bool parseNumber(const std::string& text, double& out) {
+  const std::string t = trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  const double value = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || !std::isfinite(value)) return false;
+  out = value;
+  return true;
+}
+
+bool parseInteger(const std::string& text, long long& out) {
+  const std::string t = trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(t.c_str(), &end, 10);
+  if (end != t.c_str() + t.size() || errno != 0) return false;
+  out = value;
+  return true;
+}
+
+// Removes float noise from a computed grid value (0.1 + 0.05 = 0.15000000000000002 -> 0.15).
+double round15(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.15g", value);
+  return std::strtod(buffer, nullptr);
+}
+
+std::string canonical(const std::string& key, const std::string& text) {
+  double value = 0;
+  if (kindOf(key) == Kind::kNumber && parseNumber(text, value)) return jsonNumber(value);
+  return trim(text);
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
+std::string parameterLabel(const std::string& key) { return "sweep parameter '" + key + "'"; }
+
+// A sweep axis: a list of values, or a sampled interval (random and lhs modes).
+struct Axis {
+  std::string key;
+  std::string origin;  // experiment file or "command line"
+  std::vector<std::string> values;
+  bool sampled = false;
+  double low = 0, high = 0;
+  bool log = false;
+};
+
+// "name(a, b, c)" -> the argument texts; false when `text` is not a call of `name`.
+bool parseCall(const std::string& text, const std::string& name, std::vector<std::string>& args) {
+  if (text.rfind(name, 0) != 0) return false;
+  const std::string rest = trim(text.substr(name.size()));
+  if (rest.empty() || rest.front() != '(') return false;
+  args.clear();
+  if (rest.back() != ')') return true;  // no arguments: reported as malformed
+  const std::string inner = rest.substr(1, rest.size() - 2);
+  size_t start = 0;
+  for (size_t comma; (comma = inner.find(',', start)) != std::string::npos; start = comma + 1)
+    args.push_back(trim(inner.substr(start, comma - start)));
+  args.push_back(trim(inner.substr(start)));
+  return true;
+}
+
+bool isCall(const std::string& text) {
+  std::vector<std::string> args;
+  for (const char* name : {"range", "linspace", "logspace"})
+    if (parseCall(trim(text), name, args)) return true;
+  return false;
+}
+
+std::vector<std::string> rangeValues(const std::string& key, const std::string& origin, const std::string& text,
+                                     const std::vector<std::string>& args) {
+  const std::string where = origin + ": " + parameterLabel(key) + ": ";
+  double a = 0, b = 0, step = 0;
+  if (args.size() != 3 || !parseNumber(args[0], a) || !parseNumber(args[1], b) || !parseNumber(args[2], step))
+    throw YamlConfigError(where + "malformed '" + text + "': expected range(start, stop, step) with three numbers");
+  if (step == 0) throw YamlConfigError(where + "'" + text + "': expected a non-zero step");
+  std::vector<std::string> values;
+  for (size_t k = 0;; ++k) {
+    const double v = round15(a + static_cast<double>(k) * step);
+    if (step > 0 ? !(v < b) : !(v > b)) break;
+    if (values.size() == kMaxValues)
+      throw YamlConfigError(where + "'" + text + "': expected at most " + std::to_string(kMaxValues) + " values");
+    values.push_back(jsonNumber(v));
+  }
+  if (values.empty())
+    throw YamlConfigError(where + "'" + text + "' is empty: expected a step whose sign goes from start toward stop " +
+                          "(stop is excluded)");
+  return values;
+}
+
+std::vector<std::string> spacedValues(const std::string& key, const std::string& origin, const std::string& text,
+                                      const std::string& name, const std::vector<std::string>& args) {
+  const std::string where = origin + ": " + parameterLabel(key) + ": ";
+  double a = 0, b = 0, n = 0;
+  if (args.size() != 3 || !parseNumber(args[0], a) || !parseNumber(args[1], b) || !parseNumber(args[2], n) ||
+      n != std::floor(n))
+    throw YamlConfigError(where + "malformed '" + text + "': expected " + name +
+                          "(start, stop, n) with two numbers and an integer n >= 1");
+  if (n < 1 || n > static_cast<double>(kMaxValues))
+    throw YamlConfigError(where + "'" + text + "': expected an integer n in [1, " + std::to_string(kMaxValues) +
+                          "], got " + jsonNumber(n));
+  const auto count = static_cast<size_t>(n);
+  std::vector<std::string> values;
+  for (size_t i = 0; i < count; ++i) {
+    double v = a;
+    if (i + 1 == count && count > 1) v = b;
+    else if (i > 0) v = a + static_cast<double>(i) * (b - a) / static_cast<double>(count - 1);
+    if (name == "logspace") v = std::pow(10.0, v);
+    values.push_back(jsonNumber(round15(v)));
+  }
+  return values;
+}
+
+// Values of an axis written as text: "1,3,5", "[1, 3, 5]", "range(...)", "linspace(...)",
+// "logspace(...)", or a single value.
+std::vector<std::string> axisValues(const std::string& key, const std::string& origin, const std::string& text) {
+  const std::string t = trim(text);
+  std::vector<std::string> args;
+  if (parseCall(t, "range", args)) return rangeValues(key, origin, t, args);
+  for (const char* name : {"linspace", "logspace"})
+    if (parseCall(t, name, args)) return spacedValues(key, origin, t, name, args);
+  std::vector<std::string> items;
+  if (!t.empty() && t.front() == '[') {
+    YAML::Node list;
+    try {
+      list = YAML::Load(t);
+    } catch (const YAML::Exception&) {
+    }
+    if (!list.IsSequence())
+      fail(origin, parameterLabel(key) + ": malformed list '" + t + "': expected [a, b, ...]");
+    for (const auto& item : list) {
+      if (!item.IsScalar()) fail(origin, parameterLabel(key) + ": malformed list '" + t + "': expected [a, b, ...]");
+      items.push_back(item.Scalar());
+    }
+  } else {
+    size_t start = 0;
+    for (size_t comma; (comma = t.find(',', start)) != std::string::npos; start = comma + 1)
+      items.push_back(t.substr(start, comma - start));
+    items.push_back(t.substr(start));
+  }
+  if (items.empty() || (items.size() == 1 && trim(items[0]).empty()))
+    fail(origin, parameterLabel(key) + ": empty sweep: expected at least one value");
+  std::vector<std::string> values;
+  for (const auto& item : items) {
+    if (trim(item).empty())
+      fail(origin, parameterLabel(key) + ": empty value in '" + t + "': expected values separated by commas");
+    values.push_back(canonical(key, item));
+  }
+  return values;
+}
+
+struct Options {
+  std::string mode = "grid";
+  std::string mode_origin;
+  long long samples = -1;  // unset
+  std::string samples_origin;
+  uint64_t seed = 0;
+  long long replicates = 1;
+};
+
+void setOption(Options& o, const std::string& name, const std::string& text, const std::string& origin) {
+  const std::string key = "sweep." + name;
+  const std::string where = origin + ": key '" + key + "': ";
+  long long n = 0;
+  if (name == "mode") {
+    if (std::find(std::begin(kModes), std::end(kModes), trim(text)) == std::end(kModes))
+      throw YamlConfigError(where + "expected one of grid, zip, random, lhs, got '" + trim(text) + "'");
+    o.mode = trim(text);
+    o.mode_origin = origin;
+  } else if (name == "samples") {
+    if (!parseInteger(text, n) || n < 0 || n > static_cast<long long>(kMaxPoints))
+      throw YamlConfigError(where + "expected a positive integer (points of mode random or lhs), got '" + trim(text) +
+                            "'");
+    if (n == 0) throw YamlConfigError(where + "empty sweep: expected a positive integer, got 0");
+    o.samples = n;
+    o.samples_origin = origin;
+  } else if (name == "seed") {
+    const std::string t = trim(text);
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long seed = t.empty() || t.front() == '-' ? 0 : std::strtoull(t.c_str(), &end, 10);
+    if (t.empty() || t.front() == '-' || end != t.c_str() + t.size() || errno != 0)
+      throw YamlConfigError(where + "expected a non-negative integer (sampling seed), got '" + t + "'");
+    o.seed = seed;
+  } else if (name == "replicates") {
+    if (!parseInteger(text, n) || n < 1 || n > kMaxReplicates)
+      throw YamlConfigError(where + "expected an integer in [1, " + std::to_string(kMaxReplicates) + "], got '" +
+                            trim(text) + "'");
+    o.replicates = n;
+  } else {
+    throw YamlConfigError(origin + ": unknown key '" + key + "' (expected one of: " + join({std::begin(kSectionKeys),
+                          std::end(kSectionKeys)}, ", ") + ")");
+  }
+}
+
+// A sampled axis from {low: a, high: b, log: bool}.
+Axis sampledAxis(const std::string& key, const std::string& origin, const YAML::Node& node) {
+  const std::string where = origin + ": " + parameterLabel(key) + ": ";
+  const std::string form = "expected {low: a, high: b} or {low: a, high: b, log: true} with numbers low < high";
+  Axis axis{key, origin, {}, true};
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    if (name != "low" && name != "high" && name != "log")
+      throw YamlConfigError(where + "unknown key '" + name + "' (" + form + ")");
+  }
+  for (const char* name : {"low", "high"})
+    if (!node[name]) throw YamlConfigError(where + "missing '" + name + "': " + form);
+  const auto number = [&](const char* name, double& out) {
+    const YAML::Node value = node[name];
+    if (!value.IsScalar() || !parseNumber(value.Scalar(), out))
+      throw YamlConfigError(where + "'" + name + "': " + form + ", got " + yaml_detail::describeNode(value));
+  };
+  number("low", axis.low);
+  number("high", axis.high);
+  if (const YAML::Node log = node["log"]) yaml_detail::parseScalar(log, axis.log, origin, "sweep.parameters." + key + ".log");
+  if (!(axis.low < axis.high))
+    throw YamlConfigError(where + form + ", got low " + jsonNumber(axis.low) + ", high " + jsonNumber(axis.high));
+  if (axis.log && !(axis.low > 0))
+    throw YamlConfigError(where + "expected low > 0 with log: true, got low " + jsonNumber(axis.low));
+  return axis;
+}
+
+// splitmix64: a bijective 64-bit mixer, used to derive replicate seeds.
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Seeds of replicates 0..k-1: the base seed, then distinct hashes of (base, r).
+std::vector<unsigned> replicateSeeds(unsigned base, int k) {
+  std::vector<unsigned> seeds{base};
+  for (int r = 1; r < k; ++r) {
+    uint64_t h = splitmix64((static_cast<uint64_t>(base) << 32) | static_cast<uint32_t>(r));
+    auto seed = static_cast<unsigned>(h >> 32);
+    while (std::find(seeds.begin(), seeds.end(), seed) != seeds.end()) {
+      h = splitmix64(h);
+      seed = static_cast<unsigned>(h >> 32);
+    }
+    seeds.push_back(seed);
+  }
+  return seeds;
+}
+
+// Uniform in [0, 1) from the top 53 bits of one draw: identical across standard libraries.
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// Uniform integer in [0, n) by rejection (no modulo bias).
+uint64_t below(std::mt19937_64& rng, uint64_t n) {
+  const uint64_t threshold = (0 - n) % n;  // 2^64 mod n
+  uint64_t r = rng();
+  while (r < threshold) r = rng();
+  return r % n;
+}
+
+// The value of `axis` at u in [0, 1).
+std::string valueAt(const Axis& axis, double u) {
+  if (!axis.sampled) {
+    const auto i = std::min(static_cast<size_t>(u * static_cast<double>(axis.values.size())), axis.values.size() - 1);
+    return axis.values[i];
+  }
+  double x = axis.log ? std::exp(std::log(axis.low) + u * (std::log(axis.high) - std::log(axis.low)))
+                      : axis.low + u * (axis.high - axis.low);
+  x = std::clamp(x, axis.low, axis.high);
+  return jsonNumber(x);
+}
+
+// The key named in a loader message ("...: key 'a.b': ..."), or "".
+std::string messageKey(const std::string& message) {
+  const size_t open = message.find("key '");
+  if (open == std::string::npos) return "";
+  const size_t close = message.find('\'', open + 5);
+  return close == std::string::npos ? "" : message.substr(open + 5, close - open - 5);
+}
+
+std::string withoutCommandLine(const std::string& message) {
+  const std::string prefix = std::string(kCommandLine) + ": ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
+
+std::string keyOf(const std::string& word) { return word.substr(0, word.find('=')); }
+
+class Expander {
+ public:
+  Expander(const ExperimentConfig& base, std::string source) : base_(base), source_(std::move(source)) {
+    if (source_.empty()) source_ = base.source;
+    keys_ = experimentKeys();
+  }
+
+  SweepSpec expand(const std::vector<std::string>& cli_args) {
+    readSection();
+    readWords(cli_args);
+    checkMode();
+    const std::vector<std::vector<std::string>> designs = designPoints();
+    return validateAndReplicate(designs);
+  }
+
+ private:
+  void requireKnown(const std::string& key, const std::string& origin) const {
+    if (std::find(keys_.begin(), keys_.end(), key) != keys_.end()) return;
+    // The loader's own hint ("(did you mean ...?)"), obtained by overriding the key.
+    std::string hint = "(expected a dotted experiment key such as 'stabilizer.dcm.kp')";
+    try {
+      loadExperiment(base_.source, {key + "=0"});
+    } catch (const YamlConfigError& e) {
+      const std::string message = e.what();
+      const std::string marker = "unknown key '" + key + "' ";
+      if (const size_t at = message.find(marker); at != std::string::npos) hint = message.substr(at + marker.size());
+    }
+    fail(origin, "unknown sweep parameter '" + key + "' " + hint);
+  }
+
+  void setAxis(Axis axis) {
+    for (auto& a : axes_)
+      if (a.key == axis.key) {
+        a = std::move(axis);
+        return;
+      }
+    axes_.push_back(std::move(axis));
+  }
+
+  void readSection() {
+    const YAML::Node& sweep = base_.sweep;
+    if (!sweep || sweep.IsNull()) return;
+    for (const auto& item : sweep) {
+      const std::string name = item.first.as<std::string>();
+      if (name == "parameters") continue;
+      if (std::find(std::begin(kSectionKeys), std::end(kSectionKeys), name) == std::end(kSectionKeys))
+        setOption(options_, name, "", source_);  // reports the unknown key
+      if (!item.second.IsScalar())
+        fail(source_, "key 'sweep." + name + "': expected a scalar, got " + yaml_detail::describeNode(item.second));
+      setOption(options_, name, item.second.Scalar(), source_);
+    }
+    const YAML::Node parameters = sweep["parameters"];
+    if (!parameters || parameters.IsNull()) return;
+    if (!parameters.IsMap())
+      fail(source_, "key 'sweep.parameters': expected a map of dotted keys to values, got " +
+                        yaml_detail::describeNode(parameters));
+    for (const auto& item : parameters) {
+      const std::string key = item.first.as<std::string>();
+      requireKnown(key, source_);
+      const YAML::Node& node = item.second;
+      if (node.IsMap()) {
+        setAxis(sampledAxis(key, source_, node));
+      } else if (node.IsSequence()) {
+        Axis axis{key, source_, {}};
+        for (const auto& value : node) {
+          if (kindOf(key) == Kind::kStringList && value.IsSequence()) {
+            YAML::Emitter emitter;
+            emitter << YAML::Flow << value;
+            axis.values.push_back(emitter.c_str());
+          } else if (value.IsScalar()) {
+            axis.values.push_back(canonical(key, value.Scalar()));
+          } else {
+            fail(source_, parameterLabel(key) + ": expected a list of values, got an element that is " +
+                              yaml_detail::describeNode(value));
+          }
+        }
+        if (axis.values.empty()) fail(source_, parameterLabel(key) + ": empty sweep: expected at least one value");
+        setAxis(std::move(axis));
+      } else if (node.IsScalar()) {
+        setAxis(Axis{key, source_, axisValues(key, source_, node.Scalar())});
+      } else {
+        fail(source_, parameterLabel(key) +
+                          ": expected a list, range(start, stop, step), linspace(start, stop, n), logspace(a, b, n) "
+                          "or {low: a, high: b}, got nothing");
+      }
+    }
+  }
+
+  void readWords(const std::vector<std::string>& words) {
+    for (const auto& word : words) {
+      const size_t equals = word.find('=');
+      const std::string key = keyOf(word);
+      if (equals != std::string::npos && key.rfind("sweep.", 0) == 0) {
+        setOption(options_, key.substr(6), word.substr(equals + 1), kCommandLine);
+        continue;
+      }
+      const auto drop_fixed = [&] {
+        fixed_.erase(std::remove_if(fixed_.begin(), fixed_.end(), [&](const auto& w) { return keyOf(w) == key; }),
+                     fixed_.end());
+      };
+      const std::string value = equals == std::string::npos ? "" : trim(word.substr(equals + 1));
+      const bool axis = equals != std::string::npos && kindOf(key) != Kind::kStringList &&
+                        (value.find(',') != std::string::npos || isCall(value) || (!value.empty() && value[0] == '['));
+      if (axis) {
+        requireKnown(key, kCommandLine);
+        drop_fixed();
+        setAxis(Axis{key, kCommandLine, axisValues(key, kCommandLine, value)});
+      } else {
+        // Malformed words go through too: the loader reports them ("expected section.key=value").
+        drop_fixed();
+        axes_.erase(std::remove_if(axes_.begin(), axes_.end(), [&](const Axis& a) { return a.key == key; }), axes_.end());
+        fixed_.push_back(equals == std::string::npos ? word : key + "=" + canonical(key, word.substr(equals + 1)));
+      }
+    }
+  }
+
+  std::string modeOrigin() const { return options_.mode_origin.empty() ? source_ : options_.mode_origin; }
+
+  void checkMode() const {
+    const bool sampling = options_.mode == "random" || options_.mode == "lhs";
+    if (!sampling) {
+      for (const auto& a : axes_)
+        if (a.sampled)
+          fail(a.origin, parameterLabel(a.key) + ": {low, high} needs mode random or lhs (mode is " + options_.mode +
+                             "): expected a list, range(start, stop, step), linspace(start, stop, n) or "
+                             "logspace(a, b, n)");
+      if (options_.samples >= 0)
+        fail(options_.samples_origin, "key 'sweep.samples': expected only with mode random or lhs (mode is " +
+                                          options_.mode + ")");
+      return;
+    }
+    if (options_.samples < 0)
+      fail(modeOrigin(), "key 'sweep.samples': expected a positive integer for mode " + options_.mode + ", got nothing");
+    if (axes_.empty())
+      fail(modeOrigin(), "key 'sweep.parameters': expected at least one parameter for mode " + options_.mode);
+  }
+
+  std::vector<std::vector<std::string>> designPoints() const {
+    std::vector<std::vector<std::string>> points;
+    const auto point = [&](const std::vector<std::string>& values) {
+      std::vector<std::string> overrides;
+      for (size_t d = 0; d < axes_.size(); ++d) overrides.push_back(axes_[d].key + "=" + values[d]);
+      points.push_back(std::move(overrides));
+    };
+    const std::string& mode = options_.mode;
+    std::vector<std::string> values(axes_.size());
+    if (mode == "grid") {
+      size_t total = 1;
+      for (const auto& a : axes_) {
+        total *= a.values.size();
+        if (total > kMaxPoints)
+          fail(source_, "sweep: expected at most " + std::to_string(kMaxPoints) + " grid points");
+      }
+      for (size_t i = 0; i < total; ++i) {
+        size_t rest = i;
+        for (size_t d = axes_.size(); d-- > 0;) {
+          values[d] = axes_[d].values[rest % axes_[d].values.size()];
+          rest /= axes_[d].values.size();
+        }
+        point(values);
+      }
+    } else if (mode == "zip") {
+      const size_t n = axes_.empty() ? 1 : axes_[0].values.size();
+      for (const auto& a : axes_)
+        if (a.values.size() != n)
+          fail(a.origin, "sweep mode zip: parameters '" + axes_[0].key + "' (" + std::to_string(n) + " values) and '" +
+                             a.key + "' (" + std::to_string(a.values.size()) +
+                             " values) differ in length (expected lists of equal length)");
+      for (size_t i = 0; i < n; ++i) {
+        for (size_t d = 0; d < axes_.size(); ++d) values[d] = axes_[d].values[i];
+        point(values);
+      }
+    } else {
+      std::mt19937_64 rng(options_.seed);
+      const auto n = static_cast<size_t>(options_.samples);
+      std::vector<std::vector<size_t>> strata(axes_.size());
+      if (mode == "lhs")
+        for (auto& perm : strata) {
+          perm.resize(n);
+          for (size_t i = 0; i < n; ++i) perm[i] = i;
+          for (size_t i = n; i-- > 1;) std::swap(perm[i], perm[below(rng, i + 1)]);
+        }
+      for (size_t i = 0; i < n; ++i) {
+        for (size_t d = 0; d < axes_.size(); ++d) {
+          double u = unit(rng);
+          if (mode == "lhs") {
+            const double nd = static_cast<double>(n);
+            const double upper = static_cast<double>(strata[d][i] + 1) / nd;
+            u = (static_cast<double>(strata[d][i]) + u) / nd;
+            if (u >= upper) u = std::nextafter(upper, 0.0);  // rounding at the stratum's top
+          }
+          values[d] = valueAt(axes_[d], u);
+        }
+        point(values);
+      }
+    }
+    if (points.empty()) fail(source_, "sweep: empty sweep: expected at least one point");
+    return points;
+  }
+
+  ExperimentConfig load(const std::vector<std::string>& overrides) const {
+    std::vector<std::string> all = fixed_;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    return loadExperiment(base_.source, all);
+  }
+
+  SweepSpec validateAndReplicate(const std::vector<std::vector<std::string>>& designs) const {
+    load({});  // the experiment with the fixed overrides: the loader's own messages
+    for (const auto& a : axes_) {
+      std::vector<std::string> values = a.values;
+      if (a.sampled) values = {jsonNumber(a.low), jsonNumber(a.high)};
+      std::set<std::string> seen;
+      for (const auto& value : values) {
+        if (!seen.insert(value).second) continue;
+        const std::string word = a.key + "=" + value;
+        try {
+          load({word});
+        } catch (const YamlConfigError& e) {
+          fail(a.origin, "sweep value '" + word + "': " + withoutCommandLine(e.what()));
+        }
+      }
+    }
+    const int k = static_cast<int>(options_.replicates);
+    if (k > 1)
+      for (const auto& a : axes_)
+        if (a.key == "simulation.seed")
+          fail(a.origin, parameterLabel(a.key) +
+                             ": expected no seed axis with sweep.replicates > 1 (replicates set simulation.seed)");
+
+    SweepSpec spec;
+    spec.mode = options_.mode;
+    spec.fixed_overrides = fixed_;
+    spec.replicates = k;
+    for (size_t d = 0; d < designs.size(); ++d) {
+      unsigned seed = 0;
+      try {
+        seed = load(designs[d]).simulation.seed;
+      } catch (const YamlConfigError& e) {
+        const std::string message = withoutCommandLine(e.what());
+        const std::string key = messageKey(message);
+        std::string origin = source_;
+        for (const auto& a : axes_)
+          if (a.key == key) origin = a.origin;
+        for (const auto& w : fixed_)
+          if (keyOf(w) == key) origin = kCommandLine;
+        fail(origin, "sweep point " + std::to_string(d) + " (" + join(designs[d], ", ") + "): " + message);
+      }
+      const std::vector<unsigned> seeds = replicateSeeds(seed, k);
+      for (int r = 0; r < k; ++r) {
+        SweepPoint p;
+        p.overrides = designs[d];
+        if (k > 1) p.overrides.push_back("simulation.seed=" + std::to_string(seeds[r]));
+        p.seed = seeds[r];
+        p.replicate = r;
+        p.index = static_cast<int>(spec.points.size());
+        p.design = static_cast<int>(d);
+        spec.points.push_back(std::move(p));
+      }
+    }
+    return spec;
+  }
+
+  const ExperimentConfig& base_;
+  std::string source_;
+  std::vector<std::string> keys_;
+  Options options_;
+  std::vector<Axis> axes_;
+  std::vector<std::string> fixed_;
+};
+
+}  // namespace
+
+SweepSpec expandSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args,
+                      const std::string& source) {
+  return Expander(base, source).expand(cli_args);
+}
+
+std::vector<std::string> runOverrides(const SweepSpec& spec, const SweepPoint& point) {
+  std::vector<std::string> all = spec.fixed_overrides;
+  all.insert(all.end(), point.overrides.begin(), point.overrides.end());
+  return all;
+}
+
+std::string describePoint(const SweepPoint& point) {
+  std::vector<std::string> shown;
+  for (const auto& o : point.overrides)
+    if (o.rfind("simulation.seed=", 0) != 0) shown.push_back(o);
+  std::string line = "#" + std::to_string(point.index) + " " + (shown.empty() ? "(no overrides)" : join(shown, " "));
+  if (point.replicate != 0) line += " (replicate " + std::to_string(point.replicate) + ", seed " + std::to_string(point.seed) + ")";
+  else line += " (seed " + std::to_string(point.seed) + ")";
+  return line;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,96 @@
+// Expands an experiment's `sweep:` section and the command line's key=value words into the list of
+// runs of a parameter sweep (Hydra-style). Points are deterministic: the same inputs give the same
+// runs, with the same override text, so identical points hash to identical configs.
+//
+// Section format (every key optional):
+//   sweep:
+//     mode: grid              # grid (default) | zip | random | lhs
+//     parameters:             # dotted experiment keys (experimentKeys()), in axis order
+//       stabilizer.dcm.kp: [1, 3, 5]                 # a list of values
+//       scene.step_height_m: "range(0.10, 0.25, 0.05)"  # start, stop (excluded), step
+//       stabilizer.dcm.ki: "linspace(0, 20, 5)"      # n values, both ends included
+//       stabilizer.mpc.jerk_weight: "logspace(-3, 0, 4)"  # 10^a .. 10^b, n values, both ends
+//       stabilizer.admittance.com_x: {low: 0, high: 30}   # random/lhs only: uniform in [low, high]
+//       stabilizer.dcm.kz: {low: 0.1, high: 10, log: true}  # random/lhs only: log-uniform
+//     samples: 20             # random and lhs only (required there): number of points
+//     seed: 0                 # sampling seed of random and lhs (default 0)
+//     replicates: 1           # runs per point, with derived seeds (default 1)
+// A scalar value is parsed like a command-line value ("1,3,5", "range(...)", or one value).
+//
+// Values:
+//   - range(a, b, step) follows Python: a, a + step, ... while strictly before b (b is excluded);
+//     step 0 is an error, and so is a step whose sign gives no value. Values are computed as
+//     a + k * step (never accumulated) and rounded to 15 significant digits, so
+//     range(0.10, 0.25, 0.05) is exactly 0.1, 0.15, 0.2 and the end test is made on the rounded value.
+//   - linspace(a, b, n): n >= 1 values a + i (b - a) / (n - 1), both ends exact; logspace(a, b, n):
+//     10^v for the same v. Both rounded to 15 significant digits like range.
+//   - Numbers are printed canonically (jsonNumber: shortest round-trip), so "0.10" and "0.1" give the
+//     same override text. Other values (names, booleans) are kept as written.
+//
+// Modes (axis order: section parameters in file order, then new command-line axes in order):
+//   - grid: cartesian product; the first axis varies slowest, the last fastest.
+//   - zip: point i takes value i of every axis; all axes must have the same length.
+//   - random: `samples` points; each coordinate drawn uniform (or log-uniform) in [low, high], or a
+//     value drawn uniformly from a list axis. Draws come from std::mt19937_64(seed), one 64-bit word
+//     per coordinate, sample by sample and axis by axis, mapped to [0, 1) as (word >> 11) * 2^-53
+//     (no std:: distributions: their output differs between standard libraries).
+//   - lhs: Latin hypercube of `samples` points: for each axis a seeded permutation assigns sample i
+//     to stratum perm[i] of N equal strata of [0, 1), then a jitter within the stratum. Draws: the
+//     permutations axis by axis (Fisher-Yates, bounded integers by rejection), then the jitters sample
+//     by sample, axis by axis. A list axis maps u in [0, 1) to value floor(u * size).
+//   Log-uniform mapping uses std::log/std::exp, the one step that relies on the C math library.
+//
+// Replicates: each point is repeated K times, consecutively. Replicate 0 keeps the point's
+// simulation.seed; replicate r > 0 gets a seed hashed from (that seed, r) with splitmix64, the same for
+// every point (paired comparisons). With K > 1 every run's overrides end with simulation.seed=S; with
+// K = 1 no seed override is added, so a one-point sweep hashes like a plain `stairlab run`.
+//
+// Command-line words (key=value):
+//   - a value with a comma, a range/linspace/logspace call, or a [list] is an axis; it replaces a
+//     section axis of the same key in place, or is appended as a new axis;
+//   - any other value is a fixed override applied to every run, and removes an axis of that key;
+//   - sweep.mode, sweep.samples, sweep.seed and sweep.replicates set the section's options.
+//   List-of-strings keys (robot.locked_joints) take their value as one fixed override.
+//
+// Validation: every error is one line "SOURCE: ..." naming the experiment file (section problems)
+// or "command line" (words), the key and the expected form. Every distinct list value (and low and
+// high of sampled axes) is loaded once through loadExperiment, then every point, so the existing
+// type and range checks report the offending value or point.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runner/ExperimentConfig.h"
+
+namespace stairlab {
+
+struct SweepPoint {
+  std::vector<std::string> overrides;  // "a.b=value", canonical text, in axis order (+ simulation.seed)
+  unsigned seed = 0;                   // the run's simulation.seed
+  int replicate = 0;                   // 0 .. replicates - 1
+  int index = 0;                       // position in SweepSpec::points (0-based run number)
+  int design = 0;                      // parameter combination, shared by the replicates of a point
+};
+
+struct SweepSpec {
+  std::string mode;                          // grid | zip | random | lhs
+  std::vector<std::string> fixed_overrides;  // applied to every run, before the point's overrides
+  std::vector<SweepPoint> points;
+  int replicates = 1;
+};
+
+// `base` is the experiment loaded without overrides (its `sweep` section, `source` path and seed are
+// used); `cli_args` are the command line's key=value words; `source` names the experiment file in
+// messages (base.source when empty). Throws YamlConfigError with a one-line message.
+SweepSpec expandSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args,
+                      const std::string& source);
+
+// The overrides of one run: the fixed overrides, then the point's.
+std::vector<std::string> runOverrides(const SweepSpec& spec, const SweepPoint& point);
+
+// One line for --dry-run: "#3 stabilizer.dcm.kp=3 scene.step_height_m=0.15 (seed 0)", with the
+// replicate when it is not 0 ("(replicate 1, seed 1234)"); "(no overrides)" for an empty point.
+std::string describePoint(const SweepPoint& point);
+
+}  // namespace stairlab
