@@ -7,7 +7,7 @@ scene: assets/scenes/flat.yaml
 gait:
   footsteps: flat
   num_flat_steps: 10
-  step_length_m: 0.2
+  flat_step_length_m: 0.2
   single_support_s: 0.8
   double_support_s: 0.2
   swing_height_m: 0.04

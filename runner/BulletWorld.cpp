@@ -143,6 +143,7 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
     const double x0 = scene.first_riser_x_m + (k - 1) * scene.step_length_m;
     const double depth = k == scene.num_steps ? scene.landing_length_m : scene.step_length_m;
     const double height = k * scene.step_height_m;
+    if (height <= 0.0) continue;  // a zero rise leaves flat ground
     addStaticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
   }
 

@@ -242,9 +242,11 @@ void validateExperiment(ExperimentConfig& c, const Origins& origins) {
   check.require(g.swing.takeoff_duration_s + g.swing.landing_duration_s < g.plan.single_support_s,
                 "gait.takeoff_duration_s", g.swing.takeoff_duration_s,
                 "takeoff_duration_s + landing_duration_s < single_support_s");
+  for (const auto& [key, value] : std::initializer_list<Named>{{"gait.com_lift_before_s", g.com_lift.com_lift_before_s},
+                                                               {"gait.com_lift_after_s", g.com_lift.com_lift_after_s}})
+    check.require(value >= 0, key, value, "a duration >= 0 s");
   for (const auto& [key, value] : std::initializer_list<Named>{{"gait.takeoff_height_ratio", g.swing.takeoff_height_ratio},
-                                   {"gait.landing_height_ratio", g.swing.landing_height_ratio},
-                                   {"gait.com_lift_start_fraction", g.com_lift.com_lift_start_fraction}})
+                                   {"gait.landing_height_ratio", g.swing.landing_height_ratio}})
     check.require(value >= 0 && value < 1, key, value, "a fraction in [0, 1)");
 
   // Groups with their own validate() are checked by it; the others here.

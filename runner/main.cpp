@@ -11,6 +11,8 @@
 #include "runner/HalfSitting.h"
 #include "runner/Json.h"
 #include "runner/PlotCommand.h"
+#include "runner/QueryCommands.h"
+#include "runner/SweepCommand.h"
 #include "runner/Stand.h"
 #include "runner/YamlConfig.h"
 
@@ -180,10 +182,49 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "output directory")->capture_default_str();
   plot->add_option("--labels", plot_labels, "comma-separated labels of the traces (comparison figure)");
 
+  CLI::App* sweep = app.add_subcommand("sweep", "Run an experiment's sweep (and command-line axes) in parallel into an SQLite database, resumable");
+  SweepOptions sweep_options;
+  sweep->add_option("experiment", sweep_options.experiment_path, "experiment file (YAML) with an optional sweep: section")->required();
+  sweep->add_option("overrides", sweep_options.args,
+                    "key=value (fixed) or key=a,b,c / range(a,b,step) / linspace(a,b,n) / logspace(a,b,n) (sweep axes)");
+  sweep->add_option("--db", sweep_options.db_path, "results database, e.g. results/NAME.db");
+  sweep->add_option("--jobs", sweep_options.jobs, "parallel runs (default: the number of cores)");
+  sweep->add_flag("--dry-run", sweep_options.dry_run, "print the number of runs and the first few, run nothing");
+  sweep->add_flag("--retry-failed", sweep_options.retry_failed, "run again the points whose run errored");
+  sweep->add_flag("--fail-fast", sweep_options.fail_fast, "stop starting runs at the first error");
+
+  CLI::App* query = app.add_subcommand("query", "Run an SQL query on a results database (read-only); aligned table, CSV or JSON");
+  std::string query_db, query_sql;
+  bool query_csv = false, query_json = false;
+  query->add_option("db", query_db, "results database")->required();
+  query->add_option("sql", query_sql, "SQL, e.g. \"SELECT kp, step_height_m, dcm_error_rms_m FROM results WHERE fell = 0\"")->required();
+  auto* csv_flag = query->add_flag("--csv", query_csv, "print CSV");
+  query->add_flag("--json", query_json, "print JSON")->excludes(csv_flag);
+
+  CLI::App* export_cmd = app.add_subcommand("export", "Write the results view (one row per run) to a CSV file");
+  std::string export_db, export_csv, export_where;
+  export_cmd->add_option("db", export_db, "results database")->required();
+  export_cmd->add_option("--csv", export_csv, "output CSV file")->required();
+  export_cmd->add_option("--where", export_where, "SQL condition on the results view, e.g. \"fell = 0 AND kp > 3\"");
+
+  CLI::App* runs = app.add_subcommand("runs", "Summarise a results database: runs by status, best runs by DCM error");
+  std::string runs_db;
+  runs->add_option("db", runs_db, "results database")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (model->parsed()) return commandModel(urdf, half_sitting, model_json);
     if (stand->parsed()) return commandStand(urdf, half_sitting, scene, duration_s, stand_json, out_path);
+    if (sweep->parsed()) {
+      if (sweep_options.db_path.empty() && !sweep_options.dry_run) {
+        std::fprintf(stderr, "stairlab: sweep: --db is required (e.g. --db results/NAME.db)\n");
+        return 2;
+      }
+      return runSweepCommand(sweep_options);
+    }
+    if (query->parsed()) return runQueryCommand(query_db, query_sql, query_csv ? "csv" : query_json ? "json" : "table");
+    if (export_cmd->parsed()) return runExportCommand(export_db, export_csv, export_where);
+    if (runs->parsed()) return runRunsCommand(runs_db);
     if (plot->parsed()) return runPlotCommand(plot_traces, plot_out, plot_labels);
     if (bench->parsed()) return runBenchCommand(bench_json, bench_seconds);
     if (run->parsed()) return commandRun(experiment_path, overrides, run_json, trace_path, run_out);

@@ -98,7 +98,9 @@ FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait) 
   if (stairs.num_steps < 1) {
     throw std::invalid_argument("makeStairPlan: num_steps = " + std::to_string(stairs.num_steps));
   }
-  requirePositive("makeStairPlan", "step_height_m", stairs.step_height_m);
+  // A zero rise is allowed: the same footsteps on flat ground (the sweeps' baseline height).
+  if (!(stairs.step_height_m >= 0.0) || !std::isfinite(stairs.step_height_m))
+    throw std::invalid_argument("makeStairPlan: step_height_m = " + std::to_string(stairs.step_height_m));
   requirePositive("makeStairPlan", "step_length_m", stairs.step_length_m);
   if (!std::isfinite(stairs.start_x_m)) {
     throw std::invalid_argument("makeStairPlan: start_x_m = " + std::to_string(stairs.start_x_m));

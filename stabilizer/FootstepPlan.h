@@ -45,7 +45,7 @@ void visitFields(GaitConfig& c, V&& v) {
   v("com_height_m", c.com_height_m);
   v("foot_spacing_m", c.foot_spacing_m);
   v("stair_mode", c.stair_mode);
-  v("step_length_m", c.step_length_m);
+  v("flat_step_length_m", c.step_length_m);  // `scene.step_length_m` is the stair run
   v("num_flat_steps", c.num_flat_steps);
   v("first_swing_foot", c.first_swing_foot);
 }
@@ -63,8 +63,8 @@ struct StairGeometry {
   double start_x_m = 0.16;       // first riser x minus the feet's start x [m]
 };
 
-// Keys carry a "stair_" prefix: leaf keys are unique across the whole config and GaitConfig
-// already owns "step_length_m".
+// Keys carry a "stair_" prefix: leaf keys are unique across the whole config and the scene
+// already owns "step_length_m" (experiments build the stairs from the scene's keys).
 template <class V>
 void visitFields(StairGeometry& c, V&& v) {
   v("stair_num_steps", c.num_steps);

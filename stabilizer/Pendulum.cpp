@@ -63,40 +63,4 @@ PendulumState integrateConstantJerk(const PendulumState& state, const Eigen::Vec
   return next;
 }
 
-ComHeightReference comLiftReference(double time_s, double single_support_duration_s,
-                                    double from_surface_z_W_m, double to_surface_z_W_m,
-                                    double com_height_m, const ComLiftConfig& config) {
-  const double T = single_support_duration_s;
-  if (!(T > 0.0) || !std::isfinite(T)) {
-    throw std::invalid_argument("comLiftReference: single_support_duration_s = " +
-                                std::to_string(T));
-  }
-  const double f = config.com_lift_start_fraction;
-  if (!(f >= 0.0 && f < 1.0)) {
-    throw std::invalid_argument("comLiftReference: com_lift_start_fraction = " +
-                                std::to_string(f));
-  }
-  const double t_start = f * T;
-  const double lift_duration = T - t_start;
-  const double t = std::clamp(time_s, 0.0, T);
-  const double rise = to_surface_z_W_m - from_surface_z_W_m;
-
-  ComHeightReference ref;
-  ref.height_W_m = from_surface_z_W_m + com_height_m;
-  if (t <= t_start) {
-    return ref;
-  }
-  // Quintic smoothstep s(u) = 10u³ − 15u⁴ + 6u⁵: s, s' and s'' are 0 at u = 0, s = 1 and
-  // s' = s'' = 0 at u = 1.
-  const double u = (t - t_start) / lift_duration;
-  const double u2 = u * u, u3 = u2 * u;
-  const double s = u3 * (10.0 - 15.0 * u + 6.0 * u2);
-  const double ds = 30.0 * u2 * (1.0 - u) * (1.0 - u);
-  const double dds = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
-  ref.height_W_m += rise * s;
-  ref.velocity_mps = rise * ds / lift_duration;
-  ref.acceleration_mps2 = rise * dds / (lift_duration * lift_duration);
-  return ref;
-}
-
 }  // namespace stairlab

@@ -45,41 +45,11 @@ PendulumState integrateConstantZmp(const PendulumState& state, const Eigen::Vect
 PendulumState integrateConstantJerk(const PendulumState& state, const Eigen::Vector3d& jerk_W,
                                     double dt_s);
 
-// When the CoM rises during a step up. The LIPM assumes a constant CoM height; raising it from h
-// above the lower surface to h above the upper one takes a vertical acceleration that pushes the
-// horizontal ZMP backwards (paper, Results). The paper delays the lift to the end of the step.
-// We lift during the single support on the upper (stance) foot, from start_fraction * T_ss to the
-// end of single support, on a quintic (minimum-jerk) profile with zero vertical velocity and
-// acceleration at both ends, so c̈_z is continuous and the stance leg holds a bent knee until then.
-// Default 0.6: the first 60 % of single support (0.84 s of the paper's 1.4 s, past the 0.42 s
-// takeoff phase of the swing foot) is at constant height, where the LIPM is exact; the remaining
-// 0.56 s keeps the peak vertical acceleration at 5.77 Δz / (0.4 T_ss)² ≈ 3.4 m/s² for Δz = 18.5 cm.
-// Later starts lengthen the bent-knee phase (the knee torque the paper mentions) and raise that
-// peak quadratically in 1 / (1 − fraction).
-struct ComLiftConfig {
-  double com_lift_start_fraction = 0.6;  // fraction of single support before the CoM rises, [0, 1)
-};
-
-template <class V>
-void visitFields(ComLiftConfig& c, V&& v) {
-  v("com_lift_start_fraction", c.com_lift_start_fraction);
-}
-
 // CoM height reference in W: height [m], vertical velocity [m/s], vertical acceleration [m/s²].
 struct ComHeightReference {
   double height_W_m = 0.0;
   double velocity_mps = 0.0;
   double acceleration_mps2 = 0.0;
 };
-
-// Reference at time_s [s] since the start of a single support phase of duration
-// single_support_duration_s [s] whose stance foot stands on to_surface_z_W_m [m] (W height), the
-// previous support being on from_surface_z_W_m [m]. The CoM is com_height_m [m] (GaitConfig's
-// h) above from_surface before the lift and above to_surface at the end of single support; time_s
-// is clamped to [0, T_ss]. A step down (to < from) uses the same profile. Throws
-// std::invalid_argument for T_ss <= 0 or a start fraction outside [0, 1).
-ComHeightReference comLiftReference(double time_s, double single_support_duration_s,
-                                    double from_surface_z_W_m, double to_surface_z_W_m,
-                                    double com_height_m, const ComLiftConfig& config);
 
 }  // namespace stairlab

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "stabilizer/Admittance.h"
+#include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/DcmFeedback.h"
 #include "stabilizer/DcmObserver.h"
 #include "stabilizer/FootstepPlan.h"
@@ -20,16 +21,12 @@ namespace stairlab {
 struct WalkingConfig {
   double chest_pitch_rad = 0.2;                  // chest task target (controller-facts: 0.2 on stairs, 0.1 walking)
   double com_admittance_offset_limit_m = 0.05;   // bound on the integrated CoM admittance shift (x, y)
-  double com_lift_before_s = 0.3;  // CoM lift starts this long before the double support that moves the weight up
-  double com_lift_after_s = 0.6;   // and ends this long after it (delayed into the next single support)
 };
 
 template <class V>
 void visitFields(WalkingConfig& c, V&& v) {
   v("chest_pitch_rad", c.chest_pitch_rad);
   v("com_admittance_offset_limit_m", c.com_admittance_offset_limit_m);
-  v("com_lift_before_s", c.com_lift_before_s);
-  v("com_lift_after_s", c.com_lift_after_s);
 }
 
 struct StabilizerConfig {

@@ -47,20 +47,12 @@ WalkingController::WalkingController(const RobotModel& model, const FootstepPlan
         ik.ik_dt_s = control_period_s;
         return ik;
       }(), Configuration(model)),
+      com_height_(makeComHeightPlan(plan, gait.plan.com_height_m, gait.com_lift)),
       targets_rad_(half_sitting) {
   validate(config.dcm);
   validate(config.admittance);
   validate(config.observer);
   preview_.resize(config.mpc.mpc_horizon_steps);
-  const auto& c = plan.contacts;
-  initial_surface_z_m_ = std::min(c[0].pose_W.translation().z(), c[1].pose_W.translation().z());
-  for (int k = 0; k < plan.numPhases(); ++k) {
-    const GaitPhase phase = phaseAt(plan, k == 0 ? 0.0 : plan.phase_end_s[k - 1]);
-    if (phase.kind != PhaseKind::kDoubleSupport) continue;
-    const double dz = c[phase.step + 1].pose_W.translation().z() - c[phase.step].pose_W.translation().z();
-    if (std::abs(dz) < 1e-6) continue;
-    lifts_.push_back({phase.start_s - config.walking.com_lift_before_s, phase.end_s + config.walking.com_lift_after_s, dz});
-  }
   ik_.posture().target_rad = half_sitting;
 }
 
@@ -88,29 +80,6 @@ WalkingController::ZmpReference WalkingController::zmpReferenceAt(double t_s) co
       break;
   }
   ref.support = supportPolygon(soleOf(c[phase.left_contact]), soleOf(c[phase.right_contact]));
-  return ref;
-}
-
-ComHeightReference WalkingController::comHeightAt(double t_s) const {
-  // LIPM height h above the surface under the CoM, which moves from one tread to the next with
-  // the weight, during the double support where the new support foot takes the load, spread and
-  // delayed into the following single support (the paper's mitigation, Sec. IV-B).
-  ComHeightReference ref;
-  ref.height_W_m = initial_surface_z_m_ + gait_.plan.com_height_m;
-  for (const ComLift& lift : lifts_) {
-    if (t_s >= lift.end_s) {
-      ref.height_W_m += lift.delta_z_m;
-      continue;
-    }
-    if (t_s <= lift.start_s) break;
-    const double T = lift.end_s - lift.start_s;
-    const double s = (t_s - lift.start_s) / T;
-    const double s3 = s * s * s;
-    ref.height_W_m += lift.delta_z_m * s3 * (10.0 - 15.0 * s + 6.0 * s * s);
-    ref.velocity_mps = lift.delta_z_m * 30.0 * s * s * (1.0 - s) * (1.0 - s) / T;
-    ref.acceleration_mps2 = lift.delta_z_m * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (T * T);
-    break;
-  }
   return ref;
 }
 
@@ -169,7 +138,7 @@ const Eigen::VectorXd& WalkingController::step(const ControllerInput& input) {
     next_mpc_time_s_ += config_.mpc.mpc_sampling_s;
   }
   const HorizontalComState pattern = mpc_.stateAt(time_s_);
-  const ComHeightReference height = comHeightAt(time_s_);
+  const ComHeightReference height = comHeightAt(com_height_, time_s_);
   const Eigen::Vector3d com_ref(pattern.com_W.x(), pattern.com_W.y(), height.height_W_m);
   const Eigen::Vector3d comd_ref(pattern.comd_W.x(), pattern.comd_W.y(), height.velocity_mps);
   const Eigen::Vector3d comdd_ref(pattern.comdd_W.x(), pattern.comdd_W.y(), height.acceleration_mps2);

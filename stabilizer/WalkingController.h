@@ -5,10 +5,9 @@
 // controllers run side by side; nothing is allocated per cycle after construction.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Dense>
 
+#include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/DcmObserver.h"
 #include "stabilizer/FootstepPlan.h"
 #include "stabilizer/StabilizerConfig.h"
@@ -83,7 +82,6 @@ class WalkingController {
     SupportPolygon support;
   };
   ZmpReference zmpReferenceAt(double t_s) const;
-  ComHeightReference comHeightAt(double t_s) const;
   void solvePattern();
   const Eigen::Isometry3d& contactPose(int contact) const { return plan_.contacts[contact].pose_W; }
 
@@ -106,13 +104,7 @@ class WalkingController {
   WholeBodyIk ik_;
   SwingFootTrajectory swing_;
   int swing_phase_index_ = -1;
-  // CoM lifts (and descents): a quintic change of the surface height under the CoM, centred on
-  // each double support whose new support foot stands higher (or lower) than the previous one.
-  struct ComLift {
-    double start_s, end_s, delta_z_m;
-  };
-  std::vector<ComLift> lifts_;
-  double initial_surface_z_m_ = 0.0;
+  ComHeightPlan com_height_;
 
   Eigen::Vector3d com_offset_W_ = Eigen::Vector3d::Zero();   // CoM admittance, integrated
   Eigen::Vector3d comd_offset_W_ = Eigen::Vector3d::Zero();

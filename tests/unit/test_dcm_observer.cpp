@@ -2,10 +2,7 @@
 // configuration by forward kinematics, and against closed forms: the first-order filter response,
 // xi = c + cdot / omega, and the ZMP of point forces at chosen CoPs (the fz-weighted CoP mean).
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <string>
 #include <tuple>
@@ -16,17 +13,7 @@
 
 #include "stabilizer/DcmObserver.h"
 #include "stabilizer/Pendulum.h"
-
-// Counts heap allocations so a test can check that update() makes none.
-std::atomic<long> g_allocations{0};
-
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/AllocationCounter.h"
 
 namespace stairlab {
 namespace {
@@ -412,6 +399,7 @@ TEST(DcmObserver, RejectsBadInputWithMessage) {
 
 // CONVENTIONS: nothing allocates in the control cycle after construction.
 TEST(DcmObserver, UpdateDoesNotAllocate) {
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "allocation counting needs glibc";
   const RobotModel model = loadRobotModel(kUrdf);
   std::mt19937 rng(31);
   const Configuration q = tiltedConfiguration(model, rng);
@@ -419,12 +407,18 @@ TEST(DcmObserver, UpdateDoesNotAllocate) {
   DcmObserverInput in = syntheticInput(model, q, t);
   in.left_wrench_sensor << 1.0, -2.0, 0.1, 3.0, 2.0, 200.0;
   DcmObserver observer(model);
-  const long before = g_allocations.load();
+  testing::AllocationScope scope;
   for (int k = 0; k < 10; ++k) {
     in.left_contact_W.translation().x() += 0.001;
     observer.update(in, kDt);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(scope.count(), 0);
+  // The counter itself works: it sees operator new and Eigen's malloc.
+  const std::vector<int> probe_new(100);
+  const long after_new = scope.count();
+  EXPECT_GE(after_new, 1);
+  const Eigen::VectorXd probe_eigen = Eigen::VectorXd::Zero(100);
+  EXPECT_GE(scope.count(), after_new + 1);
 }
 
 // Circular mean: headings of ±3.1 rad average to π, not 0.

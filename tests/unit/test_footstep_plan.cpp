@@ -1,34 +1,18 @@
 #include "stabilizer/FootstepPlan.h"
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
-#include <new>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-}  // namespace
-
-// Counts heap allocations so that a test can assert the lookups allocate nothing.
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/AllocationCounter.h"
 
 namespace stairlab {
 namespace {
@@ -365,18 +349,23 @@ TEST(FootstepPlan, PressureRatioIsContinuousOverThePlan) {
 }
 
 TEST(FootstepPlan, LookupsDoNotAllocate) {
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "allocation counting needs glibc";
   const FootstepPlan plan = makeStairPlan(StairGeometry{}, GaitConfig{});
   double sum = 0.0;
-  const long before = g_allocations.load();
+  testing::AllocationScope scope;
   for (double t = -0.5; t < plan.duration_s() + 0.5; t += 0.005) {
     const GaitPhase phase = phaseAt(plan, t);
     sum += pressureRatio(plan, phase) + phase.progress;
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(scope.count(), 0);
   EXPECT_GT(sum, 0.0);
-  // The counter itself works: a copy of the contacts allocates.
+  // The counter itself works: a copy of the contacts (operator new) and an Eigen vector (malloc)
+  // allocate.
   const std::vector<Contact> copy = plan.contacts;
-  EXPECT_GT(g_allocations.load(), before);
+  const long after_copy = scope.count();
+  EXPECT_GE(after_copy, 1);
+  const Eigen::VectorXd probe_eigen = Eigen::VectorXd::Zero(100);
+  EXPECT_GE(scope.count(), after_copy + 1);
 }
 
 TEST(FootstepPlan, BadInputIsRejectedWithItsValue) {

@@ -4,38 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-// Global allocation counter, armed only around the calls under test.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<int> g_num_allocations{0};
-
-// Out of line so that GCC does not pair the inlined free() with operator new (a false
-// -Wmismatched-new-delete).
-[[gnu::noinline]] void* allocateBlock(std::size_t size) {
-  if (g_count_allocations.load()) ++g_num_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-[[gnu::noinline]] void freeBlock(void* p) { std::free(p); }
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (void* p = allocateBlock(size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { freeBlock(p); }
-void operator delete(void* p, std::size_t) noexcept { freeBlock(p); }
+#include "tests/AllocationCounter.h"
 
 namespace stairlab {
 namespace {
@@ -600,6 +578,15 @@ TEST(ModelPredictiveControl, RejectsPreviewOfWrongSize) {
 
 // Nothing allocates per solve once the controller is constructed (first solve included).
 TEST(ModelPredictiveControl, SolveDoesNotAllocate) {
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "allocation counting needs glibc";
+  {  // the counter itself works: it sees operator new and Eigen's malloc
+    testing::AllocationScope scope;
+    const std::vector<int> probe_new(100);
+    const long after_new = scope.count();
+    EXPECT_GE(after_new, 1);
+    const Eigen::VectorXd probe_eigen = Eigen::VectorXd::Zero(100);
+    EXPECT_GE(scope.count(), after_new + 1);
+  }
   const MpcConfig config;
   ModelPredictiveControl mpc(config, kComHeight_m);
   const HandPlan plan = straightWalk(0.4);
@@ -608,14 +595,13 @@ TEST(ModelPredictiveControl, SolveDoesNotAllocate) {
   HorizontalComState state;
   for (double t0 : {0.0, 0.1, 0.2}) {
     fillPreview(plan, t0, state, config.mpc_sampling_s, preview);
-    g_num_allocations = 0;
-    g_count_allocations = true;
+    testing::AllocationScope scope;
     const QpStatus status = mpc.solve(preview);
     const HorizontalComState s = mpc.stateAt(t0 + 0.05);
-    g_count_allocations = false;
+    const long allocations = scope.count();
     EXPECT_EQ(status, QpStatus::kSolved);
     EXPECT_TRUE(s.com_W.allFinite());
-    EXPECT_EQ(g_num_allocations.load(), 0) << "t0 " << t0;
+    EXPECT_EQ(allocations, 0) << "t0 " << t0;
     state = mpc.sampleStates()[1];
   }
 }

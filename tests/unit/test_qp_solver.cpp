@@ -7,27 +7,14 @@
 #include <libalglib/optimization.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-// Counts heap allocations (Eigen and operator new both go through malloc) while enabled.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) noexcept {
-  if (g_count_allocations.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  return __libc_malloc(size);
-}
+#include "tests/AllocationCounter.h"
 
 namespace stairlab {
 namespace {
@@ -788,13 +775,15 @@ TEST(QpSolver, SolveWithFactorMatchesSolve) {
 }
 
 TEST(QpSolver, NoAllocationAfterReserve) {
-  {  // the counter itself sees Eigen allocations
-    g_allocations = 0;
-    g_count_allocations = true;
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "allocation counting needs glibc";
+  {  // the counter itself sees operator new and Eigen allocations
+    testing::AllocationScope scope;
+    const std::vector<int> probe_new(100);
+    const long after_new = scope.count();
+    ASSERT_GE(after_new, 1);
     VectorXd probe(100);
     probe.setZero();
-    g_count_allocations = false;
-    ASSERT_GT(g_allocations.load(), 0);
+    ASSERT_GE(scope.count(), after_new + 1);
   }
   std::mt19937 rng(15);
   std::vector<QpProblem> problems;
@@ -807,16 +796,14 @@ TEST(QpSolver, NoAllocationAfterReserve) {
   solver.solve(problems[0], sol_mpc);  // sizes the solution vectors
   solver.solve(wrench[0], sol_wrench);
   const MatrixXd L = problems[0].H.llt().matrixL();
-  g_allocations = 0;
-  g_count_allocations = true;
+  testing::AllocationScope scope;
   int solved = 0;
   for (int i = 0; i < 20; ++i) {
     solved += solver.solve(problems[i], sol_mpc) == QpStatus::kSolved;
     solved += solver.solve(wrench[i], sol_wrench) == QpStatus::kSolved;
   }
   solved += solver.solveWithFactor(problems[0], L, sol_mpc) == QpStatus::kSolved;
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(scope.count(), 0);
   EXPECT_EQ(solved, 41);
 }
 

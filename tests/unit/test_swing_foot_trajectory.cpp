@@ -3,11 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
-#include <new>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -15,23 +12,7 @@
 #include <vector>
 
 #include "stabilizer/FootstepPlan.h"
-
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-}  // namespace
-
-// Counts heap allocations so that a test can assert evaluate() allocates nothing.
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/AllocationCounter.h"
 
 namespace stairlab {
 namespace {
@@ -311,17 +292,22 @@ TEST(SwingFootTrajectory, OneFootPerTreadSwingsClearTheNosings) {
 }
 
 TEST(SwingFootTrajectory, EvaluateDoesNotAllocate) {
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "allocation counting needs glibc";
   const Case c = randomCases(1).front();
   const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m);
   double sum = 0.0;
-  const long before = g_allocations.load();
+  testing::AllocationScope scope;
   for (double t = 0.0; t <= kSingleSupport; t += 0.005) {
     sum += trajectory.evaluate(t).velocity_W.norm();
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(scope.count(), 0);
   EXPECT_GT(sum, 0.0);
-  const std::vector<double> copy(3, sum);  // the counter itself works
-  EXPECT_GT(g_allocations.load(), before);
+  // The counter itself works: it sees operator new and Eigen's malloc.
+  const std::vector<double> copy(3, sum);
+  const long after_copy = scope.count();
+  EXPECT_GE(after_copy, 1);
+  const Eigen::VectorXd probe_eigen = Eigen::VectorXd::Zero(100);
+  EXPECT_GE(scope.count(), after_copy + 1);
 }
 
 TEST(SwingFootTrajectory, DefaultConstructedHoldsTheIdentity) {

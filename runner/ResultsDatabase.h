@@ -1,0 +1,166 @@
+// The results database of `stairlab sweep`: one SQLite file holding every experiment file, every
+// run's resolved config, and each run's parameters and metrics, so sweeps resume, never run a point
+// twice, and are queried with plain SQL (`sqlite3 results/x.db "SELECT ... FROM results"`).
+//
+// Schema version 1 (PRAGMA user_version = 1; WAL journal; foreign keys on). Times are UTC
+// ISO-8601 with milliseconds ("2025-01-31T12:00:00.123Z").
+//
+//   experiments  one row per distinct experiment file (name, content hash)
+//     id INTEGER PRIMARY KEY, name TEXT, file_path TEXT (as given), file_content TEXT (the YAML),
+//     file_hash TEXT (SHA-256 hex of file_content), created_at TEXT (first sweep),
+//     git_commit TEXT (HEAD of the stairlab checkout at that sweep, or 'unknown'),
+//     git_dirty INTEGER (1 = uncommitted changes, 0 = clean, NULL = unknown), host TEXT,
+//     stairlab_version TEXT, bullet_version TEXT ("3.24"), compiler TEXT (__VERSION__);
+//     UNIQUE(name, file_hash)
+//   runs         one row per (experiment, resolved config)
+//     id INTEGER PRIMARY KEY, experiment_id INTEGER REFERENCES experiments,
+//     config_hash TEXT (configHash(config_json)), config_json TEXT (every leaf, flat JSON),
+//     seed INTEGER, status TEXT CHECK IN ('queued', 'running', 'done', 'error', 'interrupted'),
+//     error TEXT (one line, status error), started_at TEXT, ended_at TEXT,
+//     host TEXT, pid INTEGER (the process that claimed it); UNIQUE(experiment_id, config_hash)
+//   parameters   one row per run and dotted config key (written when the run is done)
+//     run_id INTEGER REFERENCES runs, key TEXT ("stabilizer.dcm.kp"), value_text TEXT (as
+//     `stairlab run` printed it), value_real REAL (the number; NULL when not numeric);
+//     PRIMARY KEY(run_id, key)
+//   metrics      one row per run and metric (written when the run is done)
+//     run_id INTEGER REFERENCES runs, name TEXT ("dcm_error_rms_m"), value_real REAL (numbers),
+//     value_text TEXT (strings such as fall_reason); PRIMARY KEY(run_id, name)
+//   result_columns  the results view's columns, one per parameter key and metric name ever seen
+//     source TEXT ('parameter' | 'metric'), key TEXT, column_name TEXT UNIQUE COLLATE NOCASE;
+//     PRIMARY KEY(source, key)
+//   results      VIEW, one row per run: run_id, experiment (name), status, seed, config_hash, then
+//     one typed column per parameter and per metric, named by the key's last component (kp,
+//     step_height_m, dcm_error_rms_m, fell, ...): REAL when numeric, else TEXT, NULL when absent.
+//     A name already taken (by a fixed column or an earlier key) gets its parent group as prefix
+//     ("simulation.seed" -> simulation_seed; a metric clashing with a parameter -> metrics_NAME);
+//     a column keeps its name once given. Recreated inside finishRun when a new key appears.
+//
+// Concurrency: several processes (even several sweeps) may share one file. Each write is one
+// BEGIN IMMEDIATE transaction (busy timeout 30 s, then retried), so a run is either done with all
+// its parameters and metrics or not done at all. synchronous = NORMAL (WAL's usual setting): a
+// killed process loses nothing committed; a power cut may lose the last commits, never half of one. Open one ResultsDatabase per process; never use an
+// open one across fork().
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace stairlab {
+
+// An experiment file as a sweep read it. file_hash empty: computed from file_content.
+struct ExperimentInfo {
+  std::string name;
+  std::string file_path;
+  std::string file_content;
+  std::string file_hash;
+};
+
+// Where and with what the results were produced; recorded with each new experiment row.
+struct Provenance {
+  std::string git_commit = "unknown";  // `git rev-parse HEAD` in STAIRLAB_SOURCE_DIR
+  int git_dirty = -1;                  // 1 dirty, 0 clean, -1 unknown (stored as NULL)
+  std::string host;
+  std::string stairlab_version;
+  std::string bullet_version;
+  std::string compiler;
+};
+Provenance currentProvenance();
+
+struct RunClaim {
+  enum class Action { kRun, kSkip };
+  int64_t run_id = 0;
+  Action action = Action::kSkip;
+  // The status found before the claim: "" (new row), "done", "running" (by a live process, or
+  // reclaimed from a dead one), "error", "interrupted" or "queued".
+  std::string previous_status;
+};
+
+// One value of a query result, with SQLite's storage class.
+struct QueryCell {
+  enum class Type { kNull, kInteger, kReal, kText, kBlob };
+  Type type = Type::kNull;
+  std::string text;  // integer in decimal, real as the shortest text that round-trips, text as is
+};
+
+struct QueryResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<QueryCell>> rows;
+};
+
+// Thrown for a database that cannot be opened or used (wrong file, wrong version, SQL error);
+// what() is one line naming the file.
+class ResultsDatabaseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ResultsDatabase {
+ public:
+  // Opens `path` for reading and writing, creating the file and schema v1 when it does not exist
+  // (or is empty). Throws ResultsDatabaseError, leaving the file untouched, when the parent
+  // directory is missing, the file is not SQLite, not a stairlab database, or of another version.
+  static ResultsDatabase open(const std::string& path);
+  // Opens an existing stairlab database read-only (the query commands); same checks.
+  static ResultsDatabase openReadOnly(const std::string& path);
+
+  ResultsDatabase(ResultsDatabase&& other) noexcept;
+  ResultsDatabase& operator=(ResultsDatabase&& other) noexcept;
+  ResultsDatabase(const ResultsDatabase&) = delete;
+  ResultsDatabase& operator=(const ResultsDatabase&) = delete;
+  ~ResultsDatabase();
+
+  const std::string& path() const { return path_; }
+
+  // The experiment row for (name, file hash), inserted with the current provenance if absent.
+  int64_t ensureExperiment(const ExperimentInfo& info);
+
+  // In one transaction: no row -> insert as running by this host and pid (kRun); done -> kSkip;
+  // running by a dead process of this host, interrupted or queued -> reclaim (kRun); running by a
+  // live process or another host -> kSkip; error -> kRun if retry_failed, else kSkip.
+  RunClaim claimRun(int64_t experiment, const std::string& config_hash, const std::string& config_json,
+                    unsigned seed, bool retry_failed);
+  // In one transaction: the parameters ("params": {dotted key: text}) and metrics ("metrics":
+  // {name: number|string}) of `stairlab run --json` output, status done, ended_at. Throws (and
+  // writes nothing) when the JSON is malformed or the run is not running.
+  void finishRun(int64_t run, const std::string& result_json);
+  // Status error with a one-line message, or interrupted; ended_at set. No parameters or metrics.
+  void failRun(int64_t run, const std::string& error);
+  void interruptRun(int64_t run);
+
+  // Number of runs of `experiment` in each status; every status is present (0 when none).
+  std::map<std::string, int> statusCounts(int64_t experiment);
+
+  // Runs one SQL statement and returns its columns and rows.
+  QueryResult query(const std::string& sql);
+
+  // SHA-256 (hex) of the config JSON with every "STAIRLAB_SOURCE_DIR/" prefix removed, so the same
+  // config hashes alike in any checkout.
+  static std::string configHash(const std::string& config_json);
+
+ private:
+  ResultsDatabase(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  static ResultsDatabase openChecked(const std::string& path, bool read_only);
+  void exec(const std::string& sql);
+  // exec() retried while another connection holds a lock the busy handler cannot wait for (a
+  // journal-mode change, a read snapshot racing a schema creation).
+  void execRetryingWhileBusy(const std::string& sql);
+  void beginImmediate();
+  void updateResultColumns(const std::vector<std::string>& parameter_keys, const std::vector<std::string>& metric_names);
+
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// SHA-256 of `bytes` as 64 lowercase hex digits (FIPS 180-4).
+std::string sha256Hex(const std::string& bytes);
+
+// `text` as an SQL string literal ('it''s') and as a quoted identifier ("col""name").
+std::string sqlStringLiteral(const std::string& text);
+std::string sqlIdentifier(const std::string& text);
+
+}  // namespace stairlab

@@ -1,0 +1,46 @@
+// `stairlab sweep`: runs every point of an experiment's sweep, each in its own `stairlab run`
+// child process (at most `jobs` at once), and records them in a results database. The parent is the
+// database's only writer; a run is claimed before it starts, so a killed or interrupted sweep
+// resumes where it stopped when started again with the same arguments.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace stairlab {
+
+struct SweepOptions {
+  std::string experiment_path;    // the experiment file (YAML)
+  std::vector<std::string> args;  // command-line words key=value: sweep axes and fixed overrides
+  std::string db_path;            // results database (created with its parent directory if absent)
+  int jobs = 0;                   // child processes at once; 0 = hardware cores
+  bool dry_run = false;           // print the number of runs and the first points; no database
+  bool retry_failed = false;      // run again points whose earlier run ended in error
+  bool fail_fast = false;         // start no run after the first error; running ones finish
+  std::string executable;         // the stairlab binary run by the children; empty = this process's
+};
+
+// What a sweep did. Counts are over the sweep's points: done = completed now or earlier.
+struct SweepSummary {
+  int total = 0;
+  int done = 0;         // status done at the end (executed + skipped as already done)
+  int executed = 0;     // completed by this invocation
+  int skipped = 0;      // not run now: already done, or failed earlier without --retry-failed
+  int failed = 0;       // status error at the end (now or earlier)
+  int interrupted = 0;  // stopped by SIGINT/SIGTERM
+  int not_started = 0;  // never claimed (after an interrupt or --fail-fast)
+  double wall_s = 0.0;      // whole command, validation included
+  double database_s = 0.0;  // time spent inside ResultsDatabase calls
+};
+
+// The command. Every point's config is loaded (validated) before the database is opened, so bad
+// input leaves it untouched. Progress goes to stderr: one updating line on a terminal, one line per
+// finished run otherwise; the summary ends it. Returns the exit code: 0 when every point is done,
+// 1 when some failed ("N runs failed"), 2 on bad input or a bad database (one line on stderr),
+// 130 after SIGINT/SIGTERM (children get SIGTERM; their runs are marked interrupted).
+// With fail_fast, the first error stops the start of new runs; the running children are let finish
+// and recorded, the points never started stay unclaimed for a later resume.
+int runSweepCommand(const SweepOptions& options);
+int runSweepCommand(const SweepOptions& options, SweepSummary& summary);
+
+}  // namespace stairlab

@@ -1,0 +1,648 @@
+// The results database on real SQLite files in a temporary directory: schema and version checks,
+// the claim/finish state machine, the typed results view, concurrent writers (fork), runs killed
+// inside finishRun, and the query/export/runs commands. Checked through the SQLite C API directly.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <LinearMath/btScalar.h>
+#include <gtest/gtest.h>
+
+#include "runner/Json.h"
+#include "runner/QueryCommands.h"
+#include "runner/ResultsDatabase.h"
+
+namespace stairlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/stairlab-db-XXXXXX";
+    path_ = ::mkdtemp(pattern);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+// A second, independent connection through the SQLite C API.
+class Raw {
+ public:
+  explicit Raw(const std::string& path) {
+    EXPECT_EQ(sqlite3_open(path.c_str(), &db_), SQLITE_OK);
+    sqlite3_busy_timeout(db_, 30000);
+  }
+  ~Raw() { sqlite3_close(db_); }
+  void exec(const std::string& sql) {
+    char* message = nullptr;
+    ASSERT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message), SQLITE_OK) << (message ? message : "") << sql;
+  }
+  // The first column of every row, as text ("NULL" for NULL).
+  std::vector<std::string> column(const std::string& sql) {
+    sqlite3_stmt* stmt = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK) << sqlite3_errmsg(db_) << ": " << sql;
+    std::vector<std::string> out;
+    while (stmt && sqlite3_step(stmt) == SQLITE_ROW) {
+      const unsigned char* text = sqlite3_column_text(stmt, 0);
+      out.emplace_back(text ? reinterpret_cast<const char*>(text) : "NULL");
+    }
+    sqlite3_finalize(stmt);
+    return out;
+  }
+  std::string scalar(const std::string& sql) {
+    const std::vector<std::string> rows = column(sql);
+    return rows.empty() ? "<no row>" : rows[0];
+  }
+  sqlite3* get() { return db_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `stairlab run --json` output: params are text, metrics numbers except fall_reason.
+std::string resultJson(double kp, double step_height_m, double dcm_error_rms_m, int fell) {
+  JsonObject params, metrics;
+  params.add("stabilizer.dcm.kp", jsonNumber(kp))
+      .add("scene.step_height_m", jsonNumber(step_height_m))
+      .add("robot.locked_joints", "[]")
+      .add("simulation.seed", "3");
+  metrics.add("fell", fell)
+      .add("fall_reason", fell ? "base height below 0.5 m" : "")
+      .add("dcm_error_rms_m", dcm_error_rms_m)
+      .add("steps_completed", 4);
+  JsonObject out;
+  out.add("status", "done").add("experiment", "fig4").add("params", params).add("metrics", metrics);
+  return out.str();
+}
+
+ExperimentInfo fig4() { return {"fig4", "experiments/fig4.yaml", "name: fig4\n", ""}; }
+
+std::string hashOf(int i) { return ResultsDatabase::configHash("{\"stabilizer.dcm.kp\": " + std::to_string(i) + "}"); }
+
+TEST(Sha256, PublishedTestVectors) {
+  // FIPS 180-2 appendix B examples and the empty message: independent of this implementation.
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(ResultsDatabase, ConfigHashIgnoresTheCheckoutLocation) {
+  const std::string root = STAIRLAB_SOURCE_DIR;
+  const std::string here = "{\"robot.urdf\": \"" + root + "/assets/hrp4/hrp4.urdf\", \"stabilizer.dcm.kp\": 5}";
+  const std::string relative = "{\"robot.urdf\": \"assets/hrp4/hrp4.urdf\", \"stabilizer.dcm.kp\": 5}";
+  EXPECT_EQ(ResultsDatabase::configHash(here), ResultsDatabase::configHash(relative));
+  EXPECT_EQ(ResultsDatabase::configHash(relative), sha256Hex(relative));
+  EXPECT_NE(ResultsDatabase::configHash(relative),
+            ResultsDatabase::configHash("{\"robot.urdf\": \"assets/hrp4/hrp4.urdf\", \"stabilizer.dcm.kp\": 6}"));
+}
+
+TEST(ResultsDatabase, NewFileGetsSchemaVersion1InWalMode) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  { ResultsDatabase::open(path); }
+  Raw raw(path);
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "1");
+  EXPECT_EQ(raw.scalar("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(raw.column("SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name"),
+            (std::vector<std::string>{"experiments", "metrics", "parameters", "result_columns", "results", "runs"}));
+  EXPECT_EQ(raw.column("SELECT name FROM pragma_table_info('results')"),
+            (std::vector<std::string>{"run_id", "experiment", "status", "seed", "config_hash"}));
+  // The CHECK on status is real.
+  EXPECT_NE(sqlite3_exec(raw.get(),
+                         "INSERT INTO experiments VALUES (1, 'a', 'b', 'c', 'd', 'e', 'f', 0, 'h', 'i', 'j', 'k');"
+                         "INSERT INTO runs (experiment_id, config_hash, config_json, seed, status) VALUES (1, 'h', '{}', 0, 'ok')",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  ResultsDatabase again = ResultsDatabase::open(path);  // reopening checks, does not recreate
+  EXPECT_EQ(again.query("SELECT COUNT(*) FROM runs").rows[0][0].text, "0");
+}
+
+TEST(ResultsDatabase, ForeignFilesAreOneLineErrorsAndStayByteIdentical) {
+  TempDir dir;
+  const auto expectError = [](const std::string& path, const std::string& message, bool read_only) {
+    const bool existed = fs::exists(path);
+    const std::string before = existed ? readBytes(path) : "";
+    try {
+      read_only ? ResultsDatabase::openReadOnly(path) : ResultsDatabase::open(path);
+      ADD_FAILURE() << path << " opened";
+    } catch (const ResultsDatabaseError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+    EXPECT_EQ(fs::exists(path), existed) << path;
+    if (existed) {
+      EXPECT_EQ(readBytes(path), before) << path;
+    }
+    EXPECT_FALSE(fs::exists(path + "-wal")) << path;
+  };
+
+  const std::string v7 = dir.file("v7.db");
+  {
+    Raw raw(v7);
+    raw.exec("CREATE TABLE experiments (id INTEGER PRIMARY KEY); PRAGMA user_version = 7");
+  }
+  expectError(v7, v7 + ": results database schema version 7, this stairlab reads version 1", false);
+  expectError(v7, v7 + ": results database schema version 7, this stairlab reads version 1", true);
+
+  const std::string other = dir.file("other.db");
+  {
+    Raw raw(other);
+    raw.exec("CREATE TABLE photos (id INTEGER PRIMARY KEY, path TEXT); INSERT INTO photos VALUES (1, 'a.jpg')");
+  }
+  expectError(other, other + ": not a stairlab results database (SQLite user_version 0, expected 1)", false);
+
+  const std::string text = dir.file("notes.db");
+  std::ofstream(text) << "kp: 5\nthis is not a database\n";
+  expectError(text, text + ": not an SQLite file, expected a stairlab results database (schema version 1)", false);
+
+  const std::string orphan = dir.file("missing/x.db");
+  expectError(orphan, orphan + ": directory " + dir.file("missing") + " does not exist", false);
+  EXPECT_FALSE(fs::exists(dir.file("missing")));
+
+  const std::string absent = dir.file("absent.db");
+  expectError(absent, absent + ": no such results database", true);
+}
+
+TEST(ResultsDatabase, ClaimFinishSkipRetryInterrupted) {
+  TempDir dir;
+  ResultsDatabase db = ResultsDatabase::open(dir.file("x.db"));
+  const int64_t experiment = db.ensureExperiment(fig4());
+  EXPECT_EQ(db.ensureExperiment(fig4()), experiment);
+  EXPECT_NE(db.ensureExperiment({"fig4", "experiments/fig4.yaml", "name: fig4\nsweep: {}\n", ""}), experiment);
+
+  using A = RunClaim::Action;
+  const RunClaim first = db.claimRun(experiment, hashOf(1), "{}", 7, false);
+  EXPECT_EQ(first.action, A::kRun);
+  EXPECT_EQ(first.previous_status, "");
+  // Running by this (live) process: another claim skips it.
+  const RunClaim busy = db.claimRun(experiment, hashOf(1), "{}", 7, true);
+  EXPECT_EQ(busy.action, A::kSkip);
+  EXPECT_EQ(busy.previous_status, "running");
+  EXPECT_EQ(busy.run_id, first.run_id);
+
+  db.finishRun(first.run_id, resultJson(5.0, 0.15, 0.01, 0));
+  const RunClaim done = db.claimRun(experiment, hashOf(1), "{}", 7, true);
+  EXPECT_EQ(done.action, A::kSkip);
+  EXPECT_EQ(done.previous_status, "done");
+  EXPECT_THROW(db.finishRun(first.run_id, resultJson(5.0, 0.15, 0.01, 0)), ResultsDatabaseError);
+
+  const RunClaim second = db.claimRun(experiment, hashOf(2), "{}", 8, false);
+  db.failRun(second.run_id, "stairlab: key 'x': expected a number\nsecond line");
+  EXPECT_EQ(db.query("SELECT status, error FROM runs WHERE id = " + std::to_string(second.run_id)).rows[0][1].text,
+            "stairlab: key 'x': expected a number second line");
+  EXPECT_EQ(db.claimRun(experiment, hashOf(2), "{}", 8, false).action, A::kSkip);
+  const RunClaim retried = db.claimRun(experiment, hashOf(2), "{}", 8, true);
+  EXPECT_EQ(retried.action, A::kRun);
+  EXPECT_EQ(retried.previous_status, "error");
+  EXPECT_EQ(retried.run_id, second.run_id);
+
+  db.interruptRun(retried.run_id);
+  const RunClaim resumed = db.claimRun(experiment, hashOf(2), "{}", 8, false);
+  EXPECT_EQ(resumed.action, A::kRun);
+  EXPECT_EQ(resumed.previous_status, "interrupted");
+  const QueryResult row = db.query("SELECT status, error, ended_at, pid FROM runs WHERE id = " + std::to_string(second.run_id));
+  EXPECT_EQ(row.rows[0][0].text, "running");
+  EXPECT_EQ(row.rows[0][1].type, QueryCell::Type::kNull);
+  EXPECT_EQ(row.rows[0][2].type, QueryCell::Type::kNull);
+  EXPECT_EQ(row.rows[0][3].text, std::to_string(::getpid()));
+
+  const std::map<std::string, int> counts = db.statusCounts(experiment);
+  EXPECT_EQ(counts.at("done"), 1);
+  EXPECT_EQ(counts.at("running"), 1);
+  EXPECT_EQ(counts.at("error") + counts.at("interrupted") + counts.at("queued"), 0);
+}
+
+TEST(ResultsDatabase, StaleRunningRunOfADeadProcessIsReclaimed) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const int64_t experiment = db.ensureExperiment(fig4());
+  const RunClaim claim = db.claimRun(experiment, hashOf(1), "{}", 1, false);
+
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);  // reaped: kill(child, 0) now fails with ESRCH
+  Raw raw(path);
+  raw.exec("UPDATE runs SET pid = " + std::to_string(child) + " WHERE id = " + std::to_string(claim.run_id));
+  const RunClaim stale = db.claimRun(experiment, hashOf(1), "{}", 1, false);
+  EXPECT_EQ(stale.action, RunClaim::Action::kRun);
+  EXPECT_EQ(stale.previous_status, "running");
+  EXPECT_EQ(raw.scalar("SELECT pid FROM runs"), std::to_string(::getpid()));
+
+  // A run held by a process on another host is never taken over: its pid means nothing here.
+  raw.exec("UPDATE runs SET pid = " + std::to_string(child) + ", host = 'elsewhere'");
+  EXPECT_EQ(db.claimRun(experiment, hashOf(1), "{}", 1, false).action, RunClaim::Action::kSkip);
+}
+
+TEST(ResultsDatabase, FinishRunWritesTypedParametersAndMetrics) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const int64_t experiment = db.ensureExperiment(fig4());
+  const RunClaim claim = db.claimRun(experiment, hashOf(1), "{}", 3, false);
+  db.finishRun(claim.run_id, resultJson(5.0, 0.15, 0.0123, 1));
+
+  Raw raw(path);
+  EXPECT_EQ(raw.scalar("SELECT status FROM runs"), "done");
+  EXPECT_NE(raw.scalar("SELECT ended_at FROM runs"), "NULL");
+  EXPECT_EQ(raw.column("SELECT key || '=' || value_text || ':' || typeof(value_real) FROM parameters ORDER BY key"),
+            (std::vector<std::string>{"robot.locked_joints=[]:null", "scene.step_height_m=0.15:real",
+                                      "simulation.seed=3:real", "stabilizer.dcm.kp=5:real"}));
+  EXPECT_EQ(raw.column("SELECT name || ':' || typeof(value_real) || ':' || typeof(value_text) FROM metrics ORDER BY name"),
+            (std::vector<std::string>{"dcm_error_rms_m:real:null", "fall_reason:null:text", "fell:real:null",
+                                      "steps_completed:real:null"}));
+  EXPECT_EQ(raw.scalar("SELECT value_real FROM metrics WHERE name = 'dcm_error_rms_m'"), "0.0123");
+
+  // Provenance of the experiment row.
+  EXPECT_EQ(raw.scalar("SELECT bullet_version FROM experiments"),
+            std::to_string(BT_BULLET_VERSION / 100) + "." + std::to_string(BT_BULLET_VERSION % 100));
+  EXPECT_EQ(raw.scalar("SELECT stairlab_version FROM experiments"), STAIRLAB_VERSION);
+  EXPECT_EQ(raw.scalar("SELECT length(git_commit) = 40 OR git_commit = 'unknown' FROM experiments"), "1");
+  EXPECT_EQ(raw.scalar("SELECT created_at GLOB '[0-9][0-9][0-9][0-9]-[0-9][0-9]-[0-9][0-9]T*Z' FROM experiments"), "1");
+  EXPECT_EQ(raw.scalar("SELECT file_hash FROM experiments"), sha256Hex("name: fig4\n"));
+
+  // Malformed output writes nothing and leaves the run running.
+  const RunClaim other = db.claimRun(experiment, hashOf(2), "{}", 3, false);
+  EXPECT_THROW(db.finishRun(other.run_id, "{\"status\": \"done\", \"params\": {}, "), ResultsDatabaseError);
+  EXPECT_THROW(db.finishRun(other.run_id, "{\"params\": {}, \"metrics\": {\"fell\": true}}"), ResultsDatabaseError);
+  EXPECT_THROW(db.finishRun(other.run_id, "{\"params\": {}}"), ResultsDatabaseError);
+  EXPECT_EQ(raw.scalar("SELECT status FROM runs WHERE id = " + std::to_string(other.run_id)), "running");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM metrics WHERE run_id = " + std::to_string(other.run_id)), "0");
+}
+
+TEST(ResultsDatabase, ResultsViewHasOneTypedColumnPerLeaf) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const int64_t experiment = db.ensureExperiment(fig4());
+  const double kp[] = {1.0, 2.0, 3.0, 4.0};
+  const double dcm[] = {0.04, 0.01, 0.03, 0.02};
+  const int fell[] = {0, 0, 1, 0};
+  const double step_height_m[] = {0.1, 0.15, 0.2, 0.25};
+  for (int i = 0; i < 4; ++i) {
+    const RunClaim c = db.claimRun(experiment, hashOf(i), "{}", i, false);
+    db.finishRun(c.run_id, resultJson(kp[i], step_height_m[i], dcm[i], fell[i]));
+  }
+  db.claimRun(experiment, hashOf(9), "{}", 9, false);  // still running: a row with NULL results
+
+  Raw raw(path);
+  EXPECT_EQ(raw.column("SELECT name FROM pragma_table_info('results')"),
+            (std::vector<std::string>{"run_id", "experiment", "status", "seed", "config_hash", "kp", "step_height_m",
+                                      "locked_joints", "simulation_seed", "fell", "fall_reason", "dcm_error_rms_m",
+                                      "steps_completed"}));
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM results"), "5");
+  EXPECT_EQ(raw.column("SELECT DISTINCT typeof(kp) FROM results WHERE status = 'done'"), (std::vector<std::string>{"real"}));
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM results WHERE status = 'done' AND fell = CAST(fell AS INTEGER)"), "4");
+  EXPECT_EQ(raw.scalar("SELECT typeof(locked_joints) FROM results WHERE run_id = 1"), "text");
+  EXPECT_EQ(raw.scalar("SELECT typeof(kp) || typeof(fell) FROM results WHERE status = 'running'"), "nullnull");
+
+  // The README's example, through the C API: kp, step height and DCM error of the runs that stood.
+  sqlite3_stmt* stmt = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(raw.get(),
+                               "SELECT kp, step_height_m, dcm_error_rms_m FROM results WHERE fell = 0 ORDER BY dcm_error_rms_m",
+                               -1, &stmt, nullptr),
+            SQLITE_OK);
+  std::vector<double> kps, steps, errors;
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(sqlite3_column_type(stmt, j), SQLITE_FLOAT);
+    kps.push_back(sqlite3_column_double(stmt, 0));
+    steps.push_back(sqlite3_column_double(stmt, 1));
+    errors.push_back(sqlite3_column_double(stmt, 2));
+  }
+  sqlite3_finalize(stmt);
+  EXPECT_EQ(kps, (std::vector<double>{2.0, 4.0, 1.0}));
+  EXPECT_EQ(steps, (std::vector<double>{0.15, 0.25, 0.1}));
+  EXPECT_EQ(errors, (std::vector<double>{0.01, 0.02, 0.04}));
+
+  // A key seen for the first time adds a column; earlier runs read NULL there; a metric whose name
+  // is taken by a parameter leaf gets the "metrics_" prefix; an existing column keeps its name.
+  const RunClaim c = db.claimRun(experiment, hashOf(5), "{}", 5, false);
+  db.finishRun(c.run_id,
+               "{\"params\": {\"stabilizer.dcm.kp\": \"6\", \"gait.kp\": \"1\"}, \"metrics\": {\"kp\": 0.5, \"fell\": 0}}");
+  const std::vector<std::string> columns = raw.column("SELECT name FROM pragma_table_info('results')");
+  EXPECT_EQ(std::vector<std::string>(columns.begin() + 13, columns.end()),
+            (std::vector<std::string>{"gait_kp", "metrics_kp"}));
+  EXPECT_EQ(raw.scalar("SELECT kp || ',' || gait_kp || ',' || metrics_kp FROM results WHERE run_id = " +
+                       std::to_string(c.run_id)),
+            "6.0,1.0,0.5");
+  EXPECT_EQ(raw.scalar("SELECT typeof(gait_kp) FROM results WHERE run_id = 1"), "null");
+}
+
+// Each child opens its own connection to `path` and claims and finishes the runs hashOf(i) for i
+// in `indices`; it exits with the number it ran, or 255 on any exception (printed).
+pid_t spawnWriter(const std::string& path, std::vector<int> indices) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  int executed = 0;
+  try {
+    ResultsDatabase db = ResultsDatabase::open(path);
+    const int64_t experiment = db.ensureExperiment(fig4());
+    for (const int i : indices) {
+      const RunClaim c = db.claimRun(experiment, hashOf(i), "{}", static_cast<unsigned>(i), false);
+      if (c.action != RunClaim::Action::kRun) continue;
+      db.finishRun(c.run_id, resultJson(i, 0.1, 0.001 * i, i % 2));
+      ++executed;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "writer %d: %s\n", ::getpid(), e.what());
+    _exit(255);
+  }
+  _exit(executed);
+}
+
+int exitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ResultsDatabase, TwoProcessesWriteConcurrentlyWithoutLockErrors) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");  // created by the two writers at once
+  std::vector<int> a, b;
+  for (int i = 0; i < 50; ++i) {
+    a.push_back(i);
+    b.push_back(50 + i);
+  }
+  const pid_t pa = spawnWriter(path, a), pb = spawnWriter(path, b);
+  EXPECT_EQ(exitCode(pa), 50);
+  EXPECT_EQ(exitCode(pb), 50);
+  Raw raw(path);
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM runs WHERE status = 'done'"), "100");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM runs"), "100");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM experiments"), "1");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM metrics"), "400");
+}
+
+TEST(ResultsDatabase, TwoProcessesOnTheSamePointsRunEachOnce) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  std::vector<int> forward, backward;
+  for (int i = 0; i < 60; ++i) {
+    forward.push_back(i);
+    backward.push_back(59 - i);
+  }
+  const pid_t pa = spawnWriter(path, forward), pb = spawnWriter(path, backward);
+  const int ran_a = exitCode(pa), ran_b = exitCode(pb);
+  EXPECT_EQ(ran_a + ran_b, 60) << ran_a << " + " << ran_b;
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const std::map<std::string, int> counts = db.statusCounts(db.ensureExperiment(fig4()));
+  EXPECT_EQ(counts.at("done"), 60);
+  EXPECT_EQ(counts.at("running") + counts.at("error") + counts.at("interrupted") + counts.at("queued"), 0);
+}
+
+TEST(ResultsDatabase, FinishRunKilledMidTransactionLeavesNoHalfWrittenRun) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  {
+    ResultsDatabase db = ResultsDatabase::open(path);
+    db.ensureExperiment(fig4());
+  }
+  // A trigger on the third metric makes finishRun spend seconds inside its transaction, after the
+  // parameters and two metrics are written: the child is killed there. No connection is open
+  // across fork() (SQLite forbids it).
+  Raw(path).exec("CREATE TABLE filler (x INTEGER); WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c WHERE x < 400)"
+           " INSERT INTO filler SELECT x FROM c;"
+           "CREATE TRIGGER slow AFTER INSERT ON metrics WHEN NEW.name = 'dcm_error_rms_m' BEGIN"
+           " SELECT COUNT(*) FROM filler a, filler b, filler c; END");
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t child = fork();
+  if (child == 0) {
+    ResultsDatabase db = ResultsDatabase::open(path);
+    const RunClaim c = db.claimRun(1, hashOf(1), "{}", 1, false);
+    const char byte = 1;
+    if (write(ready[1], &byte, 1) != 1) _exit(1);
+    db.finishRun(c.run_id, resultJson(5.0, 0.1, 0.01, 0));
+    _exit(0);
+  }
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "finishRun ended before the kill: the trigger is too fast";
+  close(ready[0]);
+  close(ready[1]);
+  Raw raw(path);
+
+  EXPECT_EQ(raw.scalar("SELECT status FROM runs"), "running");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM parameters"), "0");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM metrics"), "0");
+  // The dead claimer's run is taken over and completed.
+  raw.exec("DROP TRIGGER slow");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const RunClaim again = db.claimRun(1, hashOf(1), "{}", 1, false);
+  ASSERT_EQ(again.action, RunClaim::Action::kRun);
+  db.finishRun(again.run_id, resultJson(5.0, 0.1, 0.01, 0));
+  EXPECT_EQ(raw.scalar("SELECT status || ':' || (SELECT COUNT(*) FROM metrics) FROM runs"), "done:4");
+}
+
+TEST(ResultsDatabase, FinishRunFailingMidTransactionRollsBack) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const RunClaim c = db.claimRun(db.ensureExperiment(fig4()), hashOf(1), "{}", 1, false);
+  Raw raw(path);
+  raw.exec("CREATE TRIGGER refuse AFTER INSERT ON metrics WHEN NEW.name = 'dcm_error_rms_m' BEGIN"
+           " SELECT RAISE(ABORT, 'disk full (simulated)'); END");
+  try {
+    db.finishRun(c.run_id, resultJson(5.0, 0.1, 0.01, 0));
+    ADD_FAILURE() << "finishRun succeeded";
+  } catch (const ResultsDatabaseError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": disk full (simulated)");
+  }
+  EXPECT_EQ(raw.scalar("SELECT status FROM runs"), "running");
+  EXPECT_EQ(raw.scalar("SELECT (SELECT COUNT(*) FROM parameters) + (SELECT COUNT(*) FROM metrics)"), "0");
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM result_columns"), "0");
+  raw.exec("DROP TRIGGER refuse");
+  db.finishRun(c.run_id, resultJson(5.0, 0.1, 0.01, 0));  // the connection is usable afterwards
+  EXPECT_EQ(raw.scalar("SELECT status FROM runs"), "done");
+}
+
+// A database with two runs whose texts need quoting, a NULL, an integer and reals.
+std::string knownDatabase(const TempDir& dir) {
+  const std::string path = dir.file("known.db");
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const int64_t experiment = db.ensureExperiment(fig4());
+  const RunClaim a = db.claimRun(experiment, hashOf(1), "{}", 1, false);
+  db.finishRun(a.run_id, "{\"params\": {\"stabilizer.dcm.kp\": \"5\", \"scene.step_height_m\": \"0.15\"},"
+                         " \"metrics\": {\"fell\": 0, \"fall_reason\": \"\", \"dcm_error_rms_m\": 0.0125}}");
+  const RunClaim b = db.claimRun(experiment, hashOf(2), "{}", 2, false);
+  db.finishRun(b.run_id, "{\"params\": {\"stabilizer.dcm.kp\": \"12.5\", \"scene.step_height_m\": \"0.2\"},"
+                         " \"metrics\": {\"fell\": 1, \"fall_reason\": \"slipped, \\\"left\\\"\\nfoot\", \"dcm_error_rms_m\": 0.5}}");
+  return path;
+}
+
+const char* kKnownSql = "SELECT run_id, kp, step_height_m, fell, fall_reason, NULL AS missing FROM results ORDER BY run_id";
+
+std::string captured(const std::function<int()>& command, int& code) {
+  testing::internal::CaptureStdout();
+  code = command();
+  return testing::internal::GetCapturedStdout();
+}
+
+TEST(QueryCommands, TableCsvAndJsonOfAKnownDatabase) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  int code = -1;
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, kKnownSql, "csv"); }, code),
+            "run_id,kp,step_height_m,fell,fall_reason,missing\n"
+            "1,5,0.15,0,,\n"
+            "2,12.5,0.2,1,\"slipped, \"\"left\"\"\nfoot\",\n");
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, kKnownSql, "json"); }, code),
+            "[\n"
+            "  {\"run_id\": 1, \"kp\": 5, \"step_height_m\": 0.15, \"fell\": 0, \"fall_reason\": \"\", \"missing\": null},\n"
+            "  {\"run_id\": 2, \"kp\": 12.5, \"step_height_m\": 0.2, \"fell\": 1, \"fall_reason\": "
+            "\"slipped, \\\"left\\\"\\nfoot\", \"missing\": null}\n"
+            "]\n");
+  EXPECT_EQ(code, 0);
+  // Numbers right-aligned, text left-aligned, NULL empty, widths from the widest cell.
+  EXPECT_EQ(captured([&] {
+              return runQueryCommand(path, "SELECT run_id, kp, status, NULL AS n FROM results ORDER BY run_id", "table");
+            }, code),
+            "run_id    kp  status  n\n"
+            "------  ----  ------  -\n"
+            "     1     5  done\n"
+            "     2  12.5  done\n");
+  EXPECT_EQ(code, 0);
+}
+
+TEST(QueryCommands, SqlErrorsAndWritesAreOneLineErrorsWithExitCode2) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string before = readBytes(path);
+  for (const char* sql : {"SELEC kp FROM results", "SELECT nope FROM results", "DELETE FROM runs",
+                          "SELECT 1; SELECT 2"}) {
+    testing::internal::CaptureStderr();
+    int code = -1;
+    const std::string out = captured([&] { return runQueryCommand(path, sql, "table"); }, code);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(code, 2) << sql;
+    EXPECT_EQ(out, "") << sql;
+    EXPECT_EQ(err.rfind("stairlab: " + path + ": ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+  EXPECT_EQ(readBytes(path), before);
+  Raw raw(path);
+  EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM runs"), "2");
+}
+
+TEST(QueryCommands, ExportWritesTheWhereSelectionAtomically) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string csv = dir.file("out/stood.csv");
+  int code = -1;
+  captured([&] { return runExportCommand(path, csv, "fell = 0"); }, code);
+  EXPECT_EQ(code, 0);
+  const std::string text = readBytes(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "run_id,experiment,status,seed,config_hash,kp,step_height_m,fell,fall_reason,dcm_error_rms_m");
+  EXPECT_EQ(text.substr(text.find('\n') + 1), "1,fig4,done,1," + hashOf(1) + ",5,0.15,0,,0.0125\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("out")), fs::directory_iterator()), 1);
+
+  testing::internal::CaptureStderr();
+  captured([&] { return runExportCommand(path, csv, "fell = "); }, code);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("syntax error"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(csv), text);  // the earlier export is untouched
+}
+
+TEST(QueryCommands, RunsSummarisesCountsAndTheBestStandingRuns) {
+  TempDir dir;
+  const std::string path = dir.file("x.db");
+  {
+    ResultsDatabase db = ResultsDatabase::open(path);
+    const int64_t experiment = db.ensureExperiment(fig4());
+    const double dcm[] = {0.06, 0.01, 0.05, 0.02, 0.04, 0.03, 0.001};
+    for (int i = 0; i < 7; ++i) {
+      const RunClaim c = db.claimRun(experiment, hashOf(i), "{}", i, false);
+      db.finishRun(c.run_id, resultJson(i + 1, 0.15, dcm[i], i == 6 ? 1 : 0));  // run 7 fell: not among the best
+    }
+    db.failRun(db.claimRun(experiment, hashOf(20), "{}", 20, false).run_id, "boom");
+  }
+  int code = -1;
+  const std::string out = captured([&] { return runRunsCommand(path); }, code);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(out.find("experiment fig4 (id 1, experiments/fig4.yaml, sha256 " + sha256Hex("name: fig4\n").substr(0, 12)),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("  runs: 8 (done 7, running 0, error 1, interrupted 0, queued 0)\n"), std::string::npos) << out;
+  // Only kp varies (step height is the same in every run): it is the one parameter column.
+  EXPECT_NE(out.find("  best 5 by dcm_error_rms_m among fell = 0:\n"
+                     "    run_id  seed  kp  dcm_error_rms_m\n"
+                     "    ------  ----  --  ---------------\n"
+                     "         2     1   2             0.01\n"
+                     "         4     3   4             0.02\n"
+                     "         6     5   6             0.03\n"
+                     "         5     4   5             0.04\n"
+                     "         3     2   3             0.05\n"),
+            std::string::npos)
+      << out;
+}
+
+// Not a test of speed (nothing asserted): SQLite's cost per run for the sweep's wall-time budget.
+TEST(ResultsDatabase, ReportsClaimPlusFinishTimeOfARealisticRun) {
+  TempDir dir;
+  ResultsDatabase db = ResultsDatabase::open(dir.file("x.db"));
+  const int64_t experiment = db.ensureExperiment(fig4());
+  JsonObject params, metrics;
+  for (int i = 0; i < 80; ++i) params.add("group" + std::to_string(i / 10) + ".param_" + std::to_string(i), jsonNumber(0.1 * i));
+  for (int i = 0; i < 25; ++i) metrics.add("metric_" + std::to_string(i), 0.001 * i);
+  metrics.add("fall_reason", "");
+  JsonObject result;
+  result.add("status", "done").add("params", params).add("metrics", metrics);
+  const std::string json = result.str();
+  const int runs = 50;
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const RunClaim c = db.claimRun(experiment, hashOf(i), json, i, false);
+    db.finishRun(c.run_id, json);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::vector<double> rest(ms.begin() + 1, ms.end());
+  std::sort(rest.begin(), rest.end());
+  std::printf("[ timing   ] claimRun + finishRun, 80 parameters + 26 metrics: first run %.2f ms (creates the view),"
+              " then median %.2f ms, max %.2f ms over %d runs\n",
+              ms[0], rest[rest.size() / 2], rest.back(), runs - 1);
+  const auto start = std::chrono::steady_clock::now();
+  const QueryResult all = db.query("SELECT * FROM results");
+  std::printf("[ timing   ] SELECT * FROM results (%zu runs x %zu columns): %.2f ms\n", all.rows.size(),
+              all.columns.size(), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  EXPECT_EQ(all.rows.size(), static_cast<size_t>(runs));
+  EXPECT_EQ(all.columns.size(), 5u + 80u + 26u);
+}
+
+}  // namespace
+}  // namespace stairlab

@@ -1,0 +1,454 @@
+// `stairlab sweep` end to end: real `stairlab run` children on the one-step Fig. 4 experiment cut to
+// 0.5 s of simulation (~0.15 s a run), recorded in temporary results databases. Checks resume,
+// dry run, input validation before any write, kill -9 and SIGINT recovery, concurrent sweeps on one
+// file, failure recording; prints (never asserts) the --jobs 2 / --jobs 1 throughput and the
+// database's share of the wall time.
+//
+// The stairlab binary is $STAIRLAB_BINARY, else `stairlab` beside this test executable (both live
+// in the CMake binary directory).
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "runner/ExperimentConfig.h"
+#include "runner/ResultsDatabase.h"
+#include "runner/SweepCommand.h"
+
+namespace stairlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExperiment = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/paper-fig4-com-admittance.yaml";
+const char* kShortRun = "simulation.duration_s=0.5";
+
+// Metrics that measure the machine, not the simulation: excluded when comparing two sweeps.
+const std::set<std::string> kWallTimeMetrics = {"ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms",
+                                                "realtime_factor", "wall_time_s", "controller_share"};
+
+// The metric names `stairlab run --json` promises (the sweep brief's list).
+const std::vector<std::string> kMetricNames = {
+    "fell", "fall_time_s", "fall_reason", "steps_planned", "steps_completed", "climb_time_s", "feet_on_final_contacts",
+    "plan_duration_s", "dcm_error_rms_m", "dcm_error_max_m", "zmp_error_rms_m", "zmp_error_max_m", "zmp_offset_rms_m",
+    "com_error_rms_m", "foot_slip_max_m", "max_knee_torque_nm", "peak_mech_power_w", "qp_failures", "mpc_failures",
+    "ik_failures", "ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms", "realtime_factor",
+    "wall_time_s", "controller_share"};
+
+std::string stairlabBinary() {
+  if (const char* env = std::getenv("STAIRLAB_BINARY"); env && *env) return env;
+  return (fs::read_symlink("/proc/self/exe").parent_path() / "stairlab").string();
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class SweepCommandTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0)
+        << stairlabBinary() << " missing: build the stairlab target first or set STAIRLAB_BINARY";
+    char pattern[] = "/tmp/stairlab-sweep-test-XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+  SweepOptions options(const std::string& db, std::vector<std::string> args, int jobs = 2) const {
+    SweepOptions o;
+    o.experiment_path = kExperiment;
+    o.args = std::move(args);
+    o.db_path = db.empty() ? "" : path(db);
+    o.jobs = jobs;
+    o.executable = stairlabBinary();
+    return o;
+  }
+
+  // The Fig. 4 experiment as a grid over `kp` values x com_x in {0, 20} (com_y fixed at 10).
+  static std::vector<std::string> grid(const std::string& kp_values, const char* duration = kShortRun) {
+    return {"sweep.mode=grid", "stabilizer.dcm.kp=" + kp_values, "stabilizer.admittance.com_x=0,20",
+            "stabilizer.admittance.com_y=10", duration};
+  }
+
+  // Runs the sweep in a forked process (stderr to `stderr_file`); returns its pid.
+  static pid_t forkSweep(const SweepOptions& o, const std::string& stderr_file) {
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int fd = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) dup2(fd, STDERR_FILENO);
+      const int code = runSweepCommand(o);
+      std::fflush(nullptr);
+      _exit(code);
+    }
+    return pid;
+  }
+
+  static int waitExitCode(pid_t pid) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+  }
+
+  // Waits until the database at `db` holds at least `done` done runs (and, with `with_running`, a
+  // running one); false after 60 s.
+  static bool waitForDone(const std::string& db, int done, bool with_running = false) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (fs::exists(db)) {
+        try {
+          ResultsDatabase r = ResultsDatabase::openReadOnly(db);
+          const auto counts = r.query(
+              "SELECT (SELECT count(*) FROM runs WHERE status = 'done'), (SELECT count(*) FROM runs WHERE status = "
+              "'running')");
+          if (std::stoi(counts.rows.at(0).at(0).text) >= done &&
+              (!with_running || std::stoi(counts.rows.at(0).at(1).text) > 0))
+            return true;
+        } catch (const std::exception&) {
+          // Not created yet, or schema being written: try again.
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+  static std::map<std::string, int> statuses(const std::string& db) {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(db);
+    std::map<std::string, int> out;
+    for (const auto& row : r.query("SELECT status, count(*) FROM runs GROUP BY status").rows)
+      out[row[0].text] = std::stoi(row[1].text);
+    return out;
+  }
+
+  // config_hash -> metric name -> value text, without the wall-time metrics.
+  static std::map<std::string, std::map<std::string, std::string>> metricsByHash(const std::string& db) {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(db);
+    std::map<std::string, std::map<std::string, std::string>> out;
+    const auto result = r.query(
+        "SELECT runs.config_hash, metrics.name, coalesce(metrics.value_real, metrics.value_text) FROM metrics JOIN runs "
+        "ON runs.id = metrics.run_id WHERE runs.status = 'done'");
+    for (const auto& row : result.rows)
+      if (!kWallTimeMetrics.count(row[1].text)) out[row[0].text][row[1].text] = row[2].text;
+    return out;
+  }
+
+  // No run is half-written: a done run has every parameter and every promised metric, any other run
+  // has neither.
+  static void expectNoHalfWrittenRun(const std::string& db) {
+    const size_t parameter_count = flattenedParameters(loadExperiment(kExperiment)).size();
+    ResultsDatabase r = ResultsDatabase::openReadOnly(db);
+    const auto runs = r.query(
+        "SELECT id, status, (SELECT count(*) FROM parameters WHERE run_id = runs.id), (SELECT count(*) FROM metrics "
+        "WHERE run_id = runs.id) FROM runs");
+    for (const auto& row : runs.rows) {
+      if (row[1].text == "done") {
+        EXPECT_EQ(std::stoul(row[2].text), parameter_count) << "run " << row[0].text;
+        for (const std::string& name : kMetricNames) {
+          const auto found = r.query("SELECT count(*) FROM metrics WHERE run_id = " + row[0].text + " AND name = '" + name + "'");
+          EXPECT_EQ(found.rows.at(0).at(0).text, "1") << "run " << row[0].text << " lacks metric " << name;
+        }
+      } else {
+        EXPECT_EQ(row[2].text, "0") << "run " << row[0].text << " (" << row[1].text << ") has parameters";
+        EXPECT_EQ(row[3].text, "0") << "run " << row[0].text << " (" << row[1].text << ") has metrics";
+      }
+    }
+  }
+
+  static void expectUniqueConfigHashes(const std::string& db) {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(db);
+    EXPECT_TRUE(r.query("SELECT config_hash FROM runs GROUP BY config_hash HAVING count(*) > 1").rows.empty());
+  }
+
+  std::string dir_;
+};
+
+TEST_F(SweepCommandTest, GridCompletesAndResumeRunsNothingTwice) {
+  SweepSummary first;
+  ASSERT_EQ(runSweepCommand(options("grid.db", grid("4,5")), first), 0);
+  EXPECT_EQ(first.total, 4);
+  EXPECT_EQ(first.executed, 4);
+  EXPECT_EQ(first.done, 4);
+  EXPECT_EQ(statuses(path("grid.db")), (std::map<std::string, int>{{"done", 4}}));
+
+  // The results view: one row per run, with the swept values as typed columns.
+  auto results = [&] {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(path("grid.db"));
+    std::multiset<std::pair<double, double>> points;
+    for (const auto& row : r.query("SELECT kp, com_x, com_y FROM results").rows) {
+      points.insert({std::stod(row[0].text), std::stod(row[1].text)});
+      EXPECT_EQ(std::stod(row[2].text), 10.0);
+    }
+    return points;
+  };
+  const std::multiset<std::pair<double, double>> expected = {{4, 0}, {4, 20}, {5, 0}, {5, 20}};
+  EXPECT_EQ(results(), expected);
+  expectNoHalfWrittenRun(path("grid.db"));
+
+  // Same sweep again: every point skipped, totals are the sweep's totals.
+  SweepSummary again;
+  ASSERT_EQ(runSweepCommand(options("grid.db", grid("4,5")), again), 0);
+  EXPECT_EQ(again.total, 4);
+  EXPECT_EQ(again.executed, 0);
+  EXPECT_EQ(again.skipped, 4);
+  EXPECT_EQ(again.done, 4);
+  EXPECT_EQ(results(), expected);
+  expectUniqueConfigHashes(path("grid.db"));
+
+  // A larger sweep over the same file runs only the new points.
+  SweepSummary larger;
+  ASSERT_EQ(runSweepCommand(options("grid.db", grid("4,5,6")), larger), 0);
+  EXPECT_EQ(larger.total, 6);
+  EXPECT_EQ(larger.executed, 2);
+  EXPECT_EQ(larger.done, 6);
+}
+
+TEST_F(SweepCommandTest, DryRunPrintsThePointsAndCreatesNoFile) {
+  SweepOptions o = options("dry.db", grid("4,5"));
+  o.dry_run = true;
+  testing::internal::CaptureStdout();
+  const int code = runSweepCommand(o);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(out.find(": 4 runs (grid)"), std::string::npos) << out;
+  // The file's axis (com_x) comes first, the new one (kp) after it.
+  for (const char* point : {"#0 stabilizer.admittance.com_x=0 stabilizer.dcm.kp=4", "#1 stabilizer.admittance.com_x=0 stabilizer.dcm.kp=5",
+                            "#2 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=4", "#3 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=5"})
+    EXPECT_NE(out.find(point), std::string::npos) << point << " missing from:\n" << out;
+  EXPECT_FALSE(fs::exists(path("dry.db")));
+
+  // More than 10 points: the first 10, then a count of the rest.
+  o.args = grid("1,2,3,4,5,6");
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(runSweepCommand(o), 0);
+  const std::string many = testing::internal::GetCapturedStdout();
+  EXPECT_NE(many.find(": 12 runs (grid)"), std::string::npos) << many;
+  EXPECT_NE(many.find("... and 2 more"), std::string::npos) << many;
+  EXPECT_NE(many.find("#9 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=4"), std::string::npos) << many;
+  EXPECT_EQ(many.find("#10 "), std::string::npos) << many;
+
+  // A repeated value resolves to the same config: one run, not two.
+  o.args = grid("4,4.0");
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(o), 0);
+  const std::string repeated = testing::internal::GetCapturedStdout();
+  const std::string note = testing::internal::GetCapturedStderr();
+  EXPECT_NE(repeated.find(": 2 runs (grid)"), std::string::npos) << repeated;
+  EXPECT_NE(note.find("2 points repeat"), std::string::npos) << note;
+}
+
+TEST_F(SweepCommandTest, BadInputExitsTwoAndLeavesTheDatabaseUntouched) {
+  // A misspelt key: exit 2, one line naming it, no file.
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(options("bad.db", {"stabilizer.dcm.kpp=1,2", kShortRun})), 2);
+  const std::string message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("stabilizer.dcm.kpp"), std::string::npos) << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_FALSE(fs::exists(path("bad.db")));
+
+  // A bad value in one point of an existing database: the file is byte for byte the same.
+  { ResultsDatabase::open(path("existing.db")); }
+  const std::string before = readText(path("existing.db"));
+  const auto mtime = fs::last_write_time(path("existing.db"));
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(options("existing.db", {"stabilizer.dcm.kp=4,abc", kShortRun})), 2);
+  const std::string value_message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(value_message.find("stabilizer.dcm.kp"), std::string::npos) << value_message;
+  EXPECT_EQ(readText(path("existing.db")), before);
+  EXPECT_EQ(fs::last_write_time(path("existing.db")), mtime);
+  EXPECT_FALSE(fs::exists(path("existing.db-wal")) && fs::file_size(path("existing.db-wal")) > 0);
+
+  // A file that is not a results database: one line, exit 2, file unchanged.
+  { std::ofstream(path("notes.db")) << "not a database\n"; }
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(options("notes.db", grid("4"))), 2);
+  const std::string db_message = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(std::count(db_message.begin(), db_message.end(), '\n'), 1) << db_message;
+  EXPECT_NE(db_message.find("notes.db"), std::string::npos) << db_message;
+  EXPECT_EQ(readText(path("notes.db")), "not a database\n");
+
+  // No --db outside a dry run.
+  EXPECT_EQ(runSweepCommand(options("", grid("4"))), 2);
+}
+
+TEST_F(SweepCommandTest, KillNineMidSweepThenResumeEqualsAnUninterruptedSweep) {
+  const std::vector<std::string> args = grid("4,5,6");
+  const pid_t pid = forkSweep(options("killed.db", args, 1), path("killed.log"));
+  ASSERT_TRUE(waitForDone(path("killed.db"), 2)) << readText(path("killed.log"));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(waitExitCode(pid), 1000 + SIGKILL);
+
+  const std::map<std::string, int> after_kill = statuses(path("killed.db"));
+  const int done_before = after_kill.count("done") ? after_kill.at("done") : 0;
+  EXPECT_GE(done_before, 2);
+  EXPECT_LT(done_before, 6);
+  expectNoHalfWrittenRun(path("killed.db"));
+
+  SweepSummary resumed;
+  ASSERT_EQ(runSweepCommand(options("killed.db", args, 2), resumed), 0);
+  EXPECT_EQ(resumed.total, 6);
+  EXPECT_EQ(resumed.executed, 6 - done_before);
+  EXPECT_EQ(statuses(path("killed.db")), (std::map<std::string, int>{{"done", 6}}));
+  expectUniqueConfigHashes(path("killed.db"));
+  expectNoHalfWrittenRun(path("killed.db"));
+
+  ASSERT_EQ(runSweepCommand(options("straight.db", args, 2)), 0);
+  const auto killed = metricsByHash(path("killed.db"));
+  const auto straight = metricsByHash(path("straight.db"));
+  EXPECT_EQ(killed.size(), 6u);
+  EXPECT_EQ(killed, straight);
+}
+
+TEST_F(SweepCommandTest, TwoSweepsWriteOneDatabaseAtOnce) {
+  const pid_t a = forkSweep(options("shared.db", grid("4,5"), 1), path("a.log"));
+  const pid_t b = forkSweep(options("shared.db", grid("6,7"), 1), path("b.log"));
+  EXPECT_EQ(waitExitCode(a), 0) << readText(path("a.log"));
+  EXPECT_EQ(waitExitCode(b), 0) << readText(path("b.log"));
+  for (const char* log : {"a.log", "b.log"}) EXPECT_EQ(readText(path(log)).find("locked"), std::string::npos) << readText(path(log));
+  EXPECT_EQ(statuses(path("shared.db")), (std::map<std::string, int>{{"done", 8}}));
+  ResultsDatabase r = ResultsDatabase::openReadOnly(path("shared.db"));
+  EXPECT_EQ(r.query("SELECT count(*) FROM experiments").rows.at(0).at(0).text, "1");
+  EXPECT_EQ(r.query("SELECT count(DISTINCT kp) FROM results").rows.at(0).at(0).text, "4");
+  expectUniqueConfigHashes(path("shared.db"));
+}
+
+TEST_F(SweepCommandTest, SigintStopsMarksRunningInterruptedAndResumeCompletes) {
+  // 2 s of simulation (~0.5 s a run) so the signal lands while a run is in flight.
+  const std::vector<std::string> args = grid("4,5", "simulation.duration_s=2.0");
+  const pid_t pid = forkSweep(options("sigint.db", args, 1), path("sigint.log"));
+  ASSERT_TRUE(waitForDone(path("sigint.db"), 1, true)) << readText(path("sigint.log"));
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExitCode(pid), 130) << readText(path("sigint.log"));
+  EXPECT_NE(readText(path("sigint.log")).find("interrupted"), std::string::npos) << readText(path("sigint.log"));
+
+  const std::map<std::string, int> stopped = statuses(path("sigint.db"));
+  const int done_before = stopped.count("done") ? stopped.at("done") : 0;
+  EXPECT_GE(done_before, 1);
+  EXPECT_LT(done_before, 4);
+  EXPECT_EQ(stopped.count("interrupted") ? stopped.at("interrupted") : 0, 1);
+  EXPECT_EQ(stopped.count("running"), 0u);
+  expectNoHalfWrittenRun(path("sigint.db"));
+
+  SweepSummary resumed;
+  ASSERT_EQ(runSweepCommand(options("sigint.db", args, 2), resumed), 0);
+  EXPECT_EQ(resumed.executed, 4 - done_before);
+  EXPECT_EQ(statuses(path("sigint.db")), (std::map<std::string, int>{{"done", 4}}));
+  expectUniqueConfigHashes(path("sigint.db"));
+}
+
+TEST_F(SweepCommandTest, FailedRunsAreRecordedSkippedAndRetried) {
+  // A stand-in binary: kp = 5 exits 3 with a message, kp = 6 prints no JSON; others run for real.
+  const std::string fake = path("fake-stairlab.sh");
+  {
+    std::ofstream script(fake);
+    script << "#!/bin/sh\n"
+           << "case \"$*\" in\n"
+           << "  *stabilizer.dcm.kp=5*) echo 'first line' >&2; echo 'stairlab: boom at kp 5' >&2; exit 3 ;;\n"
+           << "  *stabilizer.dcm.kp=6*) echo 'not json'; exit 0 ;;\n"
+           << "esac\n"
+           << "exec '" << stairlabBinary() << "' \"$@\"\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  SweepOptions o = options("fail.db", grid("4,5,6"));
+  o.executable = fake;
+
+  SweepSummary first;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(o, first), 1);
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("4 runs failed"), std::string::npos) << log;
+  EXPECT_EQ(first.done, 2);
+  EXPECT_EQ(first.failed, 4);
+  {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(path("fail.db"));
+    std::multiset<std::string> errors;
+    for (const auto& row : r.query("SELECT error FROM runs WHERE status = 'error'").rows) errors.insert(row[0].text);
+    ASSERT_EQ(errors.size(), 4u);
+    EXPECT_EQ(errors.count("stairlab: boom at kp 5"), 2u);
+    for (const std::string& e : errors)
+      if (e != "stairlab: boom at kp 5") {
+        EXPECT_NE(e.find("unparsable output"), std::string::npos) << e;
+      }
+  }
+  expectNoHalfWrittenRun(path("fail.db"));
+
+  // Without --retry-failed the errors stay errors, and nothing runs.
+  SweepSummary again;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(o, again), 1);
+  testing::internal::GetCapturedStderr();
+  EXPECT_EQ(again.executed, 0);
+  EXPECT_EQ(again.failed, 4);
+
+  // --retry-failed with the real binary completes them.
+  SweepOptions retry = options("fail.db", grid("4,5,6"));
+  retry.retry_failed = true;
+  SweepSummary retried;
+  EXPECT_EQ(runSweepCommand(retry, retried), 0);
+  EXPECT_EQ(retried.executed, 4);
+  EXPECT_EQ(statuses(path("fail.db")), (std::map<std::string, int>{{"done", 6}}));
+
+  // --fail-fast with one job: the first point (kp = 5 here) fails, nothing else starts.
+  SweepOptions fast = options("fast.db", grid("5,4"), 1);
+  fast.executable = fake;
+  fast.fail_fast = true;
+  SweepSummary stopped;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(fast, stopped), 1);
+  testing::internal::GetCapturedStderr();
+  EXPECT_EQ(stopped.failed, 1);
+  EXPECT_EQ(stopped.executed, 0);
+  EXPECT_EQ(stopped.not_started, 3);
+  EXPECT_EQ(statuses(path("fast.db")), (std::map<std::string, int>{{"error", 1}}));
+}
+
+// Measured, not judged: 8 runs of ~1 s (5 s simulated) with one and with two jobs.
+TEST_F(SweepCommandTest, ThroughputOfTwoJobsAgainstOne) {
+  const std::vector<std::string> args = grid("4,5,6,7", "simulation.duration_s=5.0");
+  // CPU seconds of the reaped children: CPU / wall is the parallelism the machine actually gave.
+  auto childCpu = [] {
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  };
+  SweepSummary one, two;
+  const double cpu0 = childCpu();
+  ASSERT_EQ(runSweepCommand(options("one.db", args, 1), one), 0);
+  const double cpu1 = childCpu();
+  ASSERT_EQ(runSweepCommand(options("two.db", args, 2), two), 0);
+  const double cpu2 = childCpu();
+  EXPECT_EQ(one.executed, 8);
+  EXPECT_EQ(two.executed, 8);
+  std::printf("[ measured ] 8 runs: --jobs 1 %.2f s, --jobs 2 %.2f s, throughput ratio %.2f (goal >= 1.8 on 2 free cores)\n",
+              one.wall_s, two.wall_s, one.wall_s / two.wall_s);
+  std::printf("[ measured ] children CPU / wall: --jobs 1 %.2f, --jobs 2 %.2f (CPU per run %.2f s)\n", (cpu1 - cpu0) / one.wall_s,
+              (cpu2 - cpu1) / two.wall_s, (cpu2 - cpu0) / 16.0);
+  std::printf("[ measured ] database share of wall time: --jobs 1 %.3f s (%.2f%%), --jobs 2 %.3f s (%.2f%%)\n",
+              one.database_s, 100.0 * one.database_s / one.wall_s, two.database_s, 100.0 * two.database_s / two.wall_s);
+}
+
+}  // namespace
+}  // namespace stairlab
