@@ -57,7 +57,7 @@ PrincipalFrame principalFrame(const RobotModel::Body& body) {
 
 struct BulletWorld::Impl {
   explicit Impl(const RobotModel& model)
-      : kinematics(model), velocity(Eigen::VectorXd::Zero(model.numVelocities())),
+      : configuration(model), kinematics(model), velocity(Eigen::VectorXd::Zero(model.numVelocities())),
         point_jacobian(3, model.numVelocities()) {}
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
@@ -72,6 +72,7 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::vector<PrincipalFrame> principal;  // per sim body
   std::vector<int> joint_link;            // joint index -> Bullet link index
+  Configuration configuration;  // of the last refresh, preallocated
   KinematicsData kinematics;
   Eigen::VectorXd velocity;
   Eigen::MatrixXd point_jacobian;
@@ -283,13 +284,17 @@ void BulletWorld::step() {
 }
 
 Configuration BulletWorld::configuration() const {
-  const Impl& w = *impl_;
   Configuration q(sim_model_);
+  readConfiguration(q);
+  return q;
+}
+
+void BulletWorld::readConfiguration(Configuration& q) const {
+  const Impl& w = *impl_;
   const Eigen::Isometry3d X_W_root = toEigen(w.body->getBaseWorldTransform()) * w.principal[0].X_body_com.inverse();
   q.base_position_W = X_W_root.translation();
   q.base_orientation_W = Eigen::Quaterniond(X_W_root.linear());
   for (int j = 0; j < sim_model_.numJoints(); ++j) q.joints_rad[j] = w.body->getJointPos(w.joint_link[j]);
-  return q;
 }
 
 Eigen::Isometry3d BulletWorld::bodyPose(int sim_body) const {
@@ -372,8 +377,8 @@ void BulletWorld::refresh() {
   // from the foot's own Newton equation: what crosses the sensor is the ground's wrench on the foot
   // minus the foot's inertial force m a (its static weight removed, as a calibrated sensor does);
   // the foot's rotational inertia (< 0.05 N m at the accelerations seen) is neglected.
-  const Configuration q_now = configuration();
-  forwardKinematics(sim_model_, q_now, w.kinematics);
+  readConfiguration(w.configuration);
+  forwardKinematics(sim_model_, w.configuration, w.kinematics);
   w.velocity.head<3>() = omega_W;
   w.velocity.segment<3>(3) = truth_.base_velocity_W;
   for (int j = 0; j < sim_model_.numJoints(); ++j) w.velocity[6 + j] = w.body->getJointVel(w.joint_link[j]);

@@ -110,6 +110,7 @@ class BulletWorld {
   const RobotModel& simModel() const { return sim_model_; }
   // Current configuration in the controller's convention (root link frame, joint angles).
   Configuration configuration() const;
+  void readConfiguration(Configuration& q) const;  // same, into a preallocated configuration
   // Pose in W of a body of simModel(), as Bullet computes it.
   Eigen::Isometry3d bodyPose(int sim_body) const;
   // Sets the configuration without stepping (for kinematics comparisons).
