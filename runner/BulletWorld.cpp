@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
@@ -353,10 +351,6 @@ void BulletWorld::refresh() {
         wrench.head<3>() += (point - origin).cross(force);
         wrench.tail<3>() += force;
         (left ? truth_.left_contact_points : truth_.right_contact_points)++;
-        if (std::getenv("STAIRLAB_DEBUG_CONTACTS") && std::abs(pt.m_normalWorldOnB.z()) < 0.7)
-          std::fprintf(stderr, "t=%.3f %s foot side contact at (%.3f %.3f %.3f) n=(%.2f %.2f %.2f) f=%.1f\n", time_s_,
-                       left ? "left" : "right", point.x(), point.y(), point.z(), pt.m_normalWorldOnB.x(),
-                       pt.m_normalWorldOnB.y(), pt.m_normalWorldOnB.z(), force.norm());
       } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
         truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
         truth_.non_foot_contact_point_W = point;
