@@ -9,6 +9,7 @@
 #include "runner/Stand.h"
 #include "runner/YamlConfig.h"
 #include "stabilizer/StancePosture.h"
+#include "stabilizer/WholeBodyIk.h"
 
 namespace stairlab {
 namespace {
@@ -89,6 +90,49 @@ TEST_F(Standing, OneFootOnTheFirstStepFiveSecondsWithoutSlipping) {
   EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
   EXPECT_LT(r.sensor_force_error_max_n, 1.0);
   EXPECT_LT(r.sensor_cop_error_max_m, 0.002);
+}
+
+// The ground truth itself is physical: the contact forces read from the manifolds equal the rate
+// of change of the robot's linear momentum minus its weight while the arms swing to load the feet
+// dynamically. The rate is taken as Bullet's semi-implicit step makes it, at the step's start
+// configuration q_k: m (J_com(q_k) (v_k+1 - v_k) / dt + Jdot_com(q_k, v_k) v_k). Measured worst
+// 0.11 N; bound 0.5 N (0.13 % of the weight: what 10 solver iterations leave between the contact
+// impulses and the velocities they produce).
+TEST_F(Standing, ContactManifoldsEqualTheRateOfLinearMomentum) {
+  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"));
+  const Configuration q0 = halfSittingOnGround(model, half_sitting);
+  world.reset(q0);
+  const RobotModel& sim = world.simModel();
+  KinematicsData data(sim);
+  VelocityKinematicsData vel(sim);
+  Eigen::MatrixXd J(3, sim.numVelocities());
+  Eigen::VectorXd v(sim.numVelocities()), v_next(sim.numVelocities());
+  Configuration q(sim);
+  auto velocity = [&](Eigen::VectorXd& out) {
+    const GroundTruth& t = world.truth();
+    out << t.base_angular_velocity_W, t.base_velocity_W, world.sensors().joint_velocities_rad_s;
+  };
+  Eigen::VectorXd targets = q0.joints_rad;
+  const int shoulder_l = sim.jointIndex("L_SHOULDER_P"), shoulder_r = sim.jointIndex("R_SHOULDER_P");
+  double worst = 0.0;
+  for (int k = 1; k <= 2000; ++k) {
+    world.readConfiguration(q);
+    velocity(v);
+    forwardKinematics(sim, q, data);
+    comJacobian(sim, data, J);
+    velocityKinematics(sim, data, v, vel);
+    const Eigen::Vector3d bias = comAccelerationBias(sim, data, vel);
+    const double t = k * world.physicsStep();
+    targets[shoulder_l] = q0.joints_rad[shoulder_l] - 0.6 * std::sin(2.0 * M_PI * t);
+    targets[shoulder_r] = q0.joints_rad[shoulder_r] + 0.6 * std::sin(2.0 * M_PI * t);
+    world.setJointTargets(targets);
+    world.step();
+    velocity(v_next);
+    const Eigen::Vector3d momentum_rate = sim.mass_kg * (J * (v_next - v) / world.physicsStep() + bias);
+    const Eigen::Vector3d contact = world.truth().left_contact_wrench_W.tail<3>() + world.truth().right_contact_wrench_W.tail<3>();
+    if (k > 10) worst = std::max(worst, (contact - (momentum_rate + Eigen::Vector3d(0, 0, sim.mass_kg * 9.81))).norm());
+  }
+  EXPECT_LT(worst, 0.5);
 }
 
 // Sensor noise is seeded: same seed, same readings; it is off by default.
