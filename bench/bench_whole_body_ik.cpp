@@ -5,31 +5,14 @@
 
 #include <cmath>
 #include <numbers>
-#include <fstream>
 #include <string>
 
 #include "stabilizer/WholeBodyIk.h"
+#include "tests/Hrp4HalfSitting.h"
 
 namespace stairlab {
 namespace {
 
-// Half-sitting joint angles from the YAML map "NAME: rad" (comments after '#').
-Eigen::VectorXd halfSitting(const RobotModel& model) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.numJoints());
-  std::ifstream in(std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/half_sitting.yaml");
-  std::string line;
-  while (std::getline(in, line)) {
-    line = line.substr(0, line.find('#'));
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    std::string name = line.substr(0, colon);
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t") + 1);
-    const int j = model.jointIndex(name);
-    if (j >= 0) q[j] = std::stod(line.substr(colon + 1));
-  }
-  return q;
-}
 
 // Single support on the left foot, right foot swinging up and forward, CoM swaying, chest pitched:
 // all six slots active, targets changing every cycle so that the joint-limit active set is real.
@@ -37,7 +20,7 @@ void BM_WholeBodyIkCycle(benchmark::State& state) {
   const RobotModel model = loadRobotModel(std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf");
   Configuration q0(model);
   q0.base_position_W = Eigen::Vector3d(0.0, 0.0, 0.75);
-  q0.joints_rad = halfSitting(model);
+  q0.joints_rad = test_support::readHalfSitting(model);
   WholeBodyIk ik(model, IkConfig{}, q0);
   const Eigen::Isometry3d L0 = framePose(model, ik.kinematics(), ik.leftFoot().frame);
   const Eigen::Isometry3d R0 = framePose(model, ik.kinematics(), ik.rightFoot().frame);

@@ -6,30 +6,18 @@
 #include "stabilizer/StancePosture.h"
 #include "stabilizer/WalkingController.h"
 #include "tests/AllocationCounter.h"
+#include "tests/Hrp4HalfSitting.h"
 
 namespace stairlab {
 namespace {
 
 const std::string kUrdf = std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf";
 
-// Half-sitting of assets/hrp4/half_sitting.yaml (the YAML reader lives in runner/).
-Eigen::VectorXd halfSitting(const RobotModel& model) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.numJoints());
-  for (const char* side : {"R", "L"}) {
-    const std::string s(side);
-    q[model.jointIndex(s + "_HIP_P")] = -0.38;
-    q[model.jointIndex(s + "_KNEE_P")] = 0.698;
-    q[model.jointIndex(s + "_ANKLE_P")] = -0.318;
-    q[model.jointIndex(s + "_SHOULDER_R")] = s == "R" ? -0.2 : 0.2;
-    q[model.jointIndex(s + "_ELBOW_P")] = -0.5;
-  }
-  return q;
-}
 
 struct Fixture {
   RobotModel model = loadRobotModel(kUrdf);
   FootstepPlan plan = makeStairPlan(StairGeometry{}, GaitConfig{});
-  Eigen::VectorXd half_sitting = halfSitting(model);
+  Eigen::VectorXd half_sitting = test_support::readHalfSitting(model);
   Configuration q0{model};
 
   Fixture() {

@@ -11,12 +11,12 @@
 #include <gtest/gtest.h>
 
 #include "stabilizer/WholeBodyIk.h"
+#include "tests/Hrp4HalfSitting.h"
 
 namespace stairlab {
 namespace {
 
 const std::string kHrp4Urdf = std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf";
-const std::string kHalfSitting = std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/half_sitting.yaml";
 
 // Planar 3R arm (joints about y, links along x) on a floating root "base". link3 carries the
 // end-effector frame "ee" 0.2 m ahead. Joint 3 has a narrow range and a low velocity limit for the
@@ -382,29 +382,11 @@ TEST(WholeBodyIk, PelvisUprightWithFeetMeanOrFreeYaw) {
   }
 }
 
-// Joint name -> rad lines of half_sitting.yaml ("NAME: value", '#' comments).
+// Half-sitting of half_sitting.yaml; a reading error fails the calling test.
 Eigen::VectorXd readHalfSitting(const RobotModel& model) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.numJoints());
-  std::ifstream in(kHalfSitting);
-  EXPECT_TRUE(in.good()) << kHalfSitting;
-  std::string line;
-  int found = 0;
-  while (std::getline(in, line)) {
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    std::string name = line.substr(0, colon);
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t") + 1);
-    const int j = model.jointIndex(name);
-    EXPECT_GE(j, 0) << name;
-    if (j < 0) continue;
-    q[j] = std::stod(line.substr(colon + 1));
-    ++found;
-  }
-  EXPECT_EQ(found, model.numJoints());
-  return q;
+  Eigen::VectorXd q;
+  EXPECT_NO_THROW(q = test_support::readHalfSitting(model));
+  return q.size() == model.numJoints() ? q : Eigen::VectorXd::Zero(model.numJoints());
 }
 
 // HRP-4 from half-sitting, all default tasks active (paper weights), both feet held by contact
