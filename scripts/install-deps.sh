@@ -13,7 +13,7 @@ packages=(
   libgtest-dev                         # tests
   libbenchmark-dev                     # benchmarks
   libalglib-dev                        # second QP solver, tests only
-  python3-matplotlib                   # stairlab plot
+  python3-matplotlib                   # stairlab plot, stairlab report
 )
 missing=()
 for p in "${packages[@]}"; do

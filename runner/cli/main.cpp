@@ -21,6 +21,7 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/common/Json.h"
 #include "runner/plot/PlotCommand.h"
+#include "runner/report/ReportCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/sim/Stand.h"
@@ -273,6 +274,11 @@ int main(int argc, char** argv) {
   std::string runs_db;
   runs->add_option("db", runs_db, "results database")->required();
 
+  CLI::App* report = app.add_subcommand("report", "Report what a results database says about the paper's tuning and claims (Markdown, HTML, plots)");
+  ReportOptions report_options;
+  report->add_option("db", report_options.db_path, "results database")->required();
+  report->add_option("--out", report_options.out_dir, "output directory")->required();
+
   CLI::App* keys = app.add_subcommand("keys", "Print every experiment key: type, unit, domain, default, meaning");
   bool keys_markdown = false;
   keys->add_flag("--markdown", keys_markdown, "print Markdown tables (the README's)");
@@ -301,6 +307,7 @@ int main(int argc, char** argv) {
     if (query->parsed()) return runQueryCommand(query_db, query_sql, query_csv ? "csv" : query_json ? "json" : "table", query_timeout_s);
     if (export_cmd->parsed()) return runExportCommand(export_db, export_csv, export_where, export_timeout_s);
     if (runs->parsed()) return runRunsCommand(runs_db);
+    if (report->parsed()) return runReportCommand(report_options);
     if (plot->parsed()) return runPlotCommand(plot_traces, plot_out, plot_labels);
     if (bench->parsed()) {
       requireInRange("--seconds", bench_seconds, nonNegative(kMaxBenchSeconds), "s", " (0: the whole climb)");

@@ -1,59 +1,19 @@
 #include "runner/plot/PlotCommand.h"
 
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <set>
 #include <type_traits>
 
+#include "runner/common/ChildProcess.h"
 #include "runner/sim/TraceRow.h"
 
 namespace stairlab {
 namespace {
 
-const char* const kPython = "/usr/bin/python3";
 const std::string kScript = std::string(STAIRLAB_SOURCE_DIR) + "/runner/plot/plot_traces.py";
-
-// Runs `argv` (argv[0] = executable path) in a child process and returns its exit status, or
-// 128 + signal. With `quiet`, the child's stdout and stderr go to /dev/null.
-int runProcess(const std::vector<std::string>& argv, bool quiet) {
-  std::vector<char*> args;
-  args.reserve(argv.size() + 1);
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::fflush(nullptr);  // buffered output must not be written twice, by parent and child
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::fprintf(stderr, "stairlab plot: fork: %s\n", std::strerror(errno));
-    return 2;
-  }
-  if (pid == 0) {
-    if (quiet) {
-      const int null_fd = open("/dev/null", O_WRONLY);
-      if (null_fd >= 0) {
-        dup2(null_fd, STDOUT_FILENO);
-        dup2(null_fd, STDERR_FILENO);
-      }
-    }
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      std::fprintf(stderr, "stairlab plot: waitpid: %s\n", std::strerror(errno));
-      return 2;
-    }
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 2;
-}
 
 }  // namespace
 
@@ -95,7 +55,8 @@ int runPlotCommand(const std::vector<std::string>& traces, const std::string& ou
     std::fprintf(stderr, "stairlab plot: plotting script not found: %s\n", kScript.c_str());
     return 2;
   }
-  if (access(kPython, X_OK) != 0 || runProcess({kPython, "-c", "import matplotlib"}, true) != 0) {
+  const std::string python = pythonWithMatplotlib();
+  if (python.empty()) {
     std::fprintf(stderr, "stairlab plot: python3-matplotlib is not installed: run scripts/install-deps.sh\n");
     return 2;
   }
@@ -105,14 +66,14 @@ int runPlotCommand(const std::vector<std::string>& traces, const std::string& ou
       return 2;
     }
   // Options first, then "--": a trace path starting with '-' is still read as a path.
-  std::vector<std::string> argv = {kPython, kScript, "--out", out_dir};
+  std::vector<std::string> argv = {python, kScript, "--out", out_dir};
   if (!labels.empty()) {
     argv.push_back("--labels");
     argv.push_back(labels);
   }
   argv.push_back("--");
   argv.insert(argv.end(), traces.begin(), traces.end());
-  return runProcess(argv, false);
+  return runChildProcess(argv, false, "stairlab plot");
 }
 
 }  // namespace stairlab

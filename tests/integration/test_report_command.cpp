@@ -1,0 +1,317 @@
+// `stairlab report` on small databases written through ResultsDatabase's API with synthetic metrics
+// (no simulation): every plot the report references exists and is non-empty, the HTML is one
+// self-contained file, the Fig. 4 interval on synthetic seed replicates with a known difference
+// covers it, a planted kp x A_cop boundary is found, and an empty or one-run database gives a
+// report that says so.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include "runner/common/Json.h"
+#include "runner/report/ReportCommand.h"
+#include "runner/store/ResultsDatabase.h"
+
+namespace stairlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/stairlab-report-XXXXXX";
+    path_ = ::mkdtemp(pattern);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One synthetic run: its swept keys, seed and metrics, stored as a sweep stores it.
+struct SyntheticRun {
+  double kp = 5.0, cop = 0.01, com_x = 20.0, com_y = 10.0, height_m = 0.185;
+  unsigned seed = 0;
+  bool fell = false;
+  double dcm_error_rms_m = 0.01, zmp_error_rms_m = 0.02;
+};
+
+class SyntheticDatabase {
+ public:
+  explicit SyntheticDatabase(const std::string& path) : db_(ResultsDatabase::open(path)) {
+    experiment_ = db_.ensureExperiment({"synthetic", "synthetic.yaml", "name: synthetic\n", ""});
+  }
+
+  void add(const SyntheticRun& r) {
+    JsonObject params;
+    params.add("scene.step_height_m", jsonNumber(r.height_m))
+        .add("stabilizer.dcm.kp", jsonNumber(r.kp))
+        .add("stabilizer.dcm.ki", "20")
+        .add("stabilizer.admittance.cop_x", jsonNumber(r.cop))
+        .add("stabilizer.admittance.cop_y", jsonNumber(r.cop))
+        .add("stabilizer.admittance.com_x", jsonNumber(r.com_x))
+        .add("stabilizer.admittance.com_y", jsonNumber(r.com_y))
+        .add("gait.single_support_s", "1.4")
+        .add("simulation.seed", std::to_string(r.seed));
+    JsonObject config;
+    config.add("simulation.plant.model", "ideal").add("scene.physics_rate_hz", 1000.0).add("scene.num_steps", 2)
+        .add("synthetic.index", next_++);
+    const std::string config_json = config.str();
+    const RunClaim claim = db_.claimRun(experiment_, ResultsDatabase::configHash(config_json), config_json, r.seed, false);
+    JsonObject metrics;
+    metrics.add("fell", r.fell ? 1 : 0)
+        .add("steps_planned", 4)
+        .add("steps_completed", r.fell ? 1 : 4)
+        .add("dcm_error_rms_m", r.dcm_error_rms_m)
+        .add("zmp_error_rms_m", r.zmp_error_rms_m)
+        .add("fall_reason", r.fell ? "base_tilt" : "");
+    JsonObject result;
+    result.add("status", "done").add("experiment", "synthetic").add("params", params).add("metrics", metrics);
+    db_.finishRun(claim.run_id, result.str());
+  }
+
+ private:
+  ResultsDatabase db_;
+  int64_t experiment_ = 0;
+  int next_ = 0;
+};
+
+// The known A_com effect on the DCM error (off minus on), the spread of the seeds' common part and
+// the per-run noise: 8 paired seeds give an interval about +-0.4 mm around 2 mm.
+constexpr double kComEffect_m = 0.002;
+constexpr double kSeedSpread_m = 0.001;
+constexpr double kRunNoise_m = 0.0003;
+constexpr int kSeeds = 8;
+// Student's t 0.975 quantile with kSeeds - 1 = 7 degrees of freedom (statistical tables).
+constexpr double kT975Df7 = 2.364624;
+
+// Off - on differences of one metric at one rise, as written.
+using Differences = std::map<std::pair<double, std::string>, std::vector<double>>;
+
+// kp x A_cop at two rises with a planted boundary (a fall when kp * A_cop > 0.1: the first
+// unstable kp is 30 at A_cop 0.005, 15 at 0.01, 8 at 0.02), and A_com off/on with kSeeds seeds.
+Differences writeStudy(const std::string& path) {
+  SyntheticDatabase db(path);
+  for (const double h : {0.10, 0.185})
+    for (const double cop : {0.005, 0.01, 0.02})
+      for (const double kp : {3.0, 5.0, 8.0, 15.0, 30.0}) {
+        SyntheticRun r;
+        r.height_m = h;
+        r.kp = kp;
+        r.cop = cop;
+        r.fell = kp * cop > 0.1 + 1e-9;
+        r.dcm_error_rms_m = 0.02 / (1.0 + kp * 0.1) + h * 0.01;
+        r.zmp_error_rms_m = 0.01 + cop + h * 0.02;
+        db.add(r);
+      }
+  Differences differences;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> seed_part(0.0, kSeedSpread_m), noise(0.0, kRunNoise_m);
+  for (const double h : {0.10, 0.185})
+    for (int s = 1; s <= kSeeds; ++s) {
+      const double common = 0.012 + seed_part(rng);
+      const double zmp_common = 0.03 + seed_part(rng);
+      SyntheticRun on;
+      on.height_m = h;
+      on.seed = static_cast<unsigned>(1000 + s);
+      on.dcm_error_rms_m = common + noise(rng);
+      on.zmp_error_rms_m = zmp_common + noise(rng);
+      SyntheticRun off = on;
+      off.com_x = 0.0;
+      off.com_y = 0.0;
+      off.dcm_error_rms_m = common + kComEffect_m + noise(rng);
+      off.zmp_error_rms_m = zmp_common + noise(rng);  // no effect on the ZMP error
+      db.add(on);
+      db.add(off);
+      differences[{h, "dcm_error_rms_m"}].push_back(off.dcm_error_rms_m - on.dcm_error_rms_m);
+      differences[{h, "zmp_error_rms_m"}].push_back(off.zmp_error_rms_m - on.zmp_error_rms_m);
+    }
+  return differences;
+}
+
+// One database and its report, shared by the tests that read it (a report takes seconds).
+class ReportOfStudy : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir;
+    differences_ = new Differences(writeStudy(db()));
+    status_ = runReportCommand({db(), out()});
+  }
+  static void TearDownTestSuite() {
+    delete differences_;
+    delete tmp_;
+  }
+  static std::string db() { return tmp_->file("study.db"); }
+  static std::string out() { return tmp_->file("report"); }
+  static YAML::Node json() { return YAML::LoadFile(out() + "/report.json"); }
+
+  static TempDir* tmp_;
+  static Differences* differences_;
+  static int status_;
+};
+TempDir* ReportOfStudy::tmp_ = nullptr;
+Differences* ReportOfStudy::differences_ = nullptr;
+int ReportOfStudy::status_ = -1;
+
+TEST_F(ReportOfStudy, EveryReferencedPlotExistsAndTheHtmlIsSelfContained) {
+  ASSERT_EQ(status_, 0);
+  const std::string md = readFile(out() + "/report.md");
+  const std::regex image(R"(\]\((plots/[^)]+\.(png|svg))\))");
+  std::set<std::string> referenced;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), image); it != std::sregex_iterator(); ++it)
+    referenced.insert((*it)[1].str());
+  EXPECT_GE(referenced.size(), 8u) << md;  // maps, tracking, Pareto, Fig. 4, boundary: PNG and SVG each
+  for (const std::string& plot : referenced) {
+    ASSERT_TRUE(fs::is_regular_file(out() + "/" + plot)) << plot;
+    EXPECT_GT(fs::file_size(out() + "/" + plot), 1000u) << plot;
+  }
+  for (const char* name : {"success-kp-cop_x", "stability-boundary", "com-admittance", "pareto", "tracking-kp"})
+    EXPECT_TRUE(referenced.contains(std::string("plots/") + name + ".png")) << name;
+  const std::string html = readFile(out() + "/report.html");
+  size_t embedded = 0;
+  for (size_t at = html.find("src=\"data:image/png;base64,"); at != std::string::npos;
+       at = html.find("src=\"data:image/png;base64,", at + 1))
+    ++embedded;
+  EXPECT_EQ(embedded * 2, referenced.size());
+  EXPECT_EQ(html.find("src=\"plots/"), std::string::npos);
+  EXPECT_NE(md.find("**ideal** at 1000 Hz physics"), std::string::npos);
+  EXPECT_NE(md.find("`stairlab rerun " + db() + " "), std::string::npos);
+  EXPECT_NE(md.find("What this data cannot say"), std::string::npos);
+  EXPECT_NE(md.find("kz"), std::string::npos);  // named among the gains never varied
+}
+
+TEST_F(ReportOfStudy, ConfidenceIntervalOnSeedReplicatesCoversTheKnownDifference) {
+  ASSERT_EQ(status_, 0);
+  const YAML::Node rows = json()["com_admittance"];
+  ASSERT_EQ(rows.size(), 4u);  // 2 rises x 2 metrics
+  for (const auto& row : rows) {
+    const double h = row["height_m"].as<double>();
+    const std::string metric = row["metric"].as<std::string>();
+    const YAML::Node ci = row["interval"];
+    ASSERT_TRUE(ci.IsMap());
+    EXPECT_EQ(ci["n"].as<int>(), kSeeds);
+    const double low = ci["ci_low"].as<double>(), high = ci["ci_high"].as<double>();
+    const double known = metric == "dcm_error_rms_m" ? kComEffect_m : 0.0;
+    EXPECT_LT(low, known) << h << " " << metric;
+    EXPECT_GT(high, known) << h << " " << metric;
+    // The paired t interval computed here from the written differences and the tabulated quantile.
+    const std::vector<double>& d = differences_->at({h, metric});
+    double mean = 0.0, squares = 0.0;
+    for (const double x : d) mean += x / static_cast<double>(d.size());
+    for (const double x : d) squares += (x - mean) * (x - mean);
+    const double half = kT975Df7 * std::sqrt(squares / static_cast<double>(d.size() - 1) / static_cast<double>(d.size()));
+    constexpr double kTolerance_m = 1e-8;  // the quantile's 7 digits times a half-width below 1 mm
+    EXPECT_NEAR(low, mean - half, kTolerance_m);
+    EXPECT_NEAR(high, mean + half, kTolerance_m);
+    if (known > 0.0) {
+      EXPECT_GT(low, 0.0);
+      EXPECT_EQ(row["verdict"].as<std::string>().rfind("agrees", 0), 0u);
+    } else {
+      EXPECT_EQ(row["verdict"].as<std::string>().rfind("inconclusive", 0), 0u);
+    }
+  }
+}
+
+TEST_F(ReportOfStudy, FindsAPlantedStabilityBoundary) {
+  ASSERT_EQ(status_, 0);
+  const YAML::Node boundary = json()["boundary"];
+  ASSERT_EQ(boundary.size(), 2u);
+  for (const auto& b : boundary) {
+    EXPECT_EQ(b["verdict"].as<std::string>().rfind("agrees", 0), 0u);
+    const YAML::Node lines = b["lines"];
+    ASSERT_EQ(lines.size(), 3u);
+    const double expected_first_fall[] = {30.0, 15.0, 8.0};
+    const double expected_stable[] = {15.0, 8.0, 5.0};
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_DOUBLE_EQ(lines[i]["kp_first_fall"].as<double>(), expected_first_fall[i]);
+      EXPECT_DOUBLE_EQ(lines[i]["kp_stable_up_to"].as<double>(), expected_stable[i]);
+    }
+  }
+}
+
+TEST(ReportCommand, MarksTheTunedOptimumOfATuningTable) {
+  TempDir tmp;
+  {
+    SyntheticDatabase db(tmp.file("tuned.db"));
+    for (const double h : {0.10, 0.185})
+      for (const double kp : {3.0, 5.0, 8.0}) {
+        SyntheticRun r;
+        r.height_m = h;
+        r.kp = kp;
+        r.fell = h > 0.15 && kp < 4.0;
+        r.dcm_error_rms_m = 0.01 / kp;
+        db.add(r);
+      }
+  }
+  {
+    // The tables and columns agreed with `stairlab tune`.
+    ResultsDatabase db = ResultsDatabase::open(tmp.file("tuned.db"));
+    db.query("CREATE TABLE tunings(id INTEGER PRIMARY KEY, experiment TEXT, spec_hash TEXT UNIQUE, algorithm TEXT,"
+             " objective TEXT, variables_json TEXT, status TEXT, best_evaluation INTEGER)");
+    db.query("CREATE TABLE tune_evaluations(tuning_id INTEGER, idx INTEGER, params_json TEXT, objective REAL,"
+             " falls INTEGER, runs INTEGER, PRIMARY KEY(tuning_id, idx))");
+    db.query("INSERT INTO tunings VALUES (1, 'synthetic', 'h', 'LN_BOBYQA', 'dcm_error_rms_m', '{}', 'done', 1)");
+    db.query("INSERT INTO tune_evaluations VALUES (1, 0, '{\"stabilizer.dcm.kp\": 5}', 0.002, 0, 2),"
+             " (1, 1, '{\"stabilizer.dcm.kp\": 8}', 0.00125, 0, 2)");
+  }
+  const std::string out = tmp.file("report");
+  ASSERT_EQ(runReportCommand({tmp.file("tuned.db"), out}), 0);
+  const YAML::Node json = YAML::LoadFile(out + "/report.json");
+  ASSERT_EQ(json["tunings"].size(), 1u);
+  EXPECT_DOUBLE_EQ(json["tunings"][0]["best_params"]["stabilizer.dcm.kp"].as<double>(), 8.0);
+  EXPECT_DOUBLE_EQ(json["highest_step"]["tuned"]["highest_climbed_m"].as<double>(), 0.185);
+  const std::string md = readFile(out + "/report.md");
+  EXPECT_NE(md.find("tuned optimum, 0.185 m"), std::string::npos) << md;
+  EXPECT_NE(md.find("Tuning 1 (synthetic, LN_BOBYQA"), std::string::npos);
+}
+
+TEST(ReportCommand, EmptyDatabaseGivesAReportSayingSo) {
+  TempDir tmp;
+  { ResultsDatabase::open(tmp.file("empty.db")); }
+  const std::string out = tmp.file("report");
+  ASSERT_EQ(runReportCommand({tmp.file("empty.db"), out}), 0);
+  EXPECT_NE(readFile(out + "/report.md").find("holds no finished run"), std::string::npos);
+  EXPECT_NE(readFile(out + "/report.html").find("holds no finished run"), std::string::npos);
+}
+
+TEST(ReportCommand, OneRunDatabaseGivesAReportSayingSo) {
+  TempDir tmp;
+  { SyntheticDatabase(tmp.file("one.db")).add(SyntheticRun{}); }
+  const std::string out = tmp.file("report");
+  ASSERT_EQ(runReportCommand({tmp.file("one.db"), out}), 0);
+  const std::string md = readFile(out + "/report.md");
+  EXPECT_NE(md.find("holds one finished run"), std::string::npos);
+  EXPECT_NE(md.find("dcm_error_rms_m"), std::string::npos);
+}
+
+TEST(ReportCommand, RefusesWhatIsNoDatabase) {
+  TempDir tmp;
+  { std::ofstream(tmp.file("notes.db")) << "not sqlite\n"; }
+  EXPECT_EQ(runReportCommand({tmp.file("notes.db"), tmp.file("report")}), 2);
+  EXPECT_EQ(runReportCommand({tmp.file("missing.db"), tmp.file("report")}), 2);
+  EXPECT_FALSE(fs::exists(tmp.file("report")));
+}
+
+}  // namespace
+}  // namespace stairlab
