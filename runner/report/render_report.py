@@ -536,7 +536,8 @@ def plot_success_maps(study, plots):
     made = []
     for ga, gb in pairs:
         if len(made) >= MAX_MAP_PAIRS:
-            break
+            made.append((None, ga, gb, 0))
+            continue
         selected = [r for r in study.runs if study.others_at_paper(r, [ga, gb])]
         xs = sorted({study.value(r, ga[0]) for r in selected}, key=str)
         ys = sorted({study.value(r, gb[0]) for r in selected}, key=str)
@@ -913,6 +914,8 @@ def build(db, out_dir, status_counts, runs, tunings, defaults):
 
     doc.h(2, "Success maps")
     maps = plot_success_maps(study, plots)
+    maps_left_off = [m for m in maps if m[0] is None]
+    maps = [m for m in maps if m[0] is not None]
     if not maps:
         doc.p("No pair of design axes with two or more values each (other axes at the paper's values): no map.")
     for name, ga, gb, _ in maps:
@@ -1056,10 +1059,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults):
         cannot.append(f"One plant only ({next(iter(plants))[0]}): nothing here about the other plant.")
     if HEIGHT_KEY not in study.axis_values:
         cannot.append(f"One rise only ({fmt(study.heights[0]) if study.heights else '?'} m): nothing about other step heights.")
-    for k in TIMING_KEYS:
-        if k not in study.axis_values:
-            cannot.append(f"`{k}` was not varied: the timing is the stored one throughout.")
-            break
+    fixed_timing = [k for k in TIMING_KEYS[:2] if k not in study.axis_values]
+    if fixed_timing:
+        cannot.append("The timing was not varied (" + ", ".join(
+            f"{short(k)} {fmt(canonical(runs[0].config.get(k, study.defaults.get(k))))}" for k in fixed_timing)
+            + "): nothing about faster or slower steps.")
     steps = sorted({fmt(r.config.get("scene.num_steps", "?")) for r in runs})
     cannot.append("Staircase of " + ", ".join(steps) + " steps; results on a longer staircase may differ.")
     for b in boundary or []:
@@ -1074,8 +1078,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults):
         cannot.append("A_com was not swept: Fig. 4 is not tested.")
     if boundary is None:
         cannot.append("kp x A_cop was not swept: the conclusion's boundary is not tested.")
-    if len(study.groups) > 2 and len(maps) == MAX_MAP_PAIRS:
-        cannot.append(f"Only the first {MAX_MAP_PAIRS} pairs of axes have maps.")
+    if maps_left_off:
+        cannot.append(f"Only the first {MAX_MAP_PAIRS} pairs of axes have maps; not drawn: "
+                      + ", ".join(f"{short(a[0])} x {short(b[0])}" for _, a, b, _ in maps_left_off) + ".")
+    if not tunings:
+        cannot.append("No tuning in the database: no tuned optimum, and no highest step of tuned gains.")
     doc.items(cannot)
     summary["cannot_say"] = cannot
     summary["plots"] = plots.written
