@@ -1,0 +1,172 @@
+"""What the report computes from a study: per-configuration summaries, the paper's rank and the
+Pareto front, the Fig. 4 comparison, the kp x A_cop boundary and the highest rise climbed."""
+
+import math
+
+from report_data import canonical, fmt, same, short
+from report_statistics import difference_interval, mean, pareto_front
+
+KP_KEY = "stabilizer.dcm.kp"
+COP_KEY = "stabilizer.admittance.cop_x"
+COM_KEYS = ("stabilizer.admittance.com_x", "stabilizer.admittance.com_y")
+TIMING_KEYS = ("gait.single_support_s", "gait.double_support_s", "gait.swing_height_m")
+ERROR_METRICS = (("dcm_error_rms_m", "DCM error RMS"), ("zmp_error_rms_m", "ZMP error RMS"))
+
+
+def summarize(runs):
+    out = {"runs": len(runs), "falls": sum(r.fell for r in runs), "climbed": sum(r.climbed for r in runs)}
+    for name, _ in ERROR_METRICS:
+        values = [r.metric(name) for r in runs if r.metric(name) is not None]
+        out[name] = mean(values) if values else None
+    return out
+
+
+def rank_and_front(study, tuned_designs):
+    """Per height: the paper's rank per metric among configurations and the Pareto front of
+    (falls fraction, DCM error, ZMP error)."""
+    result = []
+    paper = study.paper_design()
+    for h in study.heights:
+        configs = study.configurations(h)
+        if len(configs) < 2:
+            continue
+        keys = sorted(configs, key=str)
+        stats = {k: summarize(configs[k]) for k in keys}
+        points = [(stats[k]["falls"] / stats[k]["runs"], stats[k]["dcm_error_rms_m"] or math.inf,
+                   stats[k]["zmp_error_rms_m"] or math.inf) for k in keys]
+        front = [keys[i] for i in pareto_front(points)]
+        entry = {"height_m": h, "configurations": len(keys), "front": front, "stats": stats, "ranks": {}}
+        paper_key = next((k for k in keys if all(same(a, b) for a, b in zip(k, paper))), None)
+        entry["paper"] = paper_key
+        entry["tuned"] = [k for k in keys if k in tuned_designs]
+        if paper_key is not None:
+            for name, _ in ERROR_METRICS:
+                def order(k):
+                    s = stats[k]
+                    return (s["falls"] / s["runs"], s[name] if s[name] is not None else math.inf)
+                p = order(paper_key)
+                better = sum(1 for k in keys if k != paper_key and order(k) < p)
+                worse = sum(1 for k in keys if k != paper_key and order(k) > p)
+                entry["ranks"][name] = {"rank": better + 1, "of": len(keys),
+                                        "percentile": 100.0 * worse / (len(keys) - 1)}
+        result.append(entry)
+    return result
+
+
+def com_admittance(study):
+    """Fig. 4: per height and metric, A_com off (both 0) minus on (the paper's), other axes at
+    the paper's values; paired by seed when both sides have the same seeds."""
+    com = study.group_of(COM_KEYS[0])
+    if com is None:
+        return None
+    rows = []
+    for h in study.heights:
+        on, off = {}, {}
+        for r in study.runs:
+            if not same(r.height(), h) or not study.others_at_paper(r, [com]):
+                continue
+            if study.is_paper(r, com):
+                on[r.seed] = r
+            elif all(same(study.value(r, k), 0.0) for k in com):
+                off[r.seed] = r
+        if not on or not off:
+            continue
+        seeds = sorted(set(on) & set(off))
+        paired = len(seeds) >= 2
+        for name, label in ERROR_METRICS:
+            if paired:
+                a = [off[s].metric(name) for s in seeds]
+                b = [on[s].metric(name) for s in seeds]
+            else:
+                a = [r.metric(name) for r in off.values()]
+                b = [r.metric(name) for r in on.values()]
+            if None in a or None in b:
+                continue
+            ci = difference_interval(a, b, paired)
+            row = {"height_m": h, "metric": name, "label": label, "off_mean": mean(a), "on_mean": mean(b),
+                   "runs_off": len(a), "runs_on": len(b), "falls_off": sum(r.fell for r in off.values()),
+                   "falls_on": sum(r.fell for r in on.values()), "interval": ci,
+                   "run_on": min(r.id for r in on.values()), "run_off": min(r.id for r in off.values())}
+            if ci is None:
+                row["verdict"] = "not enough replicates"
+            elif ci["degenerate"]:
+                row["verdict"] = "replicates identical (the seeds change nothing): no interval"
+            elif ci["ci_low"] > 0:
+                row["verdict"] = "agrees: A_com lowers the error"
+            elif ci["ci_high"] < 0:
+                row["verdict"] = "disagrees: A_com raises the error"
+            else:
+                row["verdict"] = "inconclusive: the interval contains 0"
+            falls_off, falls_on = row["falls_off"], row["falls_on"]
+            if falls_off != falls_on:
+                row["verdict"] += f"; falls off {falls_off}/{len(off)}, on {falls_on}/{len(on)}"
+            rows.append(row)
+    return rows
+
+
+def stability_boundary(study):
+    """Per height and A_cop value: the highest kp below which every run stood, the first kp with a
+    fall, other axes at the paper's values."""
+    kp, cop = study.group_of(KP_KEY), study.group_of(COP_KEY)
+    if kp is None or cop is None or kp is cop:
+        return None
+    out = []
+    for h in study.heights:
+        cells = {}
+        for r in study.runs:
+            if same(r.height(), h) and study.others_at_paper(r, [kp, cop]):
+                cells.setdefault((study.value(r, COP_KEY), study.value(r, KP_KEY)), []).append(r)
+        cops = sorted({c for c, _ in cells})
+        kps = sorted({k for _, k in cells})
+        if len(cops) < 2 or len(kps) < 2:
+            continue
+        lines = []
+        for c in cops:
+            tested = sorted(k for cc, k in cells if cc == c)
+            first_fall = next((k for k in tested if any(r.fell for r in cells[(c, k)])), None)
+            stable = [k for k in tested if first_fall is None or k < first_fall]
+            fall_runs = [r.id for r in cells[(c, first_fall)] if r.fell] if first_fall is not None else []
+            lines.append({"a_cop": c, "kp_tested": tested, "kp_stable_up_to": stable[-1] if stable else None,
+                          "kp_first_fall": first_fall, "fall_runs": fall_runs,
+                          "falls": sum(r.fell for k in tested for r in cells[(c, k)]),
+                          "runs": sum(len(cells[(c, k)]) for k in tested)})
+        limits = [math.inf if l["kp_first_fall"] is None else l["kp_first_fall"] for l in lines]
+        if all(math.isinf(x) for x in limits):
+            verdict = f"cannot say: no fall up to kp {fmt(kps[-1])} at any A_cop"
+        elif all(a >= b for a, b in zip(limits, limits[1:])) and limits[0] > limits[-1]:
+            verdict = "agrees: the first unstable kp is lower at larger A_cop"
+        elif limits[0] > limits[-1]:
+            verdict = ("partly: the smallest A_cop tolerates the highest kp, but the first unstable kp is not "
+                       "monotone in between")
+        elif limits[0] < limits[-1]:
+            verdict = "disagrees: the largest A_cop tolerates a higher kp than the smallest"
+        else:
+            verdict = "inconclusive: the same first unstable kp at the smallest and largest A_cop"
+        if any(len(cells[(l["a_cop"], l["kp_first_fall"])]) == 1 for l in lines if l["kp_first_fall"] is not None):
+            verdict += " (one run per cell: a seed-dependent fall moves the boundary)"
+        out.append({"height_m": h, "lines": lines, "verdict": verdict, "cells": cells})
+    return out
+
+
+def highest_step(study, design_match, label):
+    """The highest rise every run of the matching configuration climbed, with every lower tested rise
+    climbed too; the lowest it failed; the timing read from its runs."""
+    per_height = {}
+    for r in study.runs:
+        if design_match(r):
+            per_height.setdefault(r.height(), []).append(r)
+    if not per_height:
+        return None
+    heights = sorted(per_height)
+    climbed_all = [h for h in heights if all(r.climbed for r in per_height[h])]
+    failed = [h for h in heights if h not in climbed_all]
+    highest = climbed_all[-1] if climbed_all else None
+    lowest_fail = failed[0] if failed else None
+    timing = {}
+    for k in TIMING_KEYS:
+        values = {canonical(r.config.get(k, r.params.get(k))) for rs in per_height.values() for r in rs}
+        timing[short(k)] = ", ".join(fmt(v) for v in sorted(values, key=str))
+    return {"label": label, "heights": heights, "highest_climbed_m": highest, "lowest_failed_m": lowest_fail,
+            "failed_m": failed,
+            "per_height": {h: (sum(r.climbed for r in per_height[h]), len(per_height[h])) for h in heights},
+            "runs": {h: min(r.id for r in per_height[h]) for h in heights}, "timing": timing}
