@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev                     # benchmarks
   libalglib-dev                        # second QP solver, tests only
   python3-matplotlib                   # stairlab plot
+  slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
 )
 missing=()
 for p in "${packages[@]}"; do

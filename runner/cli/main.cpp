@@ -21,7 +21,9 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/common/Json.h"
 #include "runner/plot/PlotCommand.h"
+#include "runner/store/MergeCommand.h"
 #include "runner/store/QueryCommands.h"
+#include "runner/cluster/SlurmCommand.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/sim/Stand.h"
 #include "runner/experiment/YamlConfig.h"
@@ -245,6 +247,7 @@ int main(int argc, char** argv) {
                     "key=value (fixed) or key=a,b,c / range(a,b,step) / linspace(a,b,n) / logspace(a,b,n) (sweep axes)");
   sweep->add_option("--db", sweep_options.db_path, "results database, e.g. results/NAME.db");
   sweep->add_option("--jobs", sweep_options.jobs, "parallel runs (default: the number of cores)");
+  sweep->add_option("--shard", sweep_options.shard, "I/N or slurm: run only the points whose index is I mod N (own --db per shard)");
   sweep->add_flag("--dry-run", sweep_options.dry_run, "print the number of runs and the first few, run nothing");
   sweep->add_flag("--retry-failed", sweep_options.retry_failed, "run again the points whose run errored");
   sweep->add_flag("--fail-fast", sweep_options.fail_fast, "stop starting runs at the first error");
@@ -277,6 +280,26 @@ int main(int argc, char** argv) {
   bool keys_markdown = false;
   keys->add_flag("--markdown", keys_markdown, "print Markdown tables (the README's)");
 
+  CLI::App* merge = app.add_subcommand("merge", "Merge shard databases of one sweep into one (idempotent; conflicts and running runs reported)");
+  MergeOptions merge_options;
+  merge->add_option("out", merge_options.out_path, "merged results database (created if absent)")->required();
+  merge->add_option("shards", merge_options.shards, "shard databases (`sweep --shard`)")->required();
+
+  CLI::App* slurm = app.add_subcommand("slurm", "Write (and --submit) a sweep as a Slurm job array of shards plus a merge job");
+  SlurmOptions slurm_options;
+  slurm->add_option("experiment", slurm_options.experiment_path, "experiment file (YAML)")->required();
+  slurm->add_option("overrides", slurm_options.args, "key=value words, as for sweep");
+  slurm->add_option("--db", slurm_options.db_path, "merged results database; scripts and shards go to DB-stem.slurm/")->required();
+  slurm->add_option("--tasks", slurm_options.tasks, "array tasks (shards)")->required();
+  slurm->add_option("--max-parallel", slurm_options.max_parallel, "at most this many tasks at once (0: no limit)");
+  slurm->add_option("--partition", slurm_options.partition, "sbatch --partition");
+  slurm->add_option("--time", slurm_options.time, "sbatch --time of each task and of the merge (e.g. 2:00:00)");
+  slurm->add_option("--cpus-per-task", slurm_options.cpus_per_task, "CPUs per task, = the sweep's --jobs in it")->capture_default_str();
+  slurm->add_flag("--retry-failed", slurm_options.retry_failed, "the tasks run errored runs again");
+  slurm->add_flag("--submit", slurm_options.submit, "submit the array and the merge job (sbatch)");
+  slurm->add_flag("--wait", slurm_options.wait, "with --submit: poll squeue until both end; exit status from the database");
+  slurm->add_option("--poll", slurm_options.poll_s, "squeue polling period of --wait in s")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -298,6 +321,8 @@ int main(int argc, char** argv) {
       }
       return runSweepCommand(sweep_options);
     }
+    if (merge->parsed()) return runMergeCommand(merge_options);
+    if (slurm->parsed()) return runSlurmCommand(slurm_options);
     if (query->parsed()) return runQueryCommand(query_db, query_sql, query_csv ? "csv" : query_json ? "json" : "table", query_timeout_s);
     if (export_cmd->parsed()) return runExportCommand(export_db, export_csv, export_where, export_timeout_s);
     if (runs->parsed()) return runRunsCommand(runs_db);

@@ -189,6 +189,12 @@ class ResultsDatabase {
   // All of `runs` interrupted in one transaction (a storage failure's last write).
   void interruptRuns(const std::vector<int64_t>& runs);
 
+  // Gives new parameter keys and metric names their results-view columns, as finishRun does, and
+  // recreates the view when any is new; for `stairlab merge`, inside the transaction it opened.
+  void addResultColumns(const std::vector<std::string>& parameter_keys, const std::vector<std::string>& metric_names) {
+    updateResultColumns(parameter_keys, metric_names);
+  }
+
   // Number of runs of `experiment` in each status; every status is present (0 when none).
   std::map<std::string, int> statusCounts(int64_t experiment);
 

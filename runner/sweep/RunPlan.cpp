@@ -51,7 +51,8 @@ double simulatedTimeBound(const ExperimentConfig& c) {
 
 }  // namespace
 
-RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs) {
+RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs,
+                 const Shard& shard) {
   const ExperimentConfig base = loadExperiment(experiment_path);
   RunPlan plan;
   plan.name = base.name;
@@ -62,6 +63,8 @@ RunPlan planRuns(const std::string& experiment_path, const std::vector<std::stri
   std::set<std::string> hashes;
   // Each run's resolved config comes from the expansion itself: no experiment is loaded per point.
   const auto add_run = [&](const SweepPoint& point, const ExperimentConfig& config) {
+    ++plan.points;
+    if (!shard.contains(point.index)) return;
     PlannedRun run;
     const std::string files_key = config.robot.urdf + "\n" + config.robot.half_sitting + "\n" + config.scene_file;
     auto& model = model_by_files[files_key];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runner/store/ResultsDatabase.h"
+#include "runner/sweep/Shard.h"
 
 namespace stairlab {
 
@@ -27,13 +28,17 @@ struct RunPlan {
   std::string mode;  // the sweep mode
   std::vector<PlannedRun> runs;
   int duplicates = 0;  // points that resolved to an earlier point's config (run once)
+  int points = 0;      // points of the whole sweep, every shard's
 };
 
 // Expands and validates every point of the experiment's sweep and the command-line `args`.
 // Throws (std::invalid_argument, YamlConfigError) on bad input; reads files, writes nothing.
 // `keep_configs` false (a dry run) drops each run's config_json once hashed: a run keeps ~8 KB
-// of resolved config otherwise.
-RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs = true);
+// of resolved config otherwise. With a `shard`, every point is still validated but only the
+// shard's points (by point index) are resolved, hashed and planned; a point repeating another
+// shard's config is planned in both (same hash: `stairlab merge` keeps one row).
+RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs = true,
+                 const Shard& shard = {});
 
 // The config as the database stores it: repository root stripped from every path.
 std::string storedConfigJson(const PlannedRun& run);

@@ -27,6 +27,7 @@
 #include "runner/store/StorageReserve.h"
 #include "runner/sweep/ChildPool.h"
 #include "runner/sweep/RunPlan.h"
+#include "runner/sweep/Shard.h"
 #include "runner/sweep/SweepProgress.h"
 
 namespace stairlab {
@@ -162,6 +163,18 @@ void warnAboutOtherBuilds(ResultsDatabase& db, int64_t experiment, const Provena
                  row[2].text.c_str(), row[0].text.substr(0, 12).c_str(),
                  row[1].text.empty() ? "unknown" : row[1].text.substr(0, 12).c_str(), p.git_commit.substr(0, 12).c_str(),
                  p.binary_sha256.empty() ? "unknown" : p.binary_sha256.substr(0, 12).c_str(), db.path().c_str());
+}
+
+// A shard's database has one writer, its array task: `running` rows of another host are an
+// earlier attempt of that task that died on another node, so they are run again.
+void interruptOtherHostsRuns(ResultsDatabase& db, int64_t experiment, const std::string& host) {
+  const QueryResult stale = db.query("SELECT id FROM runs WHERE experiment_id = " + std::to_string(experiment) +
+                                     " AND status = 'running' AND COALESCE(host, '') != " + sqlStringLiteral(host));
+  std::vector<int64_t> ids;
+  for (const auto& row : stale.rows) ids.push_back(std::stoll(row[0].text));
+  if (ids.empty()) return;
+  db.interruptRuns(ids);
+  std::fprintf(stderr, "sweep: %zu runs left running by another host in this shard's database are run again\n", ids.size());
 }
 
 // The summary line and the exit code.
@@ -406,8 +419,12 @@ void printDryRun(const RunPlan& plan) {
 int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   checkOptions(options);
   // Everything is validated before the database is opened.
-  const RunPlan plan = planRuns(options.experiment_path, options.args, !options.dry_run);
+  const Shard shard = options.shard.empty() ? Shard{} : parseShard(options.shard);
+  const RunPlan plan = planRuns(options.experiment_path, options.args, !options.dry_run, shard);
   s.total = static_cast<int>(plan.runs.size());
+  if (shard.active())
+    std::fprintf(stderr, "sweep: shard %d/%d: %zu of the sweep's %d points\n", shard.index, shard.count, plan.runs.size(),
+                 plan.points);
   if (plan.duplicates > 0)
     std::fprintf(stderr, "sweep: %d points repeat an earlier point's resolved config; each config runs once\n", plan.duplicates);
   if (options.dry_run) {
@@ -432,6 +449,7 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   const int64_t experiment = timedCall(s, [&] {
     const int64_t id = db.ensureExperiment(info);
     warnAboutOtherBuilds(db, id, provenance);
+    if (shard.active()) interruptOtherHostsRuns(db, id, provenance.host);
     return id;
   });
   SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, s);

@@ -21,6 +21,7 @@ struct SweepOptions {
   bool fail_fast = false;         // start no run after the first error; running ones finish
   std::string executable;         // the stairlab binary run by the children; empty = this process's
   double run_timeout_s = 0.0;     // wall-clock limit of one run; 0 = 20 x its simulated time + 60 s
+  std::string shard;              // "I/N" or "slurm" (runner/sweep/Shard.h): run only that slice; empty = all
 };
 
 // What a sweep did. Counts are over the sweep's points: done = completed now or earlier.
@@ -48,6 +49,9 @@ struct SweepSummary {
 // SIGINT/SIGTERM (children get SIGTERM; their runs are marked interrupted).
 // With fail_fast, the first error stops the start of new runs; the running children are let finish
 // and recorded, the points never started stay unclaimed for a later resume.
+// With a shard, only its slice runs, and its database is taken to have that shard's task as its
+// one writer: runs left `running` by another host (an earlier attempt of the task, on another
+// node) are marked interrupted and run again.
 int runSweepCommand(const SweepOptions& options);
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary);
 

@@ -1,0 +1,401 @@
+// Shards and their merge on real SQLite files: the deterministic slicing of a sweep's points
+// (`sweep --shard`), `stairlab merge` (one row per config hash, experiments not duplicated, a
+// second merge changes nothing, differing metrics reported, running runs left for a later merge,
+// a failed run replaced by its later success, bad shards refused before anything is written) and
+// the scripts `stairlab slurm` writes. The real Slurm run is tests/slurm/run.sh.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "runner/cluster/SlurmCommand.h"
+#include "runner/store/MergeCommand.h"
+#include "runner/store/ResultsDatabase.h"
+#include "runner/store/ShardMerge.h"
+#include "runner/sweep/RunPlan.h"
+#include "runner/sweep/Shard.h"
+#include "runner/sweep/SweepCommand.h"
+
+namespace stairlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExperiment = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/ci-sanity.yaml";
+
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/stairlab-shard-XXXXXX";
+    path_ = ::mkdtemp(pattern);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A run's `stairlab run --json` result with the metrics given (the rest of a real result's
+// fields are not needed by the database).
+std::string resultJson(double kp, double dcm_error_rms_m, double wall_time_s, const std::string& fall_reason = "") {
+  std::ostringstream j;
+  j.precision(17);
+  j << "{\"status\": \"done\", \"params\": {\"stabilizer.dcm.kp\": \"" << kp << "\", \"scene.step_height_m\": \"0.12\"},"
+    << " \"metrics\": {\"dcm_error_rms_m\": " << dcm_error_rms_m << ", \"fell\": 0, \"fall_reason\": \"" << fall_reason
+    << "\", \"wall_time_s\": " << wall_time_s << "}}";
+  return j.str();
+}
+
+ExperimentInfo experiment() { return {"shard-test", "experiments/shard-test.yaml", "name: shard-test\n", ""}; }
+
+// One done run of config `hash` in the database at `path`.
+void addDoneRun(const std::string& path, const std::string& hash, double kp, double error, double wall_time_s = 1.0) {
+  ResultsDatabase db = ResultsDatabase::open(path);
+  const int64_t e = db.ensureExperiment(experiment());
+  const RunClaim claim = db.claimRun(e, hash, "{\"stabilizer.dcm.kp\": " + std::to_string(kp) + "}", 0, true);
+  ASSERT_EQ(claim.action, RunClaim::Action::kRun);
+  db.finishRun(claim.run_id, resultJson(kp, error, wall_time_s));
+}
+
+// Every table and the results view, as text: what "changes nothing" compares.
+std::string dump(const std::string& path) {
+  ResultsDatabase db = ResultsDatabase::openReadOnly(path);
+  std::string text;
+  for (const char* sql : {"SELECT * FROM experiments ORDER BY id", "SELECT * FROM runs ORDER BY id",
+                          "SELECT * FROM parameters ORDER BY run_id, key", "SELECT * FROM metrics ORDER BY run_id, name",
+                          "SELECT * FROM result_columns ORDER BY position", "SELECT * FROM results ORDER BY run_id",
+                          "SELECT sql FROM sqlite_master ORDER BY name"})
+    for (const auto& row : db.query(sql).rows) {
+      for (const QueryCell& cell : row) text += cell.text + "|";
+      text += "\n";
+    }
+  return text;
+}
+
+std::string one(const std::string& path, const std::string& sql) {
+  ResultsDatabase db = ResultsDatabase::openReadOnly(path);
+  const QueryResult r = db.query(sql);
+  return r.rows.empty() ? "" : r.rows[0][0].text;
+}
+
+TEST(Shard, ParsesIndexOverCount) {
+  const Shard s = parseShard("2/5");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 5);
+  EXPECT_TRUE(s.contains(7));
+  EXPECT_FALSE(s.contains(8));
+  EXPECT_FALSE(parseShard("0/1").active());
+}
+
+TEST(Shard, RefusesBadTextNamingTheCommandLine) {
+  for (const char* text : {"5/5", "1/0", "-1/3", "a/3", "3", "1/2/3", ""}) {
+    try {
+      parseShard(text);
+      ADD_FAILURE() << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("command line: --shard '" + std::string(text) + "': ", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(Shard, SlurmTakesTheArrayTaskRelativeToItsMinimum) {
+  const std::map<std::string, std::string> env = {
+      {"SLURM_ARRAY_TASK_ID", "12"}, {"SLURM_ARRAY_TASK_MIN", "10"}, {"SLURM_ARRAY_TASK_COUNT", "4"}};
+  const auto lookup = [&](const char* name) -> const char* {
+    const auto found = env.find(name);
+    return found == env.end() ? nullptr : found->second.c_str();
+  };
+  const Shard s = parseShard("slurm", lookup);
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 4);
+  try {
+    parseShard("slurm", [](const char*) -> const char* { return nullptr; });
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("SLURM_ARRAY_TASK_COUNT is not set"), std::string::npos) << e.what();
+  }
+}
+
+// The shards of one sweep partition its runs: disjoint, complete, the same hashes as the whole.
+TEST(Shard, ShardsPartitionTheSweepsRunsWithTheSameHashes) {
+  const std::vector<std::string> args = {"stabilizer.dcm.kp=3,4,5,6,7"};
+  const RunPlan whole = planRuns(kExperiment, args, false);
+  ASSERT_EQ(whole.runs.size(), 2u * 5u * 2u);
+  std::map<std::string, int> seen;
+  for (int i = 0; i < 3; ++i) {
+    const RunPlan part = planRuns(kExperiment, args, false, Shard{i, 3});
+    EXPECT_EQ(part.points, static_cast<int>(whole.runs.size()));
+    for (const PlannedRun& run : part.runs) {
+      const int index = std::stoi(run.description.substr(1));
+      EXPECT_EQ(index % 3, i) << run.description;
+      ++seen[run.config_hash];
+    }
+  }
+  ASSERT_EQ(seen.size(), whole.runs.size());
+  for (const PlannedRun& run : whole.runs) EXPECT_EQ(seen[run.config_hash], 1) << run.description;
+}
+
+// The stairlab binary beside this test executable (or $STAIRLAB_BINARY), run by the sweeps.
+std::string stairlabBinary() {
+  if (const char* env = std::getenv("STAIRLAB_BINARY"); env && *env) return env;
+  return (fs::read_symlink("/proc/self/exe").parent_path() / "stairlab").string();
+}
+
+std::string doneMetrics(const std::string& path) {
+  std::string compared;
+  for (const std::string& name : wallTimeMetrics()) compared += (compared.empty() ? "'" : ", '") + name + "'";
+  ResultsDatabase db = ResultsDatabase::openReadOnly(path);
+  std::string text;
+  for (const auto& row : db.query("SELECT r.config_hash, r.config_json, m.name, quote(m.value_real), quote(m.value_text)"
+                                  " FROM runs r JOIN metrics m ON m.run_id = r.id WHERE r.status = 'done' AND m.name"
+                                  " NOT IN (" + compared + ") ORDER BY 1, 3").rows) {
+    for (const QueryCell& cell : row) text += cell.text + "|";
+    text += "\n";
+  }
+  return text;
+}
+
+// Two shards of real closed-loop runs, merged, equal the unsharded sweep run by run. One shard
+// finds a run left `running` by another node (a dead earlier attempt of its task) and runs it.
+TEST(ShardSweep, MergedShardsEqualTheWholeSweep) {
+  ASSERT_TRUE(fs::exists(stairlabBinary())) << stairlabBinary() << " missing: build the stairlab target first";
+  TempDir dir;
+  SweepOptions o;
+  o.experiment_path = kExperiment;
+  o.args = {"scene.step_height_m=0.12", "stabilizer.dcm.ki=20", "stabilizer.dcm.kp=4,5,6", "simulation.duration_s=2"};
+  o.jobs = 2;
+  o.executable = stairlabBinary();
+  o.db_path = dir.file("whole.db");
+  ASSERT_EQ(runSweepCommand(o), 0);
+
+  const RunPlan second = planRuns(kExperiment, o.args, false, Shard{1, 2});
+  ASSERT_EQ(second.runs.size(), 1u);
+  {
+    ResultsDatabase shard = ResultsDatabase::open(dir.file("shard-1.db"));
+    const int64_t e = shard.ensureExperiment({"ci-sanity", kExperiment, readText(kExperiment), ""});
+    shard.claimRun(e, second.runs[0].config_hash, "{}", 0, false);
+    shard.query("UPDATE runs SET host = 'node-7', pid = 1");
+  }
+  SweepSummary summary;
+  for (int i = 0; i < 2; ++i) {
+    SweepOptions part = o;
+    part.shard = std::to_string(i) + "/2";
+    part.db_path = dir.file("shard-" + std::to_string(i) + ".db");
+    EXPECT_EQ(runSweepCommand(part, summary), 0) << part.shard;
+    EXPECT_EQ(summary.total, i == 0 ? 2 : 1);
+    EXPECT_EQ(summary.executed, summary.total);
+  }
+  EXPECT_EQ(runMergeCommand({dir.file("merged.db"), {dir.file("shard-0.db"), dir.file("shard-1.db")}}), 0);
+  const std::string whole = doneMetrics(dir.file("whole.db"));
+  EXPECT_EQ(std::count(whole.begin(), whole.end(), '\n') % 3, 0);
+  EXPECT_GT(whole.size(), 3u * 20u * 10u);
+  EXPECT_EQ(doneMetrics(dir.file("merged.db")), whole);
+}
+
+TEST(ShardMerge, MergesRunsOnceAndExperimentsOnce) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  addDoneRun(dir.file("a.db"), "h2", 4, 0.012);
+  addDoneRun(dir.file("b.db"), "h3", 5, 0.013);
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  const ShardMergeResult a = mergeShard(out, dir.file("a.db"));
+  EXPECT_EQ(a.experiments_added, 1);
+  EXPECT_EQ(a.added, 2);
+  const ShardMergeResult b = mergeShard(out, dir.file("b.db"));
+  EXPECT_EQ(b.experiments_added, 0);
+  EXPECT_EQ(b.added, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM experiments"), "1");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM runs WHERE status = 'done'"), "3");
+  // Typed results view, parameters and metrics as the shard stored them, the provenance kept.
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT dcm_error_rms_m FROM results WHERE kp = 5"), "0.013");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT pid FROM runs WHERE config_hash = 'h3'"), std::to_string(::getpid()));
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM metrics"), "12");
+}
+
+TEST(ShardMerge, MergingTwiceChangesNothing) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  addDoneRun(dir.file("b.db"), "h2", 4, 0.012);
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("b.db")}}), 0);
+  const std::string before = dump(dir.file("out.db"));
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("b.db")}}), 0);
+  EXPECT_EQ(dump(dir.file("out.db")), before);
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  const ShardMergeResult again = mergeShard(out, dir.file("a.db"));
+  EXPECT_EQ(again.added + again.updated, 0);
+  EXPECT_EQ(again.unchanged, 1);
+}
+
+// The same config hash done in two shards with other metrics: reported, the first kept. The
+// wall-time metrics differ between any two executions and do not count.
+TEST(ShardMerge, DifferingMetricsForOneHashAreReported) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011, 1.0);
+  addDoneRun(dir.file("b.db"), "h1", 3, 0.011, 2.5);
+  addDoneRun(dir.file("c.db"), "h1", 3, 0.019, 1.0);
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  mergeShard(out, dir.file("a.db"));
+  const ShardMergeResult b = mergeShard(out, dir.file("b.db"));
+  EXPECT_TRUE(b.conflicts.empty());
+  EXPECT_EQ(b.unchanged, 1);
+  const ShardMergeResult c = mergeShard(out, dir.file("c.db"));
+  ASSERT_EQ(c.conflicts.size(), 1u);
+  EXPECT_EQ(c.conflicts[0].config_hash, "h1");
+  EXPECT_EQ(c.conflicts[0].experiment, "shard-test");
+  EXPECT_EQ(c.conflicts[0].differences, "dcm_error_rms_m 0.011 vs 0.019");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT dcm_error_rms_m FROM results"), "0.011");
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("c.db")}}), 1);
+}
+
+TEST(ShardMerge, WallTimeMetricsAreTheClosedLoopTimings) {
+  const std::vector<std::string> names = wallTimeMetrics();
+  const std::set<std::string> got(names.begin(), names.end());
+  EXPECT_EQ(got, (std::set<std::string>{"ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms",
+                                        "realtime_factor", "wall_time_s", "controller_share"}));
+}
+
+// A shard still being written: its running run is left out and counted, merged once done.
+TEST(ShardMerge, RunningRunsAreReportedAndMergedLater) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  ResultsDatabase shard = ResultsDatabase::open(dir.file("a.db"));
+  const int64_t e = shard.ensureExperiment(experiment());
+  const RunClaim claim = shard.claimRun(e, "h2", "{}", 0, false);
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  const ShardMergeResult first = mergeShard(out, dir.file("a.db"));
+  EXPECT_EQ(first.added, 1);
+  EXPECT_EQ(first.running, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM runs WHERE config_hash = 'h2'"), "0");
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db")}}), 1);
+  shard.finishRun(claim.run_id, resultJson(4, 0.012, 1.0));
+  const ShardMergeResult second = mergeShard(out, dir.file("a.db"));
+  EXPECT_EQ(second.added, 1);
+  EXPECT_EQ(second.running, 0);
+  EXPECT_EQ(second.unchanged, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT dcm_error_rms_m FROM results WHERE config_hash = 'h2'"), "0.012");
+}
+
+// A run that errored in one merge and succeeded later (--retry-failed on its shard) replaces it.
+TEST(ShardMerge, ALaterSuccessReplacesAnError) {
+  TempDir dir;
+  ResultsDatabase shard = ResultsDatabase::open(dir.file("a.db"));
+  const int64_t e = shard.ensureExperiment(experiment());
+  const RunClaim claim = shard.claimRun(e, "h1", "{}", 0, false);
+  shard.failRun(claim.run_id, "exit code 1");
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  EXPECT_EQ(mergeShard(out, dir.file("a.db")).added, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT status || ' ' || error FROM runs"), "error exit code 1");
+  const RunClaim retry = shard.claimRun(e, "h1", "{}", 0, true);
+  ASSERT_EQ(retry.action, RunClaim::Action::kRun);
+  shard.finishRun(retry.run_id, resultJson(3, 0.011, 1.0));
+  EXPECT_EQ(mergeShard(out, dir.file("a.db")).updated, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT status || ' ' || dcm_error_rms_m FROM results"), "done 0.011");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM metrics"), "4");
+}
+
+TEST(MergeCommand, ABadShardWritesNothing) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  std::ofstream(dir.file("bad.db")) << "not a database";
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("bad.db")}}), 2);
+  EXPECT_FALSE(fs::exists(dir.file("out.db")));
+  EXPECT_EQ(runMergeCommand({dir.file("a.db"), {dir.file("a.db")}}), 2);
+}
+
+TEST(MergeCommand, AMissingShardIsSkippedAndReported) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("never-ran.db")}}), 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM runs WHERE status = 'done'"), "1");
+}
+
+TEST(SlurmScripts, ArrayOfShardsAndAMergeAfterIt) {
+  TempDir dir;
+  SlurmOptions o;
+  o.experiment_path = kExperiment;
+  o.args = {"stabilizer.dcm.kp=4,5", "simulation.duration_s=2"};
+  o.db_path = dir.file("results/kp.db");
+  o.tasks = 4;
+  o.max_parallel = 2;
+  o.cpus_per_task = 3;
+  o.partition = "short";
+  o.time = "1:00:00";
+  o.executable = "/opt/stairlab/bin/stairlab";
+  const SlurmLayout layout = writeSlurmScripts(o);
+  EXPECT_EQ(layout.folder, dir.file("results/kp.slurm"));
+  EXPECT_EQ(layout.config_hashes.size(), 2u * 2u * 2u);
+  ASSERT_EQ(layout.shard_paths.size(), 4u);
+  EXPECT_EQ(layout.shard_paths[3], dir.file("results/kp.slurm/shards/shard-3.db"));
+  const std::string array = readText(layout.array_script);
+  for (const std::string& line :
+       {std::string("#SBATCH --array=0-3%2\n"), std::string("#SBATCH --cpus-per-task=3\n"),
+        std::string("#SBATCH --partition=short\n"), std::string("#SBATCH --time=1:00:00\n"),
+        "#SBATCH --output=" + layout.logs_folder + "/task-%A_%a.out\n",
+        "exec '/opt/stairlab/bin/stairlab' sweep '" + kExperiment + "' 'stabilizer.dcm.kp=4,5' 'simulation.duration_s=2' --db \"" +
+            layout.shards_folder + "/shard-${SLURM_ARRAY_TASK_ID}.db\" --shard \"${SLURM_ARRAY_TASK_ID}/4\" --jobs 3\n"})
+    EXPECT_NE(array.find(line), std::string::npos) << line << "\nnot in:\n" << array;
+  const std::string merge = readText(layout.merge_script);
+  EXPECT_NE(merge.find("exec '/opt/stairlab/bin/stairlab' merge '" + dir.file("results/kp.db") + "' \"${shards[@]}\""),
+            std::string::npos)
+      << merge;
+  EXPECT_NE(readText(layout.submit_script).find("--dependency=afterany:"), std::string::npos);
+  for (const std::string& script : {layout.array_script, layout.merge_script, layout.submit_script})
+    EXPECT_EQ(std::system(("bash -n '" + script + "'").c_str()), 0) << script;
+  // The merge script names every shard: bash expands its list.
+  const std::string list = dir.file("list.txt");
+  ASSERT_EQ(std::system(("bash -c \"$(grep -E '^(shards|for)' '" + layout.merge_script +
+                         "'); printf '%s\\n' \\\"\\${shards[@]}\\\"\" > '" + list + "'").c_str()),
+            0);
+  std::string expected;
+  for (const std::string& shard : layout.shard_paths) expected += shard + "\n";
+  EXPECT_EQ(readText(list), expected);
+}
+
+TEST(SlurmScripts, BadOptionsNameTheCommandLineAndWriteNothing) {
+  TempDir dir;
+  SlurmOptions o;
+  o.experiment_path = kExperiment;
+  o.db_path = dir.file("x.db");
+  o.tasks = 4;
+  const auto message = [&](SlurmOptions bad) {
+    try {
+      writeSlurmScripts(bad);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SlurmOptions too_many = o;
+  too_many.tasks = 13;
+  EXPECT_EQ(message(too_many), "command line: slurm: --tasks 13: the sweep has 12 points, expected at most that many tasks");
+  SlurmOptions bad_time = o;
+  bad_time.time = "1 hour";
+  EXPECT_EQ(message(bad_time).rfind("command line: slurm: --time '1 hour': expected minutes", 0), 0u);
+  SlurmOptions spaced = o;
+  spaced.db_path = dir.file("my results/x.db");
+  EXPECT_EQ(message(spaced).rfind("command line: --db '" + dir.file("my results/x.db") + "': expected a path without spaces", 0), 0u);
+  SlurmOptions wait_alone = o;
+  wait_alone.wait = true;
+  EXPECT_EQ(message(wait_alone), "command line: slurm: --wait: needs --submit");
+  EXPECT_FALSE(fs::exists(dir.file("x.slurm")));
+}
+
+}  // namespace
+}  // namespace stairlab
