@@ -4,12 +4,13 @@
 # every state folder, log and the munge socket under one temporary folder; free ports of its
 # own), runs a small sweep as a 4-task job array plus its merge job, runs the same sweep locally,
 # and checks that the merged database holds the same runs with bit-identical metrics (per config
-# hash), one experiment row, and that merging the shards again changes nothing. Then it stops
+# hash), one experiment row, and that merging the shards again changes nothing; then that an
+# array with a cancelled task is reported by --wait and completed by the same command again. It stops
 # only the daemons it started, by their recorded PIDs.
 #
 #   tests/slurm/run.sh            (as root; from anywhere; uses build/stairlab)
 #   STAIRLAB=path/to/stairlab KEEP=1 tests/slurm/run.sh   (KEEP=1: leave the folder for a look)
-# Installs slurmctld slurmd slurm-client munge (Debian) when absent. About a minute on 2 cores.
+# Installs slurmctld slurmd slurm-client munge (Debian) when absent. About 30 s on 2 cores.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -175,5 +176,33 @@ before=$(dump "$WORK/out.db" | sha256sum)
 "$STAIRLAB" merge "$WORK/out.db" "$WORK"/out.slurm/shards/shard-*.db 2>/dev/null || fail "merging again exited $?"
 [ "$(dump "$WORK/out.db" | sha256sum)" = "$before" ] || fail "merging the shards again changed the database"
 [ "$(ls "$WORK"/out.slurm/logs/task-*.out | wc -l)" = $TASKS ] || fail "expected $TASKS task logs"
+
+# A partly failed array: task 3 is cancelled while it waits; --wait reports the missing runs
+# (exit 1), and the same command again runs only what is missing.
+"$STAIRLAB" slurm "$EXPERIMENT" "${WORDS[@]}" --db "$WORK/resume.db" --tasks $TASKS --max-parallel 1 --submit --wait \
+  --poll 0.2 2>"$WORK/resume-1.err" &
+waiter=$!
+wait_file "$WORK/resume.slurm/jobs.txt" 30 || fail "no jobs.txt"
+array=$(awk '/^array/ {print $2}' "$WORK/resume.slurm/jobs.txt")
+scancel "${array}_3"
+first=0
+wait "$waiter" || first=$?
+[ "$first" = 1 ] || { cat "$WORK/resume-1.err" >&2; fail "--wait with a cancelled task exited $first, expected 1"; }
+grep -q "$((RUNS - RUNS / TASKS)) of $RUNS runs done, 0 failed, 0 interrupted, $((RUNS / TASKS)) missing" "$WORK/resume-1.err" ||
+  { cat "$WORK/resume-1.err" >&2; fail "--wait did not report the cancelled task's runs as missing"; }
+"$STAIRLAB" slurm "$EXPERIMENT" "${WORDS[@]}" --db "$WORK/resume.db" --tasks $TASKS --submit --wait --poll 0.2 2>/dev/null ||
+  fail "the resumed array exited $?"
+array=$(awk '/^array/ {print $2}' "$WORK/resume.slurm/jobs.txt")
+now=$(cat "$WORK"/resume.slurm/logs/task-"${array}"_*.out | sed -n 's/.* done (\([0-9]*\) now.*/\1/p' | awk '{n += $1} END {print n + 0}')
+[ "$now" = $((RUNS / TASKS)) ] || fail "the resumed array ran $now runs, expected only the $((RUNS / TASKS)) missing ones"
+diff <(q "$WORK/local.db" "$metrics_sql") <(q "$WORK/resume.db" "$metrics_sql") >&2 ||
+  fail "the resumed array's metrics differ from the local sweep's"
+
+# Without --submit: the scripts only; submit.sh submits them as a user would.
+script=$("$STAIRLAB" slurm "$EXPERIMENT" "${WORDS[@]}" --db "$WORK/manual.db" --tasks 2 2>/dev/null)
+[ "$script" = "$WORK/manual.slurm/submit.sh" ] || fail "stairlab slurm printed '$script', expected the submit script"
+"$script" >/dev/null
+for ((i = 0; i < 600; i++)); do [ -z "$(squeue --noheader -o %i)" ] && break; sleep 0.2; done
+[ "$(q "$WORK/manual.db" "SELECT COUNT(*) FROM runs WHERE status = 'done'")" = $RUNS ] || fail "submit.sh: not $RUNS done runs"
 status=0
 say "OK: $RUNS runs as a $TASKS-task array on Slurm $(sinfo -V | cut -d' ' -f2) equal the local sweep's, per config hash"
