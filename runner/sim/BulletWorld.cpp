@@ -1,6 +1,7 @@
 #include "runner/sim/BulletWorld.h"
 
 #include "runner/sim/AnkleBush.h"
+#include "runner/sim/PdServoMotor.h"
 #include "stabilizer/Pendulum.h"
 
 #include <algorithm>
@@ -68,6 +69,7 @@ struct BulletWorld::Impl {
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // per sim body (0 = base)
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;        // per joint
+  std::vector<PdServoMotor*> pd_motors;                              // per joint, realistic plant's pd law
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::vector<PrincipalFrame> principal;  // per sim body
   std::vector<int> joint_link;            // joint index -> Bullet link index
@@ -258,9 +260,17 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
   const double velocity_gain = realistic() ? realistic_gains.kd : servo_.servo_velocity_gain;
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
     const auto& joint = sim_model_.joints[j];
-    auto motor = std::make_unique<btMultiBodyJointMotor>(w.body.get(), w.joint_link[j], 0.0, joint.effort_limit_nm * dt_);
-    motor->setPositionTarget(0.0, position_gain);
-    motor->setVelocityTarget(0.0, velocity_gain);
+    std::unique_ptr<btMultiBodyJointMotor> motor;
+    if (realistic() && plant_.servo.servo_law == ServoLaw::kTorquePd) {
+      auto pd = std::make_unique<PdServoMotor>(w.body.get(), w.joint_link[j],
+                                               pdServoGains(plant_.servo, joint.effort_limit_nm), dt_);
+      w.pd_motors.push_back(pd.get());
+      motor = std::move(pd);
+    } else {
+      motor = std::make_unique<btMultiBodyJointMotor>(w.body.get(), w.joint_link[j], 0.0, joint.effort_limit_nm * dt_);
+      motor->setPositionTarget(0.0, position_gain);
+      motor->setVelocityTarget(0.0, velocity_gain);
+    }
     w.world.addMultiBodyConstraint(motor.get());
     w.motors.push_back(std::move(motor));
     auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.body.get(), w.joint_link[j], joint.lower_rad,
@@ -331,6 +341,10 @@ void BulletWorld::reset(const Configuration& q) {
 }
 
 void BulletWorld::applyMotorTargets(const Eigen::VectorXd& targets_rad) {
+  if (!impl_->pd_motors.empty()) {
+    for (int j = 0; j < sim_model_.numJoints(); ++j) impl_->pd_motors[j]->setTarget(targets_rad[j]);
+    return;
+  }
   const double kp = motorStepGains(plant_.servo, dt_).kp;
   for (int j = 0; j < sim_model_.numJoints(); ++j) impl_->motors[j]->setPositionTarget(targets_rad[j], kp);
 }

@@ -84,6 +84,79 @@ TEST_F(RealisticPlant, StaticDeflectionEqualsTorqueOverStiffness) {
   EXPECT_LT(worst, 0.03 * largest);  // foot inertia and bush damping: a few percent at most
 }
 
+// The ZMP's first-order delay (issue 9 §1): a standing robot (no command latency, ground-truth
+// CoP from the contact manifolds) whose ankle pitch targets step by 5 mrad. Through the PD servo
+// in series with the bush, the CoP reaches 63 % of its 10–30 ms plateau after the time constant
+// stated in runner/sim/README.md, 4 ms, within 20 %; with rigid feet it jumps in one step.
+double copRiseTime63(const PlantConfig& plant, const Configuration& q0, const RobotModel& model, double& plateau_m) {
+  BulletWorld world(defaultUrdfPath(), flatScene(), {}, {}, {}, plant);
+  world.reset(q0);
+  Eigen::VectorXd targets = q0.joints_rad;
+  auto copX = [&] {
+    const Vector6d& l = world.truth().left_contact_wrench_W;
+    const Vector6d& r = world.truth().right_contact_wrench_W;
+    return -(l[1] + r[1]) / (l[5] + r[5]);  // flat feet: both sole origins at x = 0 in half-sitting
+  };
+  for (int k = 0; k < 1000; ++k) {
+    world.setJointTargets(targets);
+    world.step();
+  }
+  const double c0 = copX();
+  for (const char* name : {"L_ANKLE_P", "R_ANKLE_P"}) targets[model.jointIndex(name)] += 0.005;
+  std::vector<double> response{0.0};
+  for (int k = 1; k <= 30; ++k) {
+    world.setJointTargets(targets);
+    world.step();
+    response.push_back(copX() - c0);
+  }
+  plateau_m = 0.0;
+  for (int k = 10; k <= 30; ++k) plateau_m += response[k] / 21.0;
+  for (int k = 1; k <= 30; ++k)
+    if (response[k] >= 0.63 * plateau_m)
+      return 1e-3 * (k - 1 + (0.63 * plateau_m - response[k - 1]) / (response[k] - response[k - 1]));
+  return 1.0;
+}
+
+TEST_F(RealisticPlant, ZmpAnswersACopStepWithTheStatedTimeConstant) {
+  constexpr double kStatedTimeConstant_s = 0.004;
+  PlantConfig plant = noiselessPlant();
+  plant.servo.command_latency_s = 0.0;
+  double plateau = 0.0;
+  const double t63 = copRiseTime63(plant, q0, model, plateau);
+  EXPECT_GT(plateau, 0.02);  // a 5 mrad step moves the CoP by centimetres
+  EXPECT_NEAR(t63, kStatedTimeConstant_s, 0.2 * kStatedTimeConstant_s);
+  plant.ankle.ankle_flexibility = false;
+  double rigid_plateau = 0.0;
+  EXPECT_LT(copRiseTime63(plant, q0, model, rigid_plateau), 1e-3);  // rigid soles: no delay
+}
+
+// The PD servo in Bullet: the torque each motor row applies (its impulse / dt) is the backward-
+// Euler PD torque of runner/sim/ServoModel.h at the end-of-step state, K (q* − q) − D q̇, for the
+// leg joints of a standing robot (within the solver's convergence after 10 iterations).
+TEST_F(RealisticPlant, PdServoAppliesItsLaw) {
+  PlantConfig plant = noiselessPlant();
+  plant.servo.command_latency_s = 0.0;
+  BulletWorld world(defaultUrdfPath(), flatScene(), {}, {}, {}, plant);
+  world.reset(q0);
+  for (int k = 0; k < 1500; ++k) {
+    world.setJointTargets(q0.joints_rad);
+    world.step();
+  }
+  const RobotModel& sim = world.simModel();
+  int checked = 0;
+  for (const char* name : {"L_KNEE_P", "R_KNEE_P", "L_HIP_P", "R_HIP_P", "L_ANKLE_P", "R_ANKLE_P"}) {
+    const int j = sim.jointIndex(name);
+    const PdServoGains g = pdServoGains(plant.servo, sim.joints[j].effort_limit_nm);
+    const double q = world.sensors().joint_positions_rad[j], v = world.sensors().joint_velocities_rad_s[j];
+    const double expected = g.stiffness_nm_rad * (q0.joints_rad[j] - q) - g.damping_nms_rad * v;
+    const double applied = world.truth().joint_torques_nm[j];
+    EXPECT_GT(std::abs(applied), 1.0) << name;  // the legs carry the robot's weight
+    EXPECT_NEAR(applied, expected, 0.05 * std::abs(expected) + 0.05) << name;  // 10 Gauss-Seidel iterations: ankle 4 %
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
+}
+
 // Sensor latency: with sensor_latency_s = 5 ms at 1 kHz, every reading equals the undelayed
 // world's reading of 5 steps before, exactly (the physics does not depend on the latency).
 TEST_F(RealisticPlant, LatencyShiftsReadingsByOnePeriod) {
