@@ -11,18 +11,19 @@ case "$plant" in
   *) echo "scripts/phenomena.sh: unknown plant '$plant' (ideal, realistic or rigid)" >&2; exit 2 ;;
 esac
 bin=${STAIRLAB:-build/stairlab}
+jobs=${JOBS:-1}  # sweeps share the machine: JOBS=2 on an idle one
 out=results/phenomena/$plant
 mkdir -p "$out"
-"$bin" sweep experiments/phenomena-kp-threshold.yaml "$@" --db "$out/kp.db" --jobs 2 > "$out/kp.log"
+"$bin" sweep experiments/phenomena-kp-threshold.yaml "$@" --db "$out/kp.db" --jobs "$jobs" > "$out/kp.log"
 if [ "$plant" = realistic ]; then
   for seed in 1 2; do
     "$bin" sweep experiments/phenomena-kp-threshold.yaml "$@" simulation.noise_seed=$seed \
-      --db "$out/kp-seed$seed.db" --jobs 2 > "$out/kp-seed$seed.log"
+      --db "$out/kp-seed$seed.db" --jobs "$jobs" > "$out/kp-seed$seed.log"
   done
   "$bin" sweep experiments/phenomena-kp-threshold.yaml "$@" scene.num_steps=5 simulation.duration_s=0 \
-    --db "$out/kp-airbus.db" --jobs 2 > "$out/kp-airbus.log"
+    --db "$out/kp-airbus.db" --jobs "$jobs" > "$out/kp-airbus.log"
 fi
-"$bin" sweep experiments/paper-fig4-com-admittance.yaml "$@" --db "$out/fig4.db" --jobs 2 > "$out/fig4.log"
+"$bin" sweep experiments/paper-fig4-com-admittance.yaml "$@" --db "$out/fig4.db" --jobs "$jobs" > "$out/fig4.log"
 for kp in 5 30 45; do for cop in 0.005 0.01 0.02; do
   "$bin" run experiments/phenomena-kp-threshold.yaml "$@" stabilizer.dcm.kp=$kp \
     stabilizer.admittance.cop_x=$cop stabilizer.admittance.cop_y=$cop --trace "$out/kp$kp-cop$cop.csv" > /dev/null
