@@ -20,6 +20,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(PNG REQUIRED)  # filmstrip images, replay screenshots in tests
 
 # The controller library: pure math, no Bullet, SQLite or YAML.
 file(GLOB STABILIZER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/stabilizer/*.cpp)
@@ -32,7 +33,7 @@ file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/*/*.cpp)
 list(FILTER RUNNER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(runner STATIC ${RUNNER_SOURCES})
 target_include_directories(runner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt)
+target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt PNG::PNG)
 target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STAIRLAB_VERSION="${PROJECT_VERSION}")
 

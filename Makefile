@@ -15,6 +15,8 @@ run: build
 	$(BUILD)/stairlab run experiments/paper-airbus-staircase.yaml --out results/paper-airbus-staircase.json \
 	  --trace results/paper-airbus-staircase-trace.csv
 	$(BUILD)/stairlab plot results/paper-airbus-staircase-trace.csv --out results
+	$(BUILD)/stairlab filmstrip results/paper-airbus-staircase-trace.csv --out results/paper-airbus-staircase-filmstrip.png
+	$(BUILD)/stairlab replay results/paper-airbus-staircase-trace.csv --out results/paper-airbus-staircase-replay.html
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

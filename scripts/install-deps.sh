@@ -14,6 +14,9 @@ packages=(
   libbenchmark-dev                     # benchmarks
   libalglib-dev                        # second QP solver, tests only
   python3-matplotlib                   # stairlab plot
+  libpng-dev                           # stairlab filmstrip (PNG)
+  libjs-three                          # stairlab replay (three.js inlined in the page)
+  chromium                             # replay page tests (headless)
 )
 missing=()
 for p in "${packages[@]}"; do

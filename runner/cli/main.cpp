@@ -21,6 +21,8 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/common/Json.h"
 #include "runner/plot/PlotCommand.h"
+#include "runner/replay/FilmstripCommand.h"
+#include "runner/replay/ReplayCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/sim/Stand.h"
@@ -277,6 +279,20 @@ int main(int argc, char** argv) {
   bool keys_markdown = false;
   keys->add_flag("--markdown", keys_markdown, "print Markdown tables (the README's)");
 
+  CLI::App* replay = app.add_subcommand("replay", "Write a self-contained HTML page playing a traced run back in 3-D");
+  ReplayOptions replay_options;
+  replay->add_option("trace", replay_options.trace_path, "trace CSV of `stairlab run --trace`")->required();
+  replay->add_option("--out", replay_options.out_path, "HTML file to write")->required();
+  replay->add_option("--run", replay_options.run_json_path, "the run's JSON of `stairlab run --out` (default: beside the trace)");
+  replay->add_option("--rate", replay_options.rate_hz, "frames per second of trace time in the page")->capture_default_str();
+  CLI::App* filmstrip = app.add_subcommand("filmstrip", "Side-view strip of a traced run (PNG and SVG): silhouettes over the stairs");
+  FilmstripOptions filmstrip_options;
+  filmstrip->add_option("trace", filmstrip_options.trace_path, "trace CSV of `stairlab run --trace`")->required();
+  filmstrip->add_option("--out", filmstrip_options.out_path, "PNG file to write")->required();
+  filmstrip->add_option("--svg", filmstrip_options.svg_path, "SVG file to write (default: the PNG's name with .svg)");
+  filmstrip->add_option("--run", filmstrip_options.run_json_path, "the run's JSON of `stairlab run --out` (default: beside the trace)");
+  filmstrip->add_option("--frames", filmstrip_options.frames, "number of frames, evenly spaced (0: one per step, plus the fall)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -307,6 +323,8 @@ int main(int argc, char** argv) {
       return runBenchCommand(bench_json, bench_seconds);
     }
     if (outputs->parsed()) return runOutputsCommand(outputs_markdown);
+    if (replay->parsed()) return runReplayCommand(replay_options);
+    if (filmstrip->parsed()) return runFilmstripCommand(filmstrip_options);
     if (run->parsed()) return commandRun(experiment_path, overrides, run_resolved, run_json, trace_path, run_out);
   } catch (const StorageError& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());

@@ -112,7 +112,9 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     for (const auto& j : rig.model.joints) joints.push_back(j.name);
     trace = std::make_unique<TraceWriter>(setup.trace_path, joints);
     row.tau_nm.setZero(rig.model.numJoints());
+    row.q_rad.setZero(rig.model.numJoints());
   }
+  Configuration truth_q(rig.model);
   MetricsAccumulator metrics(rig.model, rig.plan, world, control_steps, rig.physics_per_control);
   const FallDetector fall_detector(setup.scene);
   std::string fall_reason;
@@ -128,7 +130,8 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     driveServos(world, targets, rig.physics_per_control, previous_targets, interpolated, metrics.physicsStepTimes());
     metrics.addCycle(cycle_ms, controller.diagnostics());
     if (trace) {
-      fillTraceRow(controller.diagnostics(), world.truth(), controller.ik().configuration().base_orientation_W, row);
+      world.readConfiguration(truth_q);
+      fillTraceRow(controller.diagnostics(), world.truth(), truth_q, controller.ik().configuration().base_orientation_W, row);
       trace->write(row);
     }
     fall_reason = fall_detector.fallReason(world.truth(), targets);

@@ -15,7 +15,7 @@ double tiltFromVertical(const Eigen::Quaterniond& orientation_W) {
 
 }  // namespace
 
-void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth,
+void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth, const Configuration& truth_q,
                   const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row) {
   row.time_s = d.time_s;
   row.phase = toString(d.phase);
@@ -45,9 +45,21 @@ void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth,
   row.right_fz_n = d.right_wrench_measured_W[5];
   row.left_fz_truth_n = truth.left_contact_wrench_W[5];
   row.right_fz_truth_n = truth.right_contact_wrench_W[5];
+  row.left_fx_truth_n = truth.left_contact_wrench_W[3];
+  row.left_fy_truth_n = truth.left_contact_wrench_W[4];
+  row.right_fx_truth_n = truth.right_contact_wrench_W[3];
+  row.right_fy_truth_n = truth.right_contact_wrench_W[4];
   row.base_tilt_rad = tiltFromVertical(truth.base_orientation_W);
   row.commanded_base_tilt_rad = tiltFromVertical(commanded_base_orientation_W);
   row.tau_nm = truth.joint_torques_nm;
+  row.root_x = truth_q.base_position_W.x();
+  row.root_y = truth_q.base_position_W.y();
+  row.root_z = truth_q.base_position_W.z();
+  const Eigen::Matrix3d R = truth_q.base_orientation_W.toRotationMatrix();
+  row.root_yaw = std::atan2(R(1, 0), R(0, 0));
+  row.root_pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  row.root_roll = std::atan2(R(2, 1), R(2, 2));
+  row.q_rad = truth_q.joints_rad;
 }
 
 }  // namespace stairlab

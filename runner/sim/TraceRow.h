@@ -27,8 +27,11 @@ struct TraceRow {
   double com_ref_x = 0.0, com_ref_y = 0.0, com_ref_z = 0.0, com_x = 0.0, com_y = 0.0, com_z = 0.0;
   double left_fz_target_n = 0.0, right_fz_target_n = 0.0, left_fz_n = 0.0, right_fz_n = 0.0;
   double left_fz_truth_n = 0.0, right_fz_truth_n = 0.0;
+  double left_fx_truth_n = 0.0, left_fy_truth_n = 0.0, right_fx_truth_n = 0.0, right_fy_truth_n = 0.0;
   double base_tilt_rad = 0.0, commanded_base_tilt_rad = 0.0;
+  double root_x = 0.0, root_y = 0.0, root_z = 0.0, root_roll = 0.0, root_pitch = 0.0, root_yaw = 0.0;
   Eigen::VectorXd tau_nm;  // one column per joint, model order
+  Eigen::VectorXd q_rad;   // one column per joint, model order
 };
 
 // All positions in the world frame W. `tau_` is one column `tau_<JOINT>` per joint.
@@ -63,14 +66,28 @@ void visitFields(R& r, auto&& v) {
   v("right_fz_n", r.right_fz_n, FieldInfo{"N", {}, "right foot vertical force, ankle sensor"});
   v("left_fz_truth_n", r.left_fz_truth_n, FieldInfo{"N", {}, "left foot vertical force, contact manifolds (truth)"});
   v("right_fz_truth_n", r.right_fz_truth_n, FieldInfo{"N", {}, "right foot vertical force, contact manifolds (truth)"});
+  v("left_fx_truth_n", r.left_fx_truth_n, FieldInfo{"N", {}, "left foot contact force, x (truth)"});
+  v("left_fy_truth_n", r.left_fy_truth_n, FieldInfo{"N", {}, "left foot contact force, y (truth)"});
+  v("right_fx_truth_n", r.right_fx_truth_n, FieldInfo{"N", {}, "right foot contact force, x (truth)"});
+  v("right_fy_truth_n", r.right_fy_truth_n, FieldInfo{"N", {}, "right foot contact force, y (truth)"});
   v("base_tilt_rad", r.base_tilt_rad, FieldInfo{"rad", interval(0, std::numbers::pi), "root link z axis from vertical (truth)"});
   v("commanded_base_tilt_rad", r.commanded_base_tilt_rad,
     FieldInfo{"rad", interval(0, std::numbers::pi), "the same in the IK's configuration"});
+  v("root_x", r.root_x, FieldInfo{"m", {}, "root link origin, x (truth)"});
+  v("root_y", r.root_y, FieldInfo{"m", {}, "root link origin, y (truth)"});
+  v("root_z", r.root_z, FieldInfo{"m", {}, "root link origin, z (truth)"});
+  v("root_roll", r.root_roll, FieldInfo{"rad", {}, "root link orientation R = Rz(yaw) Ry(pitch) Rx(roll), roll (truth)"});
+  v("root_pitch", r.root_pitch, FieldInfo{"rad", {}, "root link orientation, pitch (truth)"});
+  v("root_yaw", r.root_yaw, FieldInfo{"rad", {}, "root link orientation, yaw (truth)"});
   v("tau_", r.tau_nm, FieldInfo{"N·m", {}, "motor torque of each joint over the last physics step (truth)"});
+  v("q_", r.q_rad, FieldInfo{"rad", {}, "angle of each joint (truth): with the root pose, the robot's configuration for replay"});
 }
 
-// Fills `row` (whose tau_nm has one entry per joint) from one cycle; allocates nothing.
-void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth,
+struct Configuration;
+
+// Fills `row` (whose tau_nm and q_rad have one entry per joint) from one cycle; `truth_q` is the
+// simulated robot's configuration (BulletWorld::readConfiguration). Allocates nothing.
+void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth, const Configuration& truth_q,
                   const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row);
 
 }  // namespace stairlab

@@ -110,7 +110,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return fields;
 }
 
-// A 0.3 s run on flat ground: its trace header is the field list (tau_ once per model joint) and
+// A 0.3 s run on flat ground: its trace header is the field list (tau_ and q_ once per model joint) and
 // every row has one value per column, numbers with the unit's precision.
 TEST(OutputFields, TraceOfARunIsWrittenFromTheFieldList) {
   const fs::path dir = scratchDir();
@@ -126,8 +126,8 @@ TEST(OutputFields, TraceOfARunIsWrittenFromTheFieldList) {
   std::vector<std::string> joints;
   for (const auto& j : loadRobotModel(setup.urdf_path).joints) joints.push_back(j.name);
   for (const std::string& key : listKeys<TraceRow>()) {
-    if (key == "tau_")
-      for (const auto& j : joints) expected.push_back("tau_" + j);
+    if (key == "tau_" || key == "q_")
+      for (const auto& j : joints) expected.push_back(key + j);
     else
       expected.push_back(key);
   }
@@ -159,6 +159,7 @@ TEST(OutputFields, FailedTraceLeavesNoTemporaryFile) {
   fs::create_directories(target / "inside");
   TraceRow row;
   row.tau_nm.setZero(2);
+  row.q_rad.setZero(2);
   {
     TraceWriter writer(target.string(), {"A", "B"});
     writer.write(row);
