@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +138,38 @@ TEST_F(Replay, TracedConfigurationPlacesTheRobotOnTheGround) {
   EXPECT_NEAR(run.fall.time_s, run.trace.column("time_s").back(), 0.0051);  // the trace ends at the fall
 }
 
+// Distance from a point to the surface of a sphere or cylinder shape at pose X_W (negative inside) [m].
+double distanceToShape(const CollisionShape& c, const Eigen::Isometry3d& X_W, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d p = X_W.inverse() * p_W;
+  if (c.type == CollisionShape::Type::kSphere) return p.norm() - c.radius_m;
+  const double radial = p.head<2>().norm() - c.radius_m, axial = std::abs(p.z()) - 0.5 * c.length_m;
+  if (axial <= 0.0) return std::max(radial, axial);
+  return std::hypot(std::max(radial, 0.0), axial);
+}
+
+// Independent of our kinematics: Bullet's contact point of the body_contact fall lies on the
+// surface of the fallen link's shapes as the replay places them from the traced configuration.
+TEST_F(Replay, FallContactPointLiesOnTheReplayedLink) {
+  const ReplayRun run = loadReplayRun(trace_.string(), json_.string());
+  const std::string& reason = run.fall.reason;
+  const size_t at = reason.find("@(");
+  ASSERT_NE(at, std::string::npos) << reason;
+  Eigen::Vector3d contact_W;
+  ASSERT_EQ(std::sscanf(reason.c_str() + at, "@(%lf,%lf,%lf)", &contact_W.x(), &contact_W.y(), &contact_W.z()), 3) << reason;
+  KinematicsData data(run.model);
+  Configuration q(run.model);
+  std::vector<Eigen::Isometry3d> X;
+  shapePoses(run, run.trace.rows() - 1, data, q, X);
+  double nearest = 1e9;
+  for (size_t s = 0; s < X.size(); ++s)
+    if (run.model.collisions[s].body == run.fall.body && run.model.collisions[s].type != CollisionShape::Type::kBox)
+      nearest = std::min(nearest, std::abs(distanceToShape(run.model.collisions[s], X[s], contact_W)));
+  // The reason prints the point to 1 mm; the trace's 1e-5 rad joint angles move a point 1 m down
+  // the chain by 0.1 mm at most (measured: 0.04 mm).
+  constexpr double kSurfaceTolerance_m = 0.002;
+  EXPECT_LT(nearest, kSurfaceTolerance_m);
+}
+
 // Self-contained: three.js is inlined, the page loads nothing from elsewhere.
 TEST_F(Replay, PageIsSelfContained) {
   const std::string html = readText(page_);
@@ -237,6 +271,9 @@ TEST_F(Replay, BadInputIsOneLine) {
   EXPECT_EQ(frames.err,
             "stairlab: command line: option '--frames': expected an integer in [0, 500] (0: one per step), got -1\n");
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  const Result rate = runStairlab({"replay", trace_.string(), "--out", (dir_ / "x.html").string(), "--rate", "0"}, dir_, "bad4");
+  EXPECT_EQ(rate.status, kExitBadInput);
+  EXPECT_EQ(rate.err, "stairlab: command line: option '--rate': expected a number in (0, 10000] Hz, got 0\n");
 }
 
 }  // namespace
