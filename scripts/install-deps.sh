@@ -15,6 +15,9 @@ packages=(
   libalglib-dev                        # second QP solver, tests only
   python3-matplotlib                   # stairlab plot, stairlab report
   slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
+  libpng-dev                           # stairlab filmstrip (PNG)
+  libjs-three                          # stairlab replay (three.js inlined in the page)
+  chromium                             # replay page tests (headless)
 )
 missing=()
 for p in "${packages[@]}"; do

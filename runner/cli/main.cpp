@@ -23,6 +23,8 @@
 #include "runner/plot/PlotCommand.h"
 #include "runner/report/ReportCommand.h"
 #include "runner/store/MergeCommand.h"
+#include "runner/replay/FilmstripCommand.h"
+#include "runner/replay/ReplayCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/cluster/SlurmCommand.h"
 #include "runner/sweep/SweepCommand.h"
@@ -305,6 +307,19 @@ int main(int argc, char** argv) {
   slurm->add_flag("--submit", slurm_options.submit, "submit the array and the merge job (sbatch)");
   slurm->add_flag("--wait", slurm_options.wait, "with --submit: poll squeue until both end; exit status from the database");
   slurm->add_option("--poll", slurm_options.poll_s, "squeue polling period of --wait in s")->capture_default_str();
+  CLI::App* replay = app.add_subcommand("replay", "Write a self-contained HTML page playing a traced run back in 3-D");
+  ReplayOptions replay_options;
+  replay->add_option("trace", replay_options.trace_path, "trace CSV of `stairlab run --trace`")->required();
+  replay->add_option("--out", replay_options.out_path, "HTML file to write")->required();
+  replay->add_option("--run", replay_options.run_json_path, "the run's JSON of `stairlab run --out` (default: beside the trace)");
+  replay->add_option("--rate", replay_options.rate_hz, "frames per second of trace time in the page")->capture_default_str();
+  CLI::App* filmstrip = app.add_subcommand("filmstrip", "Side-view strip of a traced run (PNG and SVG): silhouettes over the stairs");
+  FilmstripOptions filmstrip_options;
+  filmstrip->add_option("trace", filmstrip_options.trace_path, "trace CSV of `stairlab run --trace`")->required();
+  filmstrip->add_option("--out", filmstrip_options.out_path, "PNG file to write")->required();
+  filmstrip->add_option("--svg", filmstrip_options.svg_path, "SVG file to write (default: the PNG's name with .svg)");
+  filmstrip->add_option("--run", filmstrip_options.run_json_path, "the run's JSON of `stairlab run --out` (default: beside the trace)");
+  filmstrip->add_option("--frames", filmstrip_options.frames, "number of frames, evenly spaced (0: one per step, plus the fall)")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -339,6 +354,8 @@ int main(int argc, char** argv) {
       return runBenchCommand(bench_json, bench_seconds);
     }
     if (outputs->parsed()) return runOutputsCommand(outputs_markdown);
+    if (replay->parsed()) return runReplayCommand(replay_options);
+    if (filmstrip->parsed()) return runFilmstripCommand(filmstrip_options);
     if (run->parsed()) return commandRun(experiment_path, overrides, run_resolved, run_json, trace_path, run_out);
   } catch (const StorageError& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
