@@ -21,8 +21,11 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/common/Json.h"
 #include "runner/plot/PlotCommand.h"
+#include "runner/store/CompareCommand.h"
 #include "runner/store/QueryCommands.h"
+#include "runner/store/RerunCommand.h"
 #include "runner/sweep/SweepCommand.h"
+#include "runner/tune/TuneCommand.h"
 #include "runner/sim/Stand.h"
 #include "runner/experiment/YamlConfig.h"
 
@@ -277,6 +280,29 @@ int main(int argc, char** argv) {
   bool keys_markdown = false;
   keys->add_flag("--markdown", keys_markdown, "print Markdown tables (the README's)");
 
+  CLI::App* tune_cmd = app.add_subcommand("tune", "Tune gains with NLopt over the objective's scenes into a results database, resumable");
+  TuneOptions tune_options;
+  tune_cmd->add_option("experiment", tune_options.experiment_path, "experiment file (YAML) with an optional tune: section")->required();
+  tune_cmd->add_option("overrides", tune_options.overrides, "fixed overrides key=value of every run");
+  tune_cmd->add_option("--db", tune_options.db_path, "results database, e.g. results/NAME.db")->required();
+  tune_cmd->add_option("--budget", tune_options.budget, "objective evaluations at most (default: tune.budget, 40)");
+  tune_cmd->add_option("--algorithm", tune_options.algorithm, "NLopt algorithm (default: tune.algorithm, LN_BOBYQA)");
+  tune_cmd->add_option("--jobs", tune_options.jobs, "parallel runs of one evaluation (default: the number of cores)");
+  tune_cmd->add_option("--run-timeout", tune_options.run_timeout_s, "wall-clock limit of one run in s (as sweep)");
+
+  CLI::App* rerun_cmd = app.add_subcommand("rerun", "Run one stored run's resolved config again; compare its metrics bit for bit, name changed provenance");
+  RerunOptions rerun_options;
+  rerun_cmd->add_option("db", rerun_options.db_path, "results database")->required();
+  rerun_cmd->add_option("run_id", rerun_options.run_id, "run id (runs.id, the results view's run_id)")->required();
+  rerun_cmd->add_option("--trace", rerun_options.trace_path, "write the time series to this CSV file");
+  rerun_cmd->add_option("--plots", rerun_options.plots_dir, "plot the trace (DCM, ZMP) into this directory");
+
+  CLI::App* compare_cmd = app.add_subcommand("compare", "Line up the common configs of two databases (or two experiments) and print metric differences");
+  CompareOptions compare_options;
+  std::vector<std::string> compare_dbs, compare_experiments;
+  compare_cmd->add_option("dbs", compare_dbs, "DB_A DB_B, or one DB with --experiments A B")->required()->expected(1, 2);
+  compare_cmd->add_option("--experiments", compare_experiments, "two experiment names of one database")->expected(2);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -297,6 +323,14 @@ int main(int argc, char** argv) {
         return kExitBadInput;
       }
       return runSweepCommand(sweep_options);
+    }
+    if (tune_cmd->parsed()) return runTuneCommand(tune_options);
+    if (rerun_cmd->parsed()) return runRerunCommand(rerun_options);
+    if (compare_cmd->parsed()) {
+      compare_options.db_a = compare_dbs[0];
+      compare_options.db_b = compare_dbs.size() > 1 ? compare_dbs[1] : "";
+      if (compare_experiments.size() == 2) compare_options.experiment_a = compare_experiments[0], compare_options.experiment_b = compare_experiments[1];
+      return runCompareCommand(compare_options);
     }
     if (query->parsed()) return runQueryCommand(query_db, query_sql, query_csv ? "csv" : query_json ? "json" : "table", query_timeout_s);
     if (export_cmd->parsed()) return runExportCommand(export_db, export_csv, export_where, export_timeout_s);

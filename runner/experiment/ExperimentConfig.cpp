@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kCommandLine = "command line";
-const char* const kSections[] = {"name", "robot", "scene", "gait", "stabilizer", "simulation", "sweep"};
+const char* const kSections[] = {"name", "robot", "scene", "gait", "stabilizer", "simulation", "sweep", "tune"};
 
 std::string sectionList() {
   std::string list;
@@ -256,6 +256,10 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
     YAML::Emitter emitter;
     emitter << config.sweep;
     config.sweep_text = emitter.c_str();
+  }
+  if (const YAML::Node tune = doc["tune"]; tune && !tune.IsNull()) {
+    if (!tune.IsMap()) throw YamlConfigError(path + ": key 'tune': expected a map, got " + yaml_detail::describeNode(tune));
+    config.tune = YAML::Clone(tune);
   }
 
   // Scene: file, then inline keys, then command-line keys.

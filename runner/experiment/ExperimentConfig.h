@@ -11,6 +11,7 @@
 //   stabilizer: {dcm: {kp, ...}, admittance: {...}, wrench: {...}, mpc: {...}}
 //   simulation: {control_period_s, duration_s, seed, servo_*, *_noise_*, noise_seed}
 //   sweep:      opaque here; read by the sweep runner
+//   tune:       opaque here; read by `stairlab tune` (runner/tune/TuneSpec.h)
 // Scene keys apply in this order: defaults, the scene file, the inline keys, `scene.*` overrides
 // (`scene.file=...` on the command line replaces the file before its keys are read).
 // Relative paths (robot.urdf, robot.half_sitting, scene file) starting with "assets/" resolve
@@ -76,6 +77,7 @@ struct ExperimentConfig {
   SimulationConfig simulation;
   YAML::Node sweep;        // the `sweep:` section as written (null when absent)
   std::string sweep_text;  // the same, emitted as YAML text (empty when absent)
+  YAML::Node tune;         // the `tune:` section as written (null when absent)
 };
 
 // The sections whose leaves are parameters (name, scene_file and sweep are not).

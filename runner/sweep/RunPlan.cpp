@@ -52,7 +52,11 @@ double simulatedTimeBound(const ExperimentConfig& c) {
 }  // namespace
 
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs) {
-  const ExperimentConfig base = loadExperiment(experiment_path);
+  return planRuns(loadExperiment(experiment_path), experiment_path, args, keep_configs);
+}
+
+RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
+                 bool keep_configs) {
   RunPlan plan;
   plan.name = base.name;
   FileHashes files;

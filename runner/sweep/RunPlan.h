@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
 
 namespace stairlab {
@@ -34,6 +35,10 @@ struct RunPlan {
 // `keep_configs` false (a dry run) drops each run's config_json once hashed: a run keeps ~8 KB
 // of resolved config otherwise.
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs = true);
+// The same from the experiment already loaded without overrides (`base`, from experiment_path); its
+// `sweep` member is the section expanded (`stairlab tune` clears it and passes its own axes).
+RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
+                 bool keep_configs = true);
 
 // The config as the database stores it: repository root stripped from every path.
 std::string storedConfigJson(const PlannedRun& run);

@@ -415,9 +415,7 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
     return kExitDone;
   }
 
-  const std::string executable = options.executable.empty() ? selfExecutable() : options.executable;
-  if (access(executable.c_str(), X_OK) != 0) throw std::invalid_argument("sweep: " + executable + ": not an executable");
-  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  const std::string executable = sweepExecutable(options);
   ExperimentInfo info;
   info.name = plan.name;
   info.file_path = options.experiment_path;
@@ -434,11 +432,30 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
     warnAboutOtherBuilds(db, id, provenance);
     return id;
   });
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, s);
   return execution.run(t0);
 }
 
 }  // namespace
+
+std::string sweepExecutable(const SweepOptions& options) {
+  const std::string executable = options.executable.empty() ? selfExecutable() : options.executable;
+  if (access(executable.c_str(), X_OK) != 0) throw std::invalid_argument("sweep: " + executable + ": not an executable");
+  return executable;
+}
+
+int runPlannedSweep(const SweepOptions& options, const RunPlan& plan, ResultsDatabase& db, int64_t experiment,
+                    SweepSummary& summary) {
+  const auto t0 = Clock::now();
+  summary = SweepSummary{};
+  summary.total = static_cast<int>(plan.runs.size());
+  const std::string executable = sweepExecutable(options);
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  StorageReserve reserve(db.path(), StorageReserve::kDefaultBytes);
+  SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, summary);
+  return execution.run(t0);
+}
 
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
   const auto t0 = Clock::now();

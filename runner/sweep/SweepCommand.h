@@ -6,6 +6,7 @@
 // SweepProgress and the summary here.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -50,5 +51,17 @@ struct SweepSummary {
 // and recorded, the points never started stay unclaimed for a later resume.
 int runSweepCommand(const SweepOptions& options);
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary);
+
+struct RunPlan;
+class ResultsDatabase;
+// The execution half of the command for runs planned elsewhere (`stairlab tune` evaluates one
+// point over its scenes this way): `plan`'s runs into `db` under the experiment row `experiment`,
+// with the caller's provenance already set on `db`; claims, skips done runs, reclaims dead ones,
+// prints the progress and the summary line. Returns the exit code as runSweepCommand does;
+// throws ResultsDatabaseError (as the command would report it) and std::invalid_argument.
+int runPlannedSweep(const SweepOptions& options, const RunPlan& plan, ResultsDatabase& db, int64_t experiment,
+                    SweepSummary& summary);
+// The binary the children run: options.executable, else this process's; throws when not executable.
+std::string sweepExecutable(const SweepOptions& options);
 
 }  // namespace stairlab

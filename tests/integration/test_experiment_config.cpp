@@ -191,7 +191,7 @@ TEST(ExperimentConfig, UnknownKeyInFileNamesFileAndKey) {
       << loadError(group);
   const std::string section = writeFile(dir, "s.yaml", "gait: {}\nstabiliser: {}\n");
   EXPECT_EQ(loadError(section), section + ": unknown key 'stabiliser' (expected one of: name, robot, scene, gait, "
-                                          "stabilizer, simulation, sweep)");
+                                          "stabilizer, simulation, sweep, tune)");
   const std::string scene_file = writeFile(dir, "scene.yaml", "num_steps: 2\nstep_hieght_m: 0.1\n");
   const std::string uses = writeFile(dir, "u.yaml", "scene: scene.yaml\n");
   EXPECT_EQ(loadError(uses).rfind(fs::path(scene_file).lexically_normal().string() + ": unknown key 'scene.step_hieght_m'", 0), 0u)
@@ -422,7 +422,7 @@ TEST(ExperimentConfig, MissingFilesAreErrors) {
 TEST(ExperimentConfig, ASceneFileIsNotAnExperiment) {
   const std::string scene = kRoot + "/assets/scenes/airbus-staircase.yaml";
   EXPECT_EQ(loadError(scene), scene + ": not an experiment file: top-level key 'num_steps' is not a section "
-                                      "(expected sections: name, robot, scene, gait, stabilizer, simulation, sweep)");
+                                      "(expected sections: name, robot, scene, gait, stabilizer, simulation, sweep, tune)");
   const std::string dir = scratchDir();
   const std::string list = writeFile(dir, "list.yaml", "- 1\n- 2\n");
   EXPECT_EQ(loadError(list), list + ": expected an experiment: a map of sections (name, robot, scene, gait, stabilizer, "

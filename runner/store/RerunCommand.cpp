@@ -1,0 +1,208 @@
+#include "runner/store/RerunCommand.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "runner/common/ExitCode.h"
+#include "runner/common/Json.h"
+#include "runner/common/Sha256.h"
+#include "runner/common/StorageError.h"
+#include "runner/experiment/ResolvedConfig.h"
+#include "runner/experiment/YamlConfig.h"
+#include "runner/plot/PlotCommand.h"
+#include "runner/sim/ClosedLoop.h"
+#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/store/ResultsDatabase.h"
+
+namespace stairlab {
+namespace {
+
+// A stored path as the run read it: the database strips the repository root.
+std::string rooted(const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  return std::string(STAIRLAB_SOURCE_DIR) + "/" + path;
+}
+
+// The stored config_json with the repository root put back into its file-path leaves, as
+// resolvedConfigJson printed it for the run.
+std::string rootedConfigJson(const std::string& stored) {
+  ExperimentConfig probe;
+  std::vector<std::string> path_keys;
+  visitLeaves(probe, "", [&](const std::string& key, auto& field, const FieldInfo& info) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, std::string>)
+      if (info.domain.kind == Domain::Kind::FilePath) path_keys.push_back(key);
+  });
+  std::string json = stored;
+  for (const std::string& key : path_keys) {
+    const std::string pattern = jsonString(key) + ": \"";
+    const size_t at = json.find(pattern);
+    if (at == std::string::npos) continue;
+    const size_t value = at + pattern.size();
+    if (value < json.size() && json[value] != '/' && json[value] != '"')
+      json.insert(value, std::string(STAIRLAB_SOURCE_DIR) + "/");
+  }
+  return json;
+}
+
+struct StoredRun {
+  std::string experiment, status, config_json, git_commit, binary_sha256, assets_json;
+};
+
+StoredRun readRun(ResultsDatabase& db, int64_t run_id) {
+  const QueryResult r = db.query(
+      "SELECT e.name, r.status, r.config_json, COALESCE(r.git_commit, 'unknown'), COALESCE(r.binary_sha256, ''), "
+      "COALESCE(r.assets_json, '{}') FROM runs r JOIN experiments e ON e.id = r.experiment_id WHERE r.id = " +
+      std::to_string(run_id));
+  if (r.rows.empty()) throw std::invalid_argument(db.path() + ": run " + std::to_string(run_id) + ": no such run (see stairlab runs)");
+  const auto& row = r.rows[0];
+  return {row[0].text, row[1].text, row[2].text, row[3].text, row[4].text, row[5].text};
+}
+
+// Stored metrics: name -> (real or NaN, text).
+std::map<std::string, std::pair<double, std::string>> storedMetrics(ResultsDatabase& db, int64_t run_id) {
+  std::map<std::string, std::pair<double, std::string>> out;
+  for (const auto& row : db.query("SELECT name, value_real, value_text FROM metrics WHERE run_id = " + std::to_string(run_id)).rows)
+    out[row[0].text] = {row[1].type == QueryCell::Type::kNull ? std::nan("") : std::strtod(row[1].text.c_str(), nullptr),
+                        row[2].text};
+  return out;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+// The provenance lines that changed; each "what: stored -> now".
+std::vector<std::string> provenanceChanges(const StoredRun& run) {
+  std::vector<std::string> lines;
+  const Provenance now = currentProvenance();
+  const auto shortHash = [](const std::string& h) { return h.empty() ? std::string("unknown") : h.substr(0, 12); };
+  if (run.git_commit != now.git_commit) lines.push_back("commit: " + shortHash(run.git_commit) + " -> " + shortHash(now.git_commit));
+  if (run.binary_sha256 != now.binary_sha256)
+    lines.push_back("binary sha256: " + shortHash(run.binary_sha256) + " -> " + shortHash(now.binary_sha256));
+  const YAML::Node assets = YAML::Load(run.assets_json);
+  for (const auto& item : assets) {
+    const std::string key = item.first.as<std::string>();
+    const std::string path = item.second["path"] ? item.second["path"].Scalar() : "";
+    const std::string stored = item.second["sha256"] ? item.second["sha256"].Scalar() : "";
+    std::string current;
+    try {
+      current = sha256OfFile(rooted(path));
+    } catch (const std::runtime_error&) {
+      current = "missing";
+    }
+    if (current != stored) lines.push_back(key + " (" + path + ") sha256: " + shortHash(stored) + " -> " + shortHash(current));
+  }
+  return lines;
+}
+
+std::string real(double v) { return std::isnan(v) ? std::string("NULL") : jsonNumber(v); }
+
+int rerun(const RerunOptions& o) {
+  ResultsDatabase db = ResultsDatabase::openReadOnly(o.db_path);
+  const StoredRun run = readRun(db, o.run_id);
+  const std::string source = o.db_path + " run " + std::to_string(o.run_id);
+  if (run.status != "done")
+    throw std::invalid_argument(source + ": status '" + run.status + "': expected a done run (nothing stored to compare)");
+  const auto stored = storedMetrics(db, o.run_id);
+  const std::vector<std::string> changes = provenanceChanges(run);
+
+  // The config as it ran, with the model files' hashes as they are now (a changed file is a
+  // provenance change reported, not a refusal).
+  const std::string config_json = rootedConfigJson(run.config_json);
+  const YAML::Node config = YAML::Load(config_json);
+  std::vector<std::pair<std::string, std::string>> model;
+  for (const char* key : {"robot.urdf", "robot.half_sitting"}) {
+    const std::string path = config[key] ? config[key].Scalar() : "";
+    try {
+      model.emplace_back(key, sha256OfFile(path));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(source + ": key '" + key + "': " + e.what());
+    }
+  }
+  const ExperimentConfig experiment = loadResolvedConfig(resolvedConfigDocument(run.experiment, config_json, model), source);
+  ClosedLoopSetup setup = closedLoopSetup(experiment);
+  std::string trace = o.trace_path;
+  if (trace.empty() && !o.plots_dir.empty()) {
+    std::filesystem::create_directories(o.plots_dir);
+    trace = (std::filesystem::path(o.plots_dir) / ("run-" + std::to_string(o.run_id) + "-trace.csv")).string();
+  }
+  setup.trace_path = trace;
+  const ClosedLoopMetrics m = runClosedLoop(setup);
+
+  std::vector<std::string> differing;
+  int compared = 0, timings = 0;
+  std::map<std::string, bool> seen;
+  visitFields(m, [&](const char* key, const auto& value, const FieldInfo&) {
+    using T = std::decay_t<decltype(value)>;
+    seen[key] = true;
+    if (isTimingMetric(key)) {
+      ++timings;
+      return;
+    }
+    const auto found = stored.find(key);
+    std::string now_text, stored_text;
+    bool equal = false;
+    if constexpr (std::is_same_v<T, std::string>) {
+      now_text = value;
+      stored_text = found == stored.end() ? "absent" : found->second.second;
+      equal = found != stored.end() && found->second.second == value;
+    } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, double>) {
+      now_text = jsonNumber(static_cast<double>(value));
+      stored_text = found == stored.end() ? "absent" : real(found->second.first);
+      equal = found != stored.end() && sameBits(found->second.first, static_cast<double>(value));
+    } else {
+      return;
+    }
+    ++compared;
+    if (!equal) differing.push_back(std::string(key) + ": stored " + stored_text + ", now " + now_text);
+  });
+  for (const auto& [name, value] : stored)
+    if (!seen.count(name)) differing.push_back(name + ": stored " + real(value.first) + ", no longer a metric");
+
+  std::printf("run %lld (%s): rerun %s\n", static_cast<long long>(o.run_id), run.experiment.c_str(),
+              m.fell ? ("fell (" + m.fall_reason + ")").c_str() : "completed");
+  if (differing.empty()) {
+    std::printf("metrics: all %d bit-identical to the stored ones (%d timing metrics not compared)\n", compared, timings);
+  } else {
+    std::printf("metrics: %zu of %d differ from the stored ones:\n", differing.size(), compared);
+    for (const std::string& d : differing) std::printf("  %s\n", d.c_str());
+  }
+  if (changes.empty()) {
+    std::printf("provenance: unchanged (commit, binary, every file the run read)\n");
+  } else {
+    std::printf("provenance changed since the run:\n");
+    for (const std::string& c : changes) std::printf("  %s\n", c.c_str());
+  }
+  if (!trace.empty()) std::printf("trace: %s\n", trace.c_str());
+  std::fflush(stdout);
+  if (!o.plots_dir.empty()) {
+    const int code = runPlotCommand({trace}, o.plots_dir, "");
+    if (code != kExitDone) return code;
+  }
+  return differing.empty() ? kExitDone : kExitSomeRunsFailed;
+}
+
+}  // namespace
+
+int runRerunCommand(const RerunOptions& options) {
+  try {
+    return rerun(options);
+  } catch (const StorageError& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "stairlab: %s\n", e.what());
+    return kExitStorageFailed;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "stairlab: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace stairlab

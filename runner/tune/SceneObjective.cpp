@@ -1,0 +1,88 @@
+#include "runner/tune/SceneObjective.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <yaml-cpp/yaml.h>
+
+#include "runner/common/ExitCode.h"
+#include "runner/common/Json.h"
+
+namespace stairlab {
+namespace {
+
+std::vector<std::string> evaluationArgs(const SceneObjectiveSetup& setup, const std::vector<double>& values) {
+  std::vector<std::string> args = setup.fixed_overrides;
+  for (size_t i = 0; i < values.size(); ++i) args.push_back(setup.spec.variables[i].key + "=" + jsonNumber(values[i]));
+  for (const auto& [key, text] : setup.spec.objective.scenes) args.push_back(key + "=" + text);
+  return args;
+}
+
+// "k=v k2=v2" of the scene keys (scene.step_height_m when the objective names none), as run.
+std::string sceneLabel(const SceneObjectiveSetup& setup, const std::string& config_json) {
+  const YAML::Node config = YAML::Load(config_json);
+  std::vector<std::string> keys;
+  for (const auto& [key, text] : setup.spec.objective.scenes) keys.push_back(key);
+  if (keys.empty()) keys.push_back("scene.step_height_m");
+  std::string label;
+  for (const std::string& key : keys)
+    label += (label.empty() ? "" : " ") + key + "=" + (config[key] ? config[key].Scalar() : std::string("?"));
+  return label;
+}
+
+double realOrNan(const QueryCell& cell) {
+  return cell.type == QueryCell::Type::kNull ? std::numeric_limits<double>::quiet_NaN() : std::stod(cell.text);
+}
+
+}  // namespace
+
+double runValue(double metric, bool fell, double fall_penalty) {
+  if (!fell) return metric;
+  return std::isfinite(metric) ? metric + fall_penalty : fall_penalty;
+}
+
+double aggregateValues(const std::string& aggregate, const std::vector<double>& values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (aggregate == "max") return *std::max_element(values.begin(), values.end());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+RunPlan planEvaluation(const SceneObjectiveSetup& setup, const std::vector<double>& values) {
+  return planRuns(setup.base, setup.experiment_path, evaluationArgs(setup, values));
+}
+
+int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
+                     int64_t experiment, SceneEvaluation& out) {
+  const RunPlan plan = planEvaluation(setup, values);
+  SweepSummary summary;
+  const int code = runPlannedSweep(setup.sweep, plan, db, experiment, summary);
+  if (code != kExitDone) return code;
+  out = SceneEvaluation{};
+  out.evaluation.values = values;
+  std::vector<double> contributions;
+  for (const PlannedRun& run : plan.runs) {
+    const QueryResult row = db.query(
+        "SELECT r.id, (SELECT value_real FROM metrics WHERE run_id = r.id AND name = 'fell'), "
+        "(SELECT value_real FROM metrics WHERE run_id = r.id AND name = " +
+        sqlStringLiteral(setup.spec.objective.metric) + ") FROM runs r WHERE r.status = 'done' AND r.experiment_id = " +
+        std::to_string(experiment) + " AND r.config_hash = " + sqlStringLiteral(run.config_hash));
+    if (row.rows.empty()) return kExitSomeRunsFailed;  // done a moment ago: cannot happen but by a concurrent edit
+    SceneRun s;
+    s.scene = sceneLabel(setup, run.config_json);
+    s.run_id = std::stoll(row.rows[0][0].text);
+    s.fell = realOrNan(row.rows[0][1]) == 1.0 ? 1 : 0;
+    s.metric = realOrNan(row.rows[0][2]);
+    s.value = runValue(s.metric, s.fell != 0, setup.spec.fall_penalty);
+    contributions.push_back(s.value);
+    out.evaluation.falls += s.fell;
+    ++out.evaluation.runs;
+    out.runs.push_back(std::move(s));
+  }
+  out.evaluation.objective = aggregateValues(setup.spec.objective.aggregate, contributions);
+  return kExitDone;
+}
+
+}  // namespace stairlab

@@ -1,0 +1,84 @@
+// What `stairlab tune` optimises: the variables (dotted experiment keys, bounds, log scale), the
+// objective (a run metric aggregated over a set of scenes, a fall's penalty), the NLopt algorithm,
+// the budget and the seed; parsed once from the experiment's `tune:` section, or the defaults.
+//
+// Section format (every key optional; absent: the defaults in parentheses):
+//   tune:
+//     variables:                       # (kp, ki, kz within kDefaultVariables, log scale)
+//       stabilizer.dcm.kp: {low: 1, high: 30, log: true}
+//       stabilizer.admittance.cop_x: {low: 0.001, high: 0.05}
+//     objective:
+//       metric: dcm_error_rms_m        # a numeric run metric (dcm_error_rms_m); no timing metric
+//       aggregate: mean                # mean | max over the scenes (mean)
+//       scenes:                        # experiment keys -> values, a grid (the file's own scene)
+//         scene.step_height_m: [0.10, 0.14, 0.18, 0.22]   # or "range(...)", "linspace(...)"
+//     fall_penalty: 1.0                # added to a fallen run's metric, in the metric's unit (1)
+//     algorithm: LN_BOBYQA             # see kTuneAlgorithms (LN_BOBYQA)
+//     budget: 40                       # objective evaluations at most (40)
+//     seed: 0                          # NLopt's seed, for the stochastic algorithms (0)
+// A run that fell counts as fall_penalty plus its metric (the penalty alone when the metric is not
+// finite). The optimiser works on each variable scaled to [0, 1] (logarithmically with log: true)
+// and starts from the experiment's own values clipped into the bounds; each value it proposes is
+// rounded to 6 significant digits before it is run, so the database holds readable configs.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "runner/experiment/ExperimentConfig.h"
+
+namespace stairlab {
+
+struct TuneVariable {
+  std::string key;  // dotted experiment key of a numeric leaf ("stabilizer.dcm.kp")
+  double low = 0.0, high = 0.0;
+  bool log = false;
+};
+
+struct TuneObjective {
+  std::string metric = "dcm_error_rms_m";
+  std::string aggregate = "mean";  // mean | max
+  // Scene axes in file order: key -> values as override texts (one axis word "k=v1,v2" each).
+  std::vector<std::pair<std::string, std::string>> scenes;
+};
+
+struct TuneSpec {
+  std::vector<TuneVariable> variables;
+  TuneObjective objective;
+  double fall_penalty = 1.0;
+  std::string algorithm = "LN_BOBYQA";
+  int budget = 40;
+  unsigned seed = 0;
+};
+
+// The algorithms accepted (NLopt names): local LN_BOBYQA (>= 2 variables), LN_SBPLX, LN_COBYLA,
+// LN_NELDERMEAD; global GN_DIRECT_L (deterministic), GN_CRS2_LM (seeded), G_MLSL_LDS (seeded
+// multi-start of LN_BOBYQA from a low-discrepancy sequence).
+extern const char* const kTuneAlgorithms[];
+bool isTuneAlgorithm(const std::string& name);
+
+// The variables tuned without a `variables:` key: kp in [1, 30], ki in [1, 60], kz in [0.1, 20], 1/s,
+// each on a log scale (the paper's 5, 20, 2 inside).
+std::vector<TuneVariable> defaultTuneVariables();
+
+// The spec of `base` (loaded with the command line's overrides) from its `tune:` section, or the
+// defaults when it has none. Errors: one line "SOURCE: key 'tune.…': expected …" (YamlConfigError),
+// SOURCE the experiment file. Checks keys against the config's numeric leaves and bounds against
+// their domains.
+TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source);
+
+// Checks the spec after command-line changes (algorithm, budget): throws YamlConfigError naming
+// `source` ("command line" for --algorithm and --budget) when invalid.
+void checkTuneSpec(const TuneSpec& spec, const std::string& source);
+
+// A canonical one-line text of everything but the budget (the tuning's identity with the config).
+std::string tuneSpecText(const TuneSpec& spec);
+// "mean dcm_error_rms_m over scene.step_height_m=0.1,0.14 (fall_penalty 1)"
+std::string describeObjective(const TuneObjective& objective, double fall_penalty);
+// [{"key": ..., "low": ..., "high": ..., "log": true}, ...]
+std::string variablesJson(const std::vector<TuneVariable>& variables);
+
+}  // namespace stairlab
