@@ -175,7 +175,10 @@ int tune(const TuneOptions& options) {
   try {
     result = runTuneDriver(spec, start, objective, sink);
   } catch (...) {
-    store.finish(tuning, "failed", -1, 0);
+    try {
+      store.finish(tuning, "failed", -1, 0);
+    } catch (const ResultsDatabaseError&) {  // the storage error being reported is the one that counts
+    }
     throw;
   }
   if (result.stopped) {

@@ -80,7 +80,8 @@ double evaluate(const std::vector<double>& u, std::vector<double>& /*grad: deriv
     }
     s.result.evaluations.push_back(e);
     const int index = static_cast<int>(s.result.evaluations.size()) - 1;
-    if (s.result.best < 0 || e.objective < s.result.evaluations[s.result.best].objective) s.result.best = index;
+    const auto rank = [](double objective) { return std::isfinite(objective) ? objective : HUGE_VAL; };
+    if (s.result.best < 0 || rank(e.objective) < rank(s.result.evaluations[s.result.best].objective)) s.result.best = index;
     if (s.sink) s.sink(index, e);
   } catch (...) {
     s.error = std::current_exception();

@@ -426,7 +426,7 @@ TEST(ExperimentConfig, ASceneFileIsNotAnExperiment) {
   const std::string dir = scratchDir();
   const std::string list = writeFile(dir, "list.yaml", "- 1\n- 2\n");
   EXPECT_EQ(loadError(list), list + ": expected an experiment: a map of sections (name, robot, scene, gait, stabilizer, "
-                                    "simulation, sweep), got a list");
+                                    "simulation, sweep, tune), got a list");
 }
 
 // Every double leaf, read back from the JSON text (yaml-cpp parses JSON flow maps), equals the
