@@ -176,6 +176,19 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
   EXPECT_FALSE(fs::exists(path("never.db")));
 }
 
+TEST_F(TuneTest, EveryShippedExperimentHasAValidTuneSpec) {
+  for (const auto& entry : fs::directory_iterator(std::string(STAIRLAB_SOURCE_DIR) + "/experiments")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(parseTuneSpec(loadExperiment(entry.path().string()), entry.path().string()));
+  }
+  const std::string heights = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/tune-step-heights.yaml";
+  const TuneSpec spec = parseTuneSpec(loadExperiment(heights), heights);
+  ASSERT_EQ(spec.objective.scenes.size(), 1u);
+  EXPECT_EQ(spec.objective.scenes[0].second, "0.10,0.15,0.20");
+  EXPECT_EQ(spec.variables.size(), 3u);
+}
+
 TEST_F(TuneTest, ObjectiveAggregatesScenesWithTheFallPenalty) {
   EXPECT_DOUBLE_EQ(runValue(0.01, false, 1.0), 0.01);
   EXPECT_DOUBLE_EQ(runValue(0.3, true, 1.0), 1.3);
