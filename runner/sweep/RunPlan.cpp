@@ -53,7 +53,11 @@ double simulatedTimeBound(const ExperimentConfig& c) {
 
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs,
                  const Shard& shard) {
-  const ExperimentConfig base = loadExperiment(experiment_path);
+  return planRuns(loadExperiment(experiment_path), experiment_path, args, keep_configs, shard);
+}
+
+RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
+                 bool keep_configs, const Shard& shard) {
   RunPlan plan;
   plan.name = base.name;
   FileHashes files;

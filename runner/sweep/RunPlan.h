@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/Shard.h"
 
@@ -39,6 +40,10 @@ struct RunPlan {
 // shard's config is planned in both (same hash: `stairlab merge` keeps one row).
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs = true,
                  const Shard& shard = {});
+// The same from the experiment already loaded without overrides (`base`, from experiment_path); its
+// `sweep` member is the section expanded (`stairlab tune` clears it and passes its own axes).
+RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
+                 bool keep_configs = true, const Shard& shard = {});
 
 // The config as the database stores it: repository root stripped from every path.
 std::string storedConfigJson(const PlannedRun& run);
