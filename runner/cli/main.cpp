@@ -339,6 +339,7 @@ int main(int argc, char** argv) {
   rerun_cmd->add_option("run_id", rerun_options.run_id, "run id (runs.id, the results view's run_id)")->required();
   rerun_cmd->add_option("--trace", rerun_options.trace_path, "write the time series to this CSV file");
   rerun_cmd->add_option("--plots", rerun_options.plots_dir, "plot the trace (DCM, ZMP) into this directory");
+  rerun_cmd->add_option("--replay", rerun_options.replay_path, "write the 3-D replay page (HTML) of the run here");
 
   CLI::App* compare_cmd = app.add_subcommand("compare", "Line up the common configs of two databases (or two experiments) and print metric differences");
   CompareOptions compare_options;

@@ -19,6 +19,7 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/experiment/YamlConfig.h"
 #include "runner/plot/PlotCommand.h"
+#include "runner/replay/ReplayCommand.h"
 #include "runner/sim/ClosedLoop.h"
 #include "runner/sim/ClosedLoopMetrics.h"
 #include "runner/store/ResultsDatabase.h"
@@ -133,6 +134,8 @@ int rerun(const RerunOptions& o) {
     std::filesystem::create_directories(o.plots_dir);
     trace = (std::filesystem::path(o.plots_dir) / ("run-" + std::to_string(o.run_id) + "-trace.csv")).string();
   }
+  if (trace.empty() && !o.replay_path.empty())
+    trace = std::filesystem::path(o.replay_path).replace_extension().string() + "-trace.csv";
   setup.trace_path = trace;
   const ClosedLoopMetrics m = runClosedLoop(setup);
 
@@ -184,6 +187,17 @@ int rerun(const RerunOptions& o) {
   std::fflush(stdout);
   if (!o.plots_dir.empty()) {
     const int code = runPlotCommand({trace}, o.plots_dir, "");
+    if (code != kExitDone) return code;
+  }
+  if (!o.replay_path.empty()) {
+    // The page reads the robot, staircase and fall from a run JSON like `stairlab run --out`'s.
+    const std::string run_json = std::filesystem::path(o.replay_path).replace_extension().string() + ".json";
+    JsonObject params;
+    for (const auto& [key, value] : flattenedParameters(experiment)) params.add(key, value);
+    JsonObject result;
+    result.add("status", "done").add("experiment", experiment.name).add("params", params).add("metrics", m.toJson());
+    writeFileAtomically(run_json, result.str() + "\n");
+    const int code = runReplayCommand({trace, o.replay_path, run_json});
     if (code != kExitDone) return code;
   }
   return differing.empty() ? kExitDone : kExitSomeRunsFailed;

@@ -1,4 +1,4 @@
-// `stairlab rerun DB RUN_ID [--trace FILE] [--plots DIR]`: runs again exactly the resolved config a
+// `stairlab rerun DB RUN_ID [--trace FILE] [--plots DIR] [--replay FILE.html]`: runs again exactly the resolved config a
 // results database stored for one run (from the database alone: the experiment file may have
 // changed or gone), then compares its metrics with the stored ones bit for bit (timing metrics
 // apart: they measure the machine) and says which provenance changed since: commit, binary, and
@@ -15,6 +15,7 @@ struct RerunOptions {
   int64_t run_id = 0;
   std::string trace_path;  // also write the time series here
   std::string plots_dir;   // also plot the trace here (the trace goes to DIR/run-ID-trace.csv without --trace)
+  std::string replay_path; // also write the 3-D replay page here (trace and run JSON beside it without --trace)
 };
 
 // Exit code: 0 when every stored metric is reproduced bit for bit, 1 when some differ (listed with

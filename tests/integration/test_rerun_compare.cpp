@@ -87,6 +87,18 @@ TEST_F(RerunCompareTest, RerunReproducesAStoredRunBitForBitFromTheDatabaseAlone)
   EXPECT_NE(out.find("run 99: no such run"), std::string::npos) << out;
 }
 
+// Issue 11: one command from a stored row to its 3-D replay page (trace and run JSON beside it).
+TEST_F(RerunCompareTest, RerunWritesTheReplayPageOfTheStoredRun) {
+  sweepOneRun("a.db");
+  std::string out;
+  ASSERT_EQ(stairlab("rerun " + path("a.db") + " 1 --replay " + path("r.html"), out), 0) << out;
+  const std::string page = readText(path("r.html"));
+  EXPECT_NE(page.find("<html"), std::string::npos) << "an HTML page is written";
+  EXPECT_EQ(page.find("<script src"), std::string::npos) << "self-contained: no external script";
+  EXPECT_NE(readText(path("r-trace.csv")).find("root_x"), std::string::npos) << "the trace beside the page has the root pose";
+  EXPECT_NE(readText(path("r.json")).find("\"params\""), std::string::npos) << "the run JSON beside the page";
+}
+
 TEST_F(RerunCompareTest, ChangedUrdfIsReportedAsAProvenanceChange) {
   sweepOneRun("a.db");
   // 10 % more mass on the root link: the same config, another model.
