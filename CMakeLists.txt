@@ -20,6 +20,10 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(NLopt REQUIRED)
+# Second physics engine (runner/sim/MujocoWorld.cpp). Debian's mujocoConfig.cmake names qhull
+# headers the package does not install, so the library is found directly.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 
 # The controller library: pure math, no Bullet, SQLite or YAML.
 file(GLOB STABILIZER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/stabilizer/*.cpp)
@@ -32,7 +36,8 @@ file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/*/*.cpp)
 list(FILTER RUNNER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(runner STATIC ${RUNNER_SOURCES})
 target_include_directories(runner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt)
+target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt ${MUJOCO_LIBRARY})
+target_include_directories(runner PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STAIRLAB_VERSION="${PROJECT_VERSION}")
 

@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config git
   libbullet-dev libbullet-extras-dev   # physics (float64 libraries are used)
+  libmujoco-dev                        # second physics engine (scene.engine: mujoco)
   libeigen3-dev                        # linear algebra
   liburdfdom-dev                       # URDF parsing
   libnlopt-cxx-dev                     # derivative-free gain tuning

@@ -13,7 +13,7 @@
 #include "runner/common/OutputFields.h"
 #include "runner/common/StorageError.h"
 #include "runner/cli/KeysCommand.h"
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 #include "runner/sim/ClosedLoop.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
@@ -61,7 +61,8 @@ SceneConfig loadScene(const std::string& path) {
   return scene;
 }
 
-int commandModel(const std::string& urdf, const std::string& half_sitting_path, bool json) {
+// `engine` empty: the controller's model; "bullet" or "mujoco": mass and CoM as that engine holds them.
+int commandModel(const std::string& urdf, const std::string& half_sitting_path, bool json, const std::string& engine) {
   const RobotModel model = loadRobotModel(urdf);
   for (const char* frame : {"l_sole", "r_sole"}) model.requireFrame(frame);
   const Eigen::VectorXd half_sitting = loadHalfSitting(model, half_sitting_path);
@@ -81,21 +82,32 @@ int commandModel(const std::string& urdf, const std::string& half_sitting_path, 
     }
   JsonObject sole;
   sole.add("half_length_m", half_length).add("half_width_m", half_width);
+  double mass_kg = model.mass_kg;
+  Eigen::Vector3d com = centerOfMass(data);
+  if (!engine.empty()) {
+    SceneConfig scene;
+    scene.engine = engine;
+    const std::unique_ptr<SimWorld> world = makeSimWorld(urdf, scene);
+    Configuration q_sim(world->simModel());
+    q_sim.joints_rad = half_sitting;
+    world->setConfiguration(q_sim);
+    mass_kg = world->engineMass_kg();
+    com = world->engineCom_W();
+  }
   JsonObject out;
   out.add("urdf", urdf)
-      .add("mass_kg", model.mass_kg)
+      .add("mass_kg", mass_kg)
       .add("num_joints", model.numJoints())
       .add("joints", names)
       .add("half_sitting", posture)
-      .add("com_half_sitting_m", Eigen::VectorXd(centerOfMass(data)))
+      .add("com_half_sitting_m", Eigen::VectorXd(com))
       .add("sole", sole);
   if (json) {
     std::cout << out.str() << "\n";
   } else {
-    std::printf("urdf                %s\nmass_kg             %.4f\nnum_joints          %d\n", urdf.c_str(), model.mass_kg,
+    std::printf("urdf                %s\nmass_kg             %.4f\nnum_joints          %d\n", urdf.c_str(), mass_kg,
                 model.numJoints());
-    std::printf("com_half_sitting_m  %.4f %.4f %.4f (root link frame)\n", centerOfMass(data).x(), centerOfMass(data).y(),
-                centerOfMass(data).z());
+    std::printf("com_half_sitting_m  %.4f %.4f %.4f (root link frame)\n", com.x(), com.y(), com.z());
     std::printf("sole                half_length_m %.4f, half_width_m %.4f\njoints / half_sitting (rad)\n", half_length,
                 half_width);
     for (int j = 0; j < model.numJoints(); ++j) std::printf("  %-14s % .4f\n", names[j].c_str(), half_sitting[j]);
@@ -104,14 +116,15 @@ int commandModel(const std::string& urdf, const std::string& half_sitting_path, 
 }
 
 int commandStand(const std::string& urdf, const std::string& half_sitting_path, const std::string& scene_path,
-                 double duration_s, bool json, const std::string& out_path) {
+                 double duration_s, bool json, const std::string& out_path, const std::string& engine) {
   requireInRange("--duration", duration_s, positive(kMaxStandDuration_s), "s");
   requireFilePath("--out", out_path);
-  const SceneConfig scene = loadScene(scene_path);
+  SceneConfig scene = loadScene(scene_path);
+  if (!engine.empty()) scene.engine = engine;
   const RobotModel model = loadRobotModel(urdf);
   const Configuration q0 = halfSittingOnGround(model, loadHalfSitting(model, half_sitting_path));
-  BulletWorld world(urdf, scene);
-  const StandResult r = runStand(world, q0, duration_s);
+  const std::unique_ptr<SimWorld> world = makeSimWorld(urdf, scene);
+  const StandResult r = runStand(*world, q0, duration_s);
   const std::string text = r.toJson().str();
   if (json) {
     std::cout << text << "\n";
@@ -197,6 +210,9 @@ int main(int argc, char** argv) {
   model->add_option("--urdf", urdf, "robot URDF")->capture_default_str();
   model->add_option("--half-sitting", half_sitting, "half-sitting posture (YAML)")->capture_default_str();
   model->add_flag("--json", model_json, "print JSON");
+  std::string engine;
+  model->add_option("--engine", engine, "mass and CoM as this engine holds them (default: the controller's model)")
+      ->check(CLI::IsMember({"bullet", "mujoco"}));
 
   CLI::App* stand = app.add_subcommand("stand", "Hold half-sitting on a scene with the position servos; report drift, forces, CoPs, speed");
   std::string scene = std::string(STAIRLAB_SOURCE_DIR) + "/assets/scenes/flat.yaml";
@@ -209,6 +225,7 @@ int main(int argc, char** argv) {
   stand->add_option("--half-sitting", half_sitting, "half-sitting posture (YAML)")->capture_default_str();
   stand->add_option("--out", out_path, "also write the result as JSON to this file");
   stand->add_flag("--json", stand_json, "print JSON");
+  stand->add_option("--engine", engine, "physics engine (default: the scene's scene.engine)")->check(CLI::IsMember({"bullet", "mujoco"}));
 
   CLI::App* run = app.add_subcommand("run", "One closed-loop experiment: stand, walk to and climb the stairs; print its metrics");
   std::string experiment_path, trace_path, run_out, run_resolved;
@@ -289,8 +306,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (keys->parsed()) return runKeysCommand(keys_markdown);
-    if (model->parsed()) return commandModel(urdf, half_sitting, model_json);
-    if (stand->parsed()) return commandStand(urdf, half_sitting, scene, duration_s, stand_json, out_path);
+    if (model->parsed()) return commandModel(urdf, half_sitting, model_json, engine);
+    if (stand->parsed()) return commandStand(urdf, half_sitting, scene, duration_s, stand_json, out_path, engine);
     if (sweep->parsed()) {
       if (sweep_options.db_path.empty() && !sweep_options.dry_run) {
         std::fprintf(stderr, "stairlab: sweep: --db is required (e.g. --db results/NAME.db)\n");

@@ -427,6 +427,22 @@ Eigen::Isometry3d BulletWorld::bodyPose(int sim_body) const {
   return toEigen(T) * w.principal[sim_body].X_body_com.inverse();
 }
 
+double BulletWorld::engineMass_kg() const {
+  const btMultiBody& body = *impl_->body;
+  double mass = body.getBaseMass();
+  for (int i = 0; i < body.getNumLinks(); ++i) mass += body.getLinkMass(i);
+  return mass;
+}
+
+// Bullet's link frames are the links' centres of mass.
+Eigen::Vector3d BulletWorld::engineCom_W() const {
+  const btMultiBody& body = *impl_->body;
+  Eigen::Vector3d moment = body.getBaseMass() * toEigen(body.getBaseWorldTransform().getOrigin());
+  for (int i = 0; i < body.getNumLinks(); ++i)
+    moment += body.getLinkMass(i) * toEigen(body.getLink(i).m_cachedWorldTransform.getOrigin());
+  return moment / engineMass_kg();
+}
+
 void BulletWorld::refresh() {
   refreshTruth();
   if (realistic()) {

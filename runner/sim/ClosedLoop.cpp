@@ -41,7 +41,7 @@ Configuration startConfiguration(const RobotModel& model, const Eigen::VectorXd&
 }
 
 // The closed loop's fixed parts, shared by runClosedLoop and recordControllerInputs: the
-// controller's model, posture and plan, the start configuration, and Bullet and the controller,
+// controller's model, posture and plan, the start configuration, and the world and the controller,
 // both reset to that start. Not copyable: the controller refers to the model and the plan.
 struct LoopRig {
   explicit LoopRig(const ClosedLoopSetup& setup)
@@ -50,7 +50,8 @@ struct LoopRig {
         half_sitting(loadHalfSitting(model, setup.half_sitting_path)),
         plan(makeWalkingPlan(setup.scene, setup.gait)),
         q0(startConfiguration(model, half_sitting, plan, setup)),
-        world(setup.urdf_path, setup.scene, setup.noise, setup.servo, locked, setup.plant),
+        world_ptr(makeSimWorld(setup.urdf_path, setup.scene, setup.noise, setup.servo, locked, setup.plant)),
+        world(*world_ptr),
         controller(model, plan, half_sitting, setup.gait, setup.stabilizer, setup.control_period_s),
         physics_per_control(std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())))) {
     world.reset(q0);
@@ -65,7 +66,8 @@ struct LoopRig {
   const Eigen::VectorXd half_sitting;
   const FootstepPlan plan;
   const Configuration q0;
-  BulletWorld world;
+  const std::unique_ptr<SimWorld> world_ptr;
+  SimWorld& world;
   WalkingController controller;
   const int physics_per_control;
 };
@@ -82,7 +84,7 @@ void readSensors(const SensorReadings& s, ControllerInput& input) {
 // The servos interpolate each new target linearly over the control period (1 kHz servo loop):
 // physics_per_control physics steps from `previous_targets` to `targets`, each one's wall time
 // appended to `physics_ms`. `previous_targets` becomes `targets`; `interpolated` is scratch.
-void driveServos(BulletWorld& world, const Eigen::VectorXd& targets, int physics_per_control,
+void driveServos(SimWorld& world, const Eigen::VectorXd& targets, int physics_per_control,
                  Eigen::VectorXd& previous_targets, Eigen::VectorXd& interpolated, std::vector<double>& physics_ms) {
   for (int p = 0; p < physics_per_control; ++p) {
     const double s = static_cast<double>(p + 1) / physics_per_control;
@@ -100,7 +102,7 @@ void driveServos(BulletWorld& world, const Eigen::VectorXd& targets, int physics
 ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   const auto wall_start = Clock::now();
   LoopRig rig(setup);
-  BulletWorld& world = rig.world;
+  SimWorld& world = rig.world;
   WalkingController& controller = rig.controller;
   const double duration = setup.duration_s > 0.0 ? setup.duration_s : rig.plan.duration_s() + 2.0;
   const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));

@@ -1,4 +1,4 @@
-// One closed-loop experiment: HRP-4 in Bullet driven by the walking controller through its
+// One closed-loop experiment: HRP-4 in the simulated world (Bullet or MuJoCo) driven by the walking controller through its
 // sensors, from half-sitting at the plan's start to the end of the plan, with every metric the
 // sweeps compare. A fall ends the run as a result, never as a crash.
 #pragma once
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 #include "runner/sim/ClosedLoopMetrics.h"
 #include "runner/sim/SceneConfig.h"
 #include "stabilizer/StabilizerConfig.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "runner/common/Statistics.h"
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 #include "stabilizer/WalkingController.h"
 
 namespace stairlab {
@@ -17,7 +17,7 @@ constexpr double kSlipSettle_s = 0.1;
 
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const BulletWorld& world,
+MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world,
                                        int control_steps, int physics_per_control)
     : model_(model), plan_(plan), world_(world) {
   const RobotModel& sim = world.simModel();

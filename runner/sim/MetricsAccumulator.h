@@ -1,6 +1,6 @@
 // The closed loop's metrics, accumulated cycle by cycle: tracking errors, torques and power,
 // completed steps, foot slip and timings, folded into ClosedLoopMetrics at the end of the run.
-// Sole positions come from the Bullet world (ground truth); nothing here feeds the controller.
+// Sole positions come from the simulated world (ground truth); nothing here feeds the controller.
 #pragma once
 
 #include <vector>
@@ -12,7 +12,7 @@
 
 namespace stairlab {
 
-class BulletWorld;
+class SimWorld;
 struct ControllerDiagnostics;
 struct RobotModel;
 
@@ -20,7 +20,7 @@ class MetricsAccumulator {
  public:
   // `model` is the controller's (its joint order is the world's); all three must outlive this.
   // Reserves room for `control_steps` cycles of `physics_per_control` physics steps each.
-  MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const BulletWorld& world, int control_steps,
+  MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world, int control_steps,
                      int physics_per_control);
 
   // Wall times of every physics step [ms], appended by the loop that steps the world.
@@ -41,7 +41,7 @@ class MetricsAccumulator {
 
   const RobotModel& model_;
   const FootstepPlan& plan_;
-  const BulletWorld& world_;
+  const SimWorld& world_;
   int sim_lsole_ = -1, sim_rsole_ = -1;
   int knees_[2] = {-1, -1};
   ClosedLoopMetrics m_;

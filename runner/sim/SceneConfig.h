@@ -1,7 +1,9 @@
 // A scene: flat ground, optionally a straight staircase along +x ending in a landing (the
-// StairGeometry the footstep plan uses too), and the contact model Bullet uses for it. Keys are
+// StairGeometry the footstep plan uses too), the physics engine and the contact model Bullet uses for it. Keys are
 // sweep parameters (`scene.step_height_m=0.15`). The default is the paper's Airbus staircase.
 #pragma once
+
+#include <string>
 
 #include "stabilizer/FieldInfo.h"
 #include "stabilizer/FootstepPlan.h"
@@ -14,6 +16,15 @@ struct SceneConfig : StairGeometry {
   double contact_damping = 3e3;     // N s/m per contact point
   int solver_iterations = 10;
   double physics_rate_hz = 1000.0;
+  std::string engine = "bullet";  // physics engine: "bullet" or "mujoco" (runner/sim/SimWorld.h)
+  // MuJoCo's ideal-plant servo: a position actuator of stiffness mujoco_servo_stiffness × the
+  // joint's URDF effort, with joint damping making the same 1/s ratio as the ideal servo's
+  // position gain, and a rotor inertia on every joint (runner/sim/README.md: how these were
+  // chosen). Contacts: critically damped, of time constant mujoco_contact_time_constant_s.
+  double mujoco_servo_stiffness = 20.0;          // N m/rad per N m of effort limit
+  double mujoco_armature_kg_m2 = 0.02;           // rotor inertia added to every joint
+  int mujoco_solver_iterations = 100;
+  double mujoco_contact_time_constant_s = 0.005;  // MuJoCo's solref time constant (its default is 0.02 s)
 };
 
 template <class V>
@@ -24,6 +35,13 @@ void visitFields(SceneConfig& c, V&& v) {
   v("contact_damping", c.contact_damping, FieldInfo{"N s/m", nonNegative(1e7), "soft contact damping per contact point"});
   v("solver_iterations", c.solver_iterations, FieldInfo{"1", interval(1, 1000), "Bullet constraint solver iterations per step"});
   v("physics_rate_hz", c.physics_rate_hz, FieldInfo{"Hz", interval(100.0, 20000.0), "physics steps per second"});
+  v("engine", c.engine, FieldInfo{"", oneOf("bullet|mujoco"), "physics engine: 'bullet' (contacts per point: the contact_* and solver_iterations keys) or 'mujoco' (the mujoco_* keys)"});
+  v("mujoco_servo_stiffness", c.mujoco_servo_stiffness,
+    FieldInfo{"1/rad", positive(1e4), "MuJoCo servo stiffness per N m of the joint's effort limit (N m/rad per N m)"});
+  v("mujoco_armature_kg_m2", c.mujoco_armature_kg_m2, FieldInfo{"kg m^2", nonNegative(10.0), "MuJoCo armature (rotor inertia) of every joint"});
+  v("mujoco_solver_iterations", c.mujoco_solver_iterations, FieldInfo{"1", interval(1, 1000), "MuJoCo Newton solver iterations per step"});
+  v("mujoco_contact_time_constant_s", c.mujoco_contact_time_constant_s,
+    FieldInfo{"s", positive(1.0), "MuJoCo contact softness: time constant of the critically damped contact (solref), at least 2 physics steps"});
 }
 
 }  // namespace stairlab

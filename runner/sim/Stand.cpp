@@ -18,7 +18,7 @@ Eigen::Vector2d copOf(const Vector6d& w) {
   return Eigen::Vector2d(-w[1] / fz, w[0] / fz);
 }
 
-StandResult runStand(BulletWorld& world, const Configuration& q0, double duration_s) {
+StandResult runStand(SimWorld& world, const Configuration& q0, double duration_s) {
   const RobotModel& model = world.simModel();
   world.reset(q0);
   const int steps = static_cast<int>(std::lround(duration_s / world.physicsStep()));

@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 #include "runner/common/Json.h"
 #include "stabilizer/FieldInfo.h"
 
@@ -55,7 +55,7 @@ void visitFields(R& r, auto&& v) {
 }
 
 // Holds `q0` (servo targets fixed) for `duration_s` on the world's scene, from rest.
-StandResult runStand(BulletWorld& world, const Configuration& q0, double duration_s);
+StandResult runStand(SimWorld& world, const Configuration& q0, double duration_s);
 
 // CoP in a sole frame from a wrench [torque; force] about the sole origin in that frame.
 Eigen::Vector2d copOf(const Vector6d& wrench_sole);

@@ -377,7 +377,7 @@ TEST(ExperimentConfig, ANameAloneIsThePapersStaircase) {
   for (const auto& p : flattenedParameters(loadExperiment(kAirbus)))
     if (p.first.rfind("scene.", 0) == 0) airbus.push_back(p);
   EXPECT_EQ(mine, airbus);
-  EXPECT_EQ(mine.size(), 11u);
+  EXPECT_EQ(mine.size(), 16u);  // 11 geometry, Bullet and rate keys; engine and the 4 mujoco_* keys
 }
 
 // The field lists describe every leaf: a unit (or none for names), a doc line, and a domain that

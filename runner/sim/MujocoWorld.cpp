@@ -1,0 +1,420 @@
+#include "runner/sim/MujocoWorld.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include <mujoco/mujoco.h>
+
+#include "stabilizer/Pendulum.h"
+
+namespace stairlab {
+namespace {
+
+// Shortest text that reads back to the same double, so that the compiled model holds the URDF's
+// numbers exactly.
+std::string num(double x) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+  return std::string(buffer, end);
+}
+std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+std::string quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
+}
+std::string pose(const Eigen::Isometry3d& X) {
+  return "pos=\"" + vec(X.translation()) + "\" quat=\"" + quat(X.linear()) + "\"";
+}
+
+// The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
+// (contype 1, conaffinity 0; the world's are the reverse).
+void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const ServoConfig& servo, double dt,
+               std::string& xml) {
+  const RobotModel::Body& body = model.bodies[b];
+  xml += "<body name=\"" + body.name + "\" " + pose(b == 0 ? Eigen::Isometry3d::Identity() : body.X_parent_body) + ">\n";
+  if (b == 0) xml += "<freejoint name=\"root\"/>\n";
+  if (body.joint >= 0) {
+    const RobotModel::Joint& joint = model.joints[body.joint];
+    // Joint damping is the servo's velocity gain (implicit in MuJoCo's Euler step); the position
+    // gain of the actuator is servo_position_gain / dt times it, as the ideal plant's servo.
+    const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
+    const double damping = kp * dt / servo.servo_position_gain;
+    xml += "<joint name=\"" + joint.name + "\" type=\"hinge\" axis=\"" + vec(body.axis) + "\" limited=\"true\" range=\"" +
+           num(joint.lower_rad) + " " + num(joint.upper_rad) + "\" damping=\"" + num(damping) + "\" armature=\"" +
+           num(scene.mujoco_armature_kg_m2) + "\"/>\n";
+  }
+  const Eigen::Matrix3d& I = body.inertia_com_B;
+  xml += "<inertial pos=\"" + vec(body.com_B) + "\" mass=\"" + num(std::max(body.mass_kg, 1e-6)) + "\" fullinertia=\"" +
+         num(I(0, 0)) + " " + num(I(1, 1)) + " " + num(I(2, 2)) + " " + num(I(0, 1)) + " " + num(I(0, 2)) + " " +
+         num(I(1, 2)) + "\"/>\n";
+  for (const CollisionShape& c : model.collisions) {
+    if (c.body != b) continue;
+    std::string geom = "<geom " + pose(c.X_body_shape) + " contype=\"1\" conaffinity=\"0\" friction=\"" +
+                       num(scene.friction) + " 0 0\" ";
+    switch (c.type) {
+      case CollisionShape::Type::kBox: geom += "type=\"box\" size=\"" + vec(0.5 * c.box_size_m) + "\""; break;
+      case CollisionShape::Type::kSphere: geom += "type=\"sphere\" size=\"" + num(c.radius_m) + "\""; break;
+      case CollisionShape::Type::kCylinder:
+        geom += "type=\"cylinder\" size=\"" + num(c.radius_m) + " " + num(0.5 * c.length_m) + "\"";
+        break;
+    }
+    xml += geom + "/>\n";
+  }
+  for (const RobotModel::Frame& f : model.frames)
+    if (f.body == b && (f.name == "LeftFootForceSensor" || f.name == "RightFootForceSensor" || f.name == "imu"))
+      xml += "<site name=\"" + f.name + "\" " + pose(f.X_body_frame) + "/>\n";
+  for (int child = 1; child < static_cast<int>(model.bodies.size()); ++child)
+    if (model.bodies[child].parent == b) writeBody(model, child, scene, servo, dt, xml);
+  xml += "</body>\n";
+}
+
+std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const ServoConfig& servo, double dt) {
+  std::string xml = "<mujoco model=\"stairlab\">\n";
+  xml += "<compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n";
+  xml += "<option timestep=\"" + num(dt) + "\" gravity=\"0 0 " + num(-kGravity_mps2) +
+         "\" integrator=\"Euler\" solver=\"Newton\" cone=\"pyramidal\" iterations=\"" +
+         std::to_string(scene.mujoco_solver_iterations) + "\"/>\n";
+  xml += "<size njmax=\"1000\" nconmax=\"200\"/>\n";
+  xml += "<default><geom solref=\"" + num(scene.mujoco_contact_time_constant_s) + " 1\"/></default>\n";
+  xml += "<worldbody>\n";
+  auto staticBox = [&](const Eigen::Vector3d& half_extents, const Eigen::Vector3d& centre) {
+    xml += "<geom type=\"box\" size=\"" + vec(half_extents) + "\" pos=\"" + vec(centre) +
+           "\" contype=\"0\" conaffinity=\"1\" friction=\"" + num(scene.friction) + " 0 0\"/>\n";
+  };
+  staticBox({20.0, 20.0, 0.5}, {0.0, 0.0, -0.5});
+  for (int k = 1; k <= scene.num_steps; ++k) {
+    const double x0 = riserX(scene, k);
+    const double depth = k == scene.num_steps ? scene.landing_length_m : scene.step_length_m;
+    const double height = k * scene.step_height_m;
+    if (height <= 0.0) continue;
+    staticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
+  }
+  writeBody(model, 0, scene, servo, dt, xml);
+  xml += "</worldbody>\n<actuator>\n";
+  for (const RobotModel::Joint& joint : model.joints) {
+    const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
+    xml += "<position name=\"" + joint.name + "\" joint=\"" + joint.name + "\" kp=\"" + num(kp) +
+           "\" ctrllimited=\"true\" ctrlrange=\"" + num(joint.lower_rad) + " " + num(joint.upper_rad) +
+           "\" forcelimited=\"true\" forcerange=\"" + num(-joint.effort_limit_nm) + " " + num(joint.effort_limit_nm) +
+           "\"/>\n";
+  }
+  xml += "</actuator>\n<sensor>\n";
+  for (const char* site : {"LeftFootForceSensor", "RightFootForceSensor"}) {
+    xml += std::string("<force name=\"") + site + "_force\" site=\"" + site + "\"/>\n";
+    xml += std::string("<torque name=\"") + site + "_torque\" site=\"" + site + "\"/>\n";
+  }
+  xml += "<gyro name=\"imu_gyro\" site=\"imu\"/>\n<accelerometer name=\"imu_accel\" site=\"imu\"/>\n";
+  xml += "</sensor>\n</mujoco>\n";
+  return xml;
+}
+
+Eigen::Isometry3d poseOf(const mjtNum* xpos, const mjtNum* xmat) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(xpos[0], xpos[1], xpos[2]);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(xmat);
+  return X;
+}
+
+}  // namespace
+
+struct MujocoWorld::Impl {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  std::vector<int> body_id;        // sim body -> MuJoCo body
+  std::vector<int> sim_body_of;    // MuJoCo body -> sim body (-1: the world)
+  std::vector<int> joint_qpos;     // joint -> qpos address
+  std::vector<int> joint_dof;      // joint -> dof address
+  std::vector<int> actuator;       // joint -> actuator id
+  int left_foot_body = -1, right_foot_body = -1;
+  int left_sole_frame = -1, right_sole_frame = -1;
+  int left_sensor_frame = -1, right_sensor_frame = -1;
+  int imu_frame = -1;
+  int left_force_adr = -1, left_torque_adr = -1, right_force_adr = -1, right_torque_adr = -1;
+  int gyro_adr = -1, accel_adr = -1;
+  bool diverged = false;
+
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
+                         const ServoConfig& servo, const std::vector<std::pair<std::string, double>>& locked_joints,
+                         const PlantConfig& plant)
+    : scene_(scene),
+      noise_(noise),
+      servo_(servo),
+      plant_(plant),
+      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}, locked_joints})),
+      dt_(1.0 / scene.physics_rate_hz),
+      rng_(noise.noise_seed),
+      impl_(std::make_unique<Impl>()) {
+  if (realistic())
+    throw std::invalid_argument(
+        "scene.engine: 'mujoco' simulates the ideal plant only (simulation.plant.model: ideal), got 'realistic'");
+  Impl& w = *impl_;
+  w.left_foot_body = sim_model_.bodyIndex("l_foot");
+  w.right_foot_body = sim_model_.bodyIndex("r_foot");
+  w.left_sole_frame = sim_model_.requireFrame("l_sole");
+  w.right_sole_frame = sim_model_.requireFrame("r_sole");
+  w.left_sensor_frame = sim_model_.requireFrame("LeftFootForceSensor");
+  w.right_sensor_frame = sim_model_.requireFrame("RightFootForceSensor");
+  w.imu_frame = sim_model_.requireFrame("imu");
+  if (w.left_foot_body < 0 || w.right_foot_body < 0)
+    throw std::runtime_error(urdf_path + ": missing foot links 'l_foot'/'r_foot' below the ankle sensors");
+  for (const auto& b : sim_model_.bodies)
+    if (!(b.mass_kg > 0.0) || !std::isfinite(b.mass_kg))
+      throw std::runtime_error(urdf_path + ": link '" + b.name + "': expected a positive mass");
+
+  mjcf_ = buildMjcf(sim_model_, scene_, servo_, dt_);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* file = "stairlab.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(mjcf_.size())) != 0)
+    throw std::runtime_error(urdf_path + ": cannot hold the generated MJCF in MuJoCo's virtual file system");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], mjcf_.data(), mjcf_.size());
+  char error[1000] = "";
+  w.m = mj_loadXML(file, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (w.m == nullptr) throw std::runtime_error(urdf_path + ": MuJoCo refused the generated model: " + error);
+  w.d = mj_makeData(w.m);
+
+  const int num_bodies = static_cast<int>(sim_model_.bodies.size());
+  w.sim_body_of.assign(w.m->nbody, -1);
+  for (int b = 0; b < num_bodies; ++b) {
+    const int id = mj_name2id(w.m, mjOBJ_BODY, sim_model_.bodies[b].name.c_str());
+    w.body_id.push_back(id);
+    w.sim_body_of[id] = b;
+  }
+  for (const auto& joint : sim_model_.joints) {
+    const int id = mj_name2id(w.m, mjOBJ_JOINT, joint.name.c_str());
+    w.joint_qpos.push_back(w.m->jnt_qposadr[id]);
+    w.joint_dof.push_back(w.m->jnt_dofadr[id]);
+    w.actuator.push_back(mj_name2id(w.m, mjOBJ_ACTUATOR, joint.name.c_str()));
+  }
+  auto sensorAdr = [&](const char* name) { return w.m->sensor_adr[mj_name2id(w.m, mjOBJ_SENSOR, name)]; };
+  w.left_force_adr = sensorAdr("LeftFootForceSensor_force");
+  w.left_torque_adr = sensorAdr("LeftFootForceSensor_torque");
+  w.right_force_adr = sensorAdr("RightFootForceSensor_force");
+  w.right_torque_adr = sensorAdr("RightFootForceSensor_torque");
+  w.gyro_adr = sensorAdr("imu_gyro");
+  w.accel_adr = sensorAdr("imu_accel");
+
+  sensors_.joint_positions_rad = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  sensors_.joint_velocities_rad_s = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  truth_.joint_torques_nm = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  reset(Configuration(sim_model_));
+}
+
+MujocoWorld::~MujocoWorld() = default;
+
+void MujocoWorld::setConfiguration(const Configuration& q) {
+  Impl& w = *impl_;
+  const Eigen::Quaterniond r = q.base_orientation_W.normalized();
+  mjtNum* qpos = w.d->qpos;
+  for (int i = 0; i < 3; ++i) qpos[i] = q.base_position_W[i];
+  qpos[3] = r.w();
+  qpos[4] = r.x();
+  qpos[5] = r.y();
+  qpos[6] = r.z();
+  for (int j = 0; j < sim_model_.numJoints(); ++j) qpos[w.joint_qpos[j]] = q.joints_rad[j];
+  mju_zero(w.d->qvel, w.m->nv);
+  mj_forward(w.m, w.d);
+}
+
+void MujocoWorld::reset(const Configuration& q) {
+  Impl& w = *impl_;
+  mj_resetData(w.m, w.d);
+  setJointTargets(q.joints_rad);
+  setConfiguration(q);
+  time_s_ = 0.0;
+  w.diverged = false;
+  refresh();
+}
+
+void MujocoWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
+  Impl& w = *impl_;
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    const auto& joint = sim_model_.joints[j];
+    w.d->ctrl[w.actuator[j]] = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
+  }
+}
+
+void MujocoWorld::setPushes(const std::vector<Push>& pushes) {
+  std::vector<int> bodies;
+  for (const Push& p : pushes) {
+    const int b = sim_model_.bodyIndex(p.link);
+    if (b < 0) throw std::invalid_argument("setPushes: link '" + p.link + "' is not a body of the simulated robot");
+    bodies.push_back(b);
+  }
+  pushes_ = pushes;
+  push_bodies_ = bodies;
+}
+
+void MujocoWorld::step() {
+  Impl& w = *impl_;
+  mju_zero(w.d->xfrc_applied, 6 * w.m->nbody);
+  for (size_t i = 0; i < pushes_.size(); ++i) {
+    const Push& p = pushes_[i];
+    if (time_s_ + 1e-12 < p.time_s || time_s_ + 1e-12 >= p.time_s + p.duration_s) continue;
+    mjtNum* f = w.d->xfrc_applied + 6 * w.body_id[push_bodies_[i]];
+    f[0] += p.force_x_n;
+    f[1] += p.force_y_n;
+    f[2] += p.force_z_n;
+  }
+  const int bad_before = w.d->warning[mjWARN_BADQACC].number;
+  mj_step(w.m, w.d);
+  // MuJoCo resets the state of a diverged simulation; the run reports it as a divergence instead.
+  if (w.d->warning[mjWARN_BADQACC].number != bad_before) w.diverged = true;
+  time_s_ += dt_;
+  refresh();
+}
+
+Eigen::Vector3d MujocoWorld::ankleDeflection(bool) const { return Eigen::Vector3d::Zero(); }
+Eigen::Vector3d MujocoWorld::ankleBushTorque(bool) const { return Eigen::Vector3d::Zero(); }
+
+Configuration MujocoWorld::configuration() const {
+  Configuration q(sim_model_);
+  readConfiguration(q);
+  return q;
+}
+
+void MujocoWorld::readConfiguration(Configuration& q) const {
+  const Impl& w = *impl_;
+  const mjtNum* qpos = w.d->qpos;
+  q.base_position_W = Eigen::Vector3d(qpos[0], qpos[1], qpos[2]);
+  q.base_orientation_W = Eigen::Quaterniond(qpos[3], qpos[4], qpos[5], qpos[6]).normalized();
+  for (int j = 0; j < sim_model_.numJoints(); ++j) q.joints_rad[j] = qpos[w.joint_qpos[j]];
+}
+
+Eigen::Isometry3d MujocoWorld::bodyPose(int sim_body) const {
+  const Impl& w = *impl_;
+  const int id = w.body_id[sim_body];
+  return poseOf(w.d->xpos + 3 * id, w.d->xmat + 9 * id);
+}
+
+double MujocoWorld::engineMass_kg() const {
+  const mjModel* m = impl_->m;
+  double mass = 0.0;
+  for (int b = 1; b < m->nbody; ++b) mass += m->body_mass[b];
+  return mass;
+}
+
+Eigen::Vector3d MujocoWorld::engineCom_W() const {
+  const mjtNum* c = impl_->d->subtree_com + 3 * impl_->body_id[0];
+  return {c[0], c[1], c[2]};
+}
+
+void MujocoWorld::refresh() {
+  refreshTruth();
+  refreshSensors();
+}
+
+// Contacts, sensors and accelerations after mj_step are those of the step's start (its
+// mj_forward), the forces that acted over the step, as Bullet's impulses over its last step.
+void MujocoWorld::refreshTruth() {
+  Impl& w = *impl_;
+  const mjModel* m = w.m;
+  const mjData* d = w.d;
+  const Eigen::Isometry3d X_W_root = bodyPose(0);
+  truth_.base_position_W = w.diverged ? Eigen::Vector3d::Constant(std::nan("")) : Eigen::Vector3d(X_W_root.translation());
+  truth_.base_orientation_W = Eigen::Quaterniond(X_W_root.linear());
+  // Free joint velocity: linear velocity of the root origin in W, angular velocity in the root frame.
+  truth_.base_velocity_W = Eigen::Vector3d(d->qvel[0], d->qvel[1], d->qvel[2]);
+  truth_.base_angular_velocity_W = X_W_root.linear() * Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
+
+  const Eigen::Vector3d lsole = (bodyPose(sim_model_.frames[w.left_sole_frame].body) *
+                                 sim_model_.frames[w.left_sole_frame].X_body_frame).translation();
+  const Eigen::Vector3d rsole = (bodyPose(sim_model_.frames[w.right_sole_frame].body) *
+                                 sim_model_.frames[w.right_sole_frame].X_body_frame).translation();
+  truth_.left_contact_wrench_W.setZero();
+  truth_.right_contact_wrench_W.setZero();
+  truth_.left_contact_points = truth_.right_contact_points = 0;
+  truth_.non_foot_contact.clear();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int body1 = w.sim_body_of[m->geom_bodyid[c.geom1]];
+    const int body2 = w.sim_body_of[m->geom_bodyid[c.geom2]];
+    const bool robot_is_2 = body2 >= 0;
+    const int sim_body = robot_is_2 ? body2 : body1;
+    if (sim_body < 0) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    // The contact frame's rows are the normal (from geom1 to geom2) and two tangents; f is the
+    // force of geom1 on geom2 in that frame.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(c.frame);
+    Eigen::Vector3d force = frame.transpose() * Eigen::Vector3d(f[0], f[1], f[2]);
+    if (!robot_is_2) force = -force;
+    const Eigen::Vector3d point(c.pos[0], c.pos[1], c.pos[2]);
+    if (sim_body == w.left_foot_body || sim_body == w.right_foot_body) {
+      const bool left = sim_body == w.left_foot_body;
+      Vector6d& wrench = left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W;
+      wrench.head<3>() += (point - (left ? lsole : rsole)).cross(force);
+      wrench.tail<3>() += force;
+      (left ? truth_.left_contact_points : truth_.right_contact_points)++;
+    } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
+      truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
+      truth_.non_foot_contact_point_W = point;
+    }
+  }
+  // The servo's torque is its spring (the actuator) plus its damper (the joint's damping).
+  for (int j = 0; j < sim_model_.numJoints(); ++j)
+    truth_.joint_torques_nm[j] = d->qfrc_actuator[w.joint_dof[j]] + d->qfrc_passive[w.joint_dof[j]];
+}
+
+// Ankle sensors: MuJoCo's force/torque sensor at a site reports, in the site frame, the wrench of
+// the parent (the ankle) on the site's body (the foot) about the site, including the foot's own
+// weight and inertia. The project's reading is the ground's wrench on the foot minus its inertial
+// force, with the static weight of the foot removed: the negative of MuJoCo's plus the foot's weight.
+void MujocoWorld::refreshSensors() {
+  Impl& w = *impl_;
+  const mjData* d = w.d;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  auto noisy = [&](double sigma) { return sigma > 0.0 ? sigma * gauss(rng_) : 0.0; };
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    sensors_.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]] + noisy(noise_.encoder_noise_rad);
+    sensors_.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
+  }
+  auto ankleWrench = [&](int foot_body, int sensor_frame, int force_adr, int torque_adr) {
+    const auto& foot = sim_model_.bodies[foot_body];
+    const Eigen::Isometry3d X_W_foot = bodyPose(foot_body);
+    const Eigen::Isometry3d X_W_sensor = X_W_foot * sim_model_.frames[sensor_frame].X_body_frame;
+    const Eigen::Vector3d weight_W(0.0, 0.0, foot.mass_kg * kGravity_mps2);
+    const Eigen::Vector3d com_W = X_W_foot * foot.com_B;
+    const Eigen::Matrix3d R_sensor_W = X_W_sensor.linear().transpose();
+    Vector6d wrench;
+    wrench.head<3>() = -Eigen::Vector3d(d->sensordata[torque_adr], d->sensordata[torque_adr + 1], d->sensordata[torque_adr + 2]) +
+                       R_sensor_W * (com_W - X_W_sensor.translation()).cross(weight_W);
+    wrench.tail<3>() = -Eigen::Vector3d(d->sensordata[force_adr], d->sensordata[force_adr + 1], d->sensordata[force_adr + 2]) +
+                       R_sensor_W * weight_W;
+    for (int i = 0; i < 3; ++i) {
+      wrench[i] += noisy(noise_.torque_noise_nm);
+      wrench[3 + i] += noisy(noise_.force_noise_n);
+    }
+    return wrench;
+  };
+  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_force_adr, w.left_torque_adr);
+  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_force_adr, w.right_torque_adr);
+
+  const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
+  for (int i = 0; i < 3; ++i) {
+    sensors_.imu_angular_velocity[i] = d->sensordata[w.gyro_adr + i] + noisy(noise_.gyro_noise_rad_s);
+    sensors_.imu_linear_acceleration[i] = d->sensordata[w.accel_adr + i] + noisy(noise_.accelerometer_noise_m_s2);
+  }
+  if (time_s_ <= 0.0) sensors_.imu_linear_acceleration = X_W_imu.linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2);
+  Eigen::Quaterniond orientation(X_W_imu.linear());
+  if (noise_.imu_orientation_noise_rad > 0.0) {
+    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
+                            noisy(noise_.imu_orientation_noise_rad));
+    if (e.norm() > 0) orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized())) * orientation;
+  }
+  sensors_.imu_orientation_W = orientation;
+  sensors_.time_s = time_s_;
+}
+
+}  // namespace stairlab
