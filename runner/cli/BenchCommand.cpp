@@ -78,6 +78,9 @@ int runBenchCommand(bool json, double seconds) {
   replay(rec, setup, nullptr);
   for (int r = 0; r < kRepetitions; ++r) replay(rec, setup, &times);
   std::vector<double> physics = rec.physics_step_us;
+  ClosedLoopSetup mujoco_setup = setup;
+  mujoco_setup.scene.engine = "mujoco";
+  std::vector<double> mujoco_physics = recordControllerInputs(mujoco_setup, seconds > 0.0 ? seconds : 0.0).physics_step_us;
   const PlantStepCost plants = measurePlantStepCost(setup.scene);
 
   const std::vector<Row> rows = {
@@ -92,8 +95,10 @@ int runBenchCommand(bool json, double seconds) {
       {"ik_p99_us", quantile(times.ik, 0.99), "<= 60", ""},
       {"observer_median_us", quantile(times.observer, 0.5), "", ""},
       {"physics_step_median_us", quantile(physics, 0.5), "", ""},
+      {"physics_step_mujoco_median_us", quantile(mujoco_physics, 0.5), "", ""},
       {"stand_step_ideal_median_us", plants.ideal_median_us, "", ""},
       {"stand_step_realistic_median_us", plants.realistic_median_us, "", ""},
+      {"stand_step_mujoco_median_us", plants.mujoco_ideal_median_us, "", ""},
   };
 
   if (json) {
@@ -106,8 +111,8 @@ int runBenchCommand(bool json, double seconds) {
   std::printf("bench: %s, %d control cycles (%.2f s of a %.2f s plan), %d replays after 1 warm-up\n",
               scene_path.c_str(), cycles, cycles * setup.control_period_s, rec.plan.duration_s(), kRepetitions);
   std::printf("ctrl_cycle: observer + DCM feedback + wrench QP + admittance + IK (cycles without an MPC solve)\n");
-  std::printf("%-24s %12s %10s %14s\n", "figure", "measured_us", "goal_us", "paper_us");
-  for (const Row& row : rows) std::printf("%-24s %12.2f %10s %14s\n", row.key, row.value_us, row.goal, row.paper);
+  std::printf("%-30s %12s %10s %14s\n", "figure", "measured_us", "goal_us", "paper_us");
+  for (const Row& row : rows) std::printf("%-30s %12.2f %10s %14s\n", row.key, row.value_us, row.goal, row.paper);
   std::printf("(paper: mean +- std on a consumer laptop, LSSOL and QLD solvers; timings are not pass/fail)\n");
   std::fflush(stdout);
   return 0;

@@ -5,13 +5,14 @@
 
 #include "runner/common/Statistics.h"
 #include "runner/experiment/HalfSitting.h"
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 
 namespace stairlab {
 namespace {
 
 double medianStepUs(const SceneConfig& scene, const PlantConfig& plant, double seconds, int& steps) {
-  BulletWorld world(defaultUrdfPath(), scene, {}, {}, {}, plant);
+  const std::unique_ptr<SimWorld> world_ptr = makeSimWorld(defaultUrdfPath(), scene, {}, {}, {}, plant);
+  SimWorld& world = *world_ptr;
   const RobotModel model = loadRobotModel(defaultUrdfPath());
   world.reset(halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath())));
   const int settle = static_cast<int>(0.2 / world.physicsStep());
@@ -33,8 +34,13 @@ PlantStepCost measurePlantStepCost(const SceneConfig& scene, double seconds) {
   PlantStepCost cost;
   PlantConfig realistic;
   realistic.model = PlantModel::kRealistic;
-  cost.ideal_median_us = medianStepUs(scene, PlantConfig{}, seconds, cost.steps);
-  cost.realistic_median_us = medianStepUs(scene, realistic, seconds, cost.steps);
+  SceneConfig bullet = scene;
+  bullet.engine = "bullet";
+  cost.ideal_median_us = medianStepUs(bullet, PlantConfig{}, seconds, cost.steps);
+  cost.realistic_median_us = medianStepUs(bullet, realistic, seconds, cost.steps);
+  SceneConfig mujoco = scene;
+  mujoco.engine = "mujoco";
+  cost.mujoco_ideal_median_us = medianStepUs(mujoco, PlantConfig{}, seconds, cost.steps);
   return cost;
 }
 
