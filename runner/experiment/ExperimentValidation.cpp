@@ -127,10 +127,8 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
          "expected a period in (0, 0.1] s that is a whole number of physics steps (1 / scene.physics_rate_hz = " +
              jsonNumber(1.0 / scene.physics_rate_hz) + " s), got " + jsonNumber(c.simulation.control_period_s));
 
-  // MuJoCo: the ideal plant only, and contacts it resolves (time constant of two physics steps or more).
+  // MuJoCo: contacts it resolves (time constant of two physics steps or more).
   if (scene.engine == "mujoco") {
-    if (c.simulation.plant.model != PlantModel::kIdeal)
-      fail(sources, "simulation.plant.model", "expected 'ideal' with scene.engine = mujoco (its realistic plant is not built), got 'realistic'");
     if (scene.mujoco_contact_time_constant_s < 2.0 / scene.physics_rate_hz - 1e-12)
       fail(sources, "scene.mujoco_contact_time_constant_s",
            "expected at least two physics steps (2 / scene.physics_rate_hz = " + jsonNumber(2.0 / scene.physics_rate_hz) +

@@ -9,6 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "runner/sim/SensorModel.h"
 #include "stabilizer/Pendulum.h"
 
 namespace stairlab {
@@ -32,20 +33,38 @@ std::string pose(const Eigen::Isometry3d& X) {
 
 // The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
 // (contype 1, conaffinity 0; the world's are the reverse).
-void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const ServoConfig& servo, double dt,
-               std::string& xml) {
+// How the MJCF's servos and feet are built: the servo's stiffness-to-damping ratio [1/s] and, for
+// the realistic plant's flexible ankles, the bush (nullptr: rigid feet).
+struct MjcfPlant {
+  double servo_ratio_1_s = 100.0;
+  const AnkleFlexibilityConfig* bush = nullptr;
+};
+
+void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const MjcfPlant& plant, std::string& xml) {
   const RobotModel::Body& body = model.bodies[b];
   xml += "<body name=\"" + body.name + "\" " + pose(b == 0 ? Eigen::Isometry3d::Identity() : body.X_parent_body) + ">\n";
   if (b == 0) xml += "<freejoint name=\"root\"/>\n";
   if (body.joint >= 0) {
     const RobotModel::Joint& joint = model.joints[body.joint];
     // Joint damping is the servo's velocity gain (implicit in MuJoCo's Euler step); the position
-    // gain of the actuator is servo_position_gain / dt times it, as the ideal plant's servo.
+    // gain of the actuator is servo_ratio_1_s times it (the ideal servo's servo_position_gain / dt,
+    // the realistic one's servo_position_gain_1_s).
     const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
-    const double damping = kp * dt / servo.servo_position_gain;
+    const double damping = kp / plant.servo_ratio_1_s;
     xml += "<joint name=\"" + joint.name + "\" type=\"hinge\" axis=\"" + vec(body.axis) + "\" limited=\"true\" range=\"" +
            num(joint.lower_rad) + " " + num(joint.upper_rad) + "\" damping=\"" + num(damping) + "\" armature=\"" +
            num(scene.mujoco_armature_kg_m2) + "\"/>\n";
+  }
+  if (plant.bush != nullptr && (body.name == "l_foot" || body.name == "r_foot")) {
+    // The ankle bush: three passive hinges about the foot's (sole) axes at the ankle-to-foot joint,
+    // spring and damper per axis, roll and pitch before yaw.
+    const AnkleFlexibilityConfig& k = *plant.bush;
+    const double stiffness[3] = {k.ankle_roll_stiffness_nm_rad, k.ankle_pitch_stiffness_nm_rad, k.ankle_yaw_stiffness_nm_rad};
+    const double damping[3] = {k.ankle_roll_damping_nms_rad, k.ankle_pitch_damping_nms_rad, k.ankle_yaw_damping_nms_rad};
+    const char* axis[3] = {"1 0 0", "0 1 0", "0 0 1"};
+    for (int i = 0; i < 3; ++i)
+      xml += "<joint name=\"" + body.name + "_bush_" + std::to_string(i) + "\" type=\"hinge\" axis=\"" + axis[i] +
+             "\" limited=\"false\" stiffness=\"" + num(stiffness[i]) + "\" damping=\"" + num(damping[i]) + "\"/>\n";
   }
   const Eigen::Matrix3d& I = body.inertia_com_B;
   xml += "<inertial pos=\"" + vec(body.com_B) + "\" mass=\"" + num(std::max(body.mass_kg, 1e-6)) + "\" fullinertia=\"" +
@@ -68,11 +87,11 @@ void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const S
     if (f.body == b && (f.name == "LeftFootForceSensor" || f.name == "RightFootForceSensor" || f.name == "imu"))
       xml += "<site name=\"" + f.name + "\" " + pose(f.X_body_frame) + "/>\n";
   for (int child = 1; child < static_cast<int>(model.bodies.size()); ++child)
-    if (model.bodies[child].parent == b) writeBody(model, child, scene, servo, dt, xml);
+    if (model.bodies[child].parent == b) writeBody(model, child, scene, plant, xml);
   xml += "</body>\n";
 }
 
-std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const ServoConfig& servo, double dt) {
+std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const MjcfPlant& plant, double dt) {
   std::string xml = "<mujoco model=\"stairlab\">\n";
   xml += "<compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n";
   xml += "<option timestep=\"" + num(dt) + "\" gravity=\"0 0 " + num(-kGravity_mps2) +
@@ -93,7 +112,7 @@ std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const S
     if (height <= 0.0) continue;
     staticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
   }
-  writeBody(model, 0, scene, servo, dt, xml);
+  writeBody(model, 0, scene, plant, xml);
   xml += "</worldbody>\n<actuator>\n";
   for (const RobotModel::Joint& joint : model.joints) {
     const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
@@ -137,6 +156,22 @@ struct MujocoWorld::Impl {
   int gyro_adr = -1, accel_adr = -1;
   bool diverged = false;
 
+  // Realistic plant (as BulletWorld's): bush hinges [left, right][roll, pitch, yaw], command and
+  // sensor latency rings, sensor filters and per-run offsets.
+  bool has_bush = false;
+  int bush_qpos[2][3] = {}, bush_dof[2][3] = {};
+  Eigen::VectorXd commanded_targets;
+  std::vector<Eigen::VectorXd> target_history;
+  int target_head = 0;
+  std::vector<SensorReadings> sensor_history;
+  int sensor_head = 0;
+  SensorReadings fresh;
+  Vector6d left_ft_filtered = Vector6d::Zero(), right_ft_filtered = Vector6d::Zero();
+  Eigen::Vector3d accel_filtered = Eigen::Vector3d::Zero();
+  Vector6d left_ft_bias = Vector6d::Zero(), right_ft_bias = Vector6d::Zero();
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
+  bool filters_primed = false;
+
   ~Impl() {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
@@ -154,9 +189,6 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
       dt_(1.0 / scene.physics_rate_hz),
       rng_(noise.noise_seed),
       impl_(std::make_unique<Impl>()) {
-  if (realistic())
-    throw std::invalid_argument(
-        "scene.engine: 'mujoco' simulates the ideal plant only (simulation.plant.model: ideal), got 'realistic'");
   Impl& w = *impl_;
   w.left_foot_body = sim_model_.bodyIndex("l_foot");
   w.right_foot_body = sim_model_.bodyIndex("r_foot");
@@ -171,7 +203,10 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
     if (!(b.mass_kg > 0.0) || !std::isfinite(b.mass_kg))
       throw std::runtime_error(urdf_path + ": link '" + b.name + "': expected a positive mass");
 
-  mjcf_ = buildMjcf(sim_model_, scene_, servo_, dt_);
+  MjcfPlant mjcf_plant;
+  mjcf_plant.servo_ratio_1_s = realistic() ? plant_.servo.servo_position_gain_1_s : servo_.servo_position_gain / dt_;
+  if (realistic() && plant_.ankle.ankle_flexibility) mjcf_plant.bush = &plant_.ankle;
+  mjcf_ = buildMjcf(sim_model_, scene_, mjcf_plant, dt_);
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const char* file = "stairlab.xml";
@@ -208,6 +243,30 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
   sensors_.joint_positions_rad = Eigen::VectorXd::Zero(sim_model_.numJoints());
   sensors_.joint_velocities_rad_s = Eigen::VectorXd::Zero(sim_model_.numJoints());
   truth_.joint_torques_nm = Eigen::VectorXd::Zero(sim_model_.numJoints());
+  if (mjcf_plant.bush != nullptr) {
+    w.has_bush = true;
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < 3; ++i) {
+        const std::string name = std::string(side == 0 ? "l_foot" : "r_foot") + "_bush_" + std::to_string(i);
+        const int id = mj_name2id(w.m, mjOBJ_JOINT, name.c_str());
+        w.bush_qpos[side][i] = w.m->jnt_qposadr[id];
+        w.bush_dof[side][i] = w.m->jnt_dofadr[id];
+      }
+  }
+  if (realistic()) {
+    const int n = sim_model_.numJoints();
+    w.commanded_targets = Eigen::VectorXd::Zero(n);
+    w.target_history.assign(static_cast<size_t>(std::lround(plant_.servo.command_latency_s / dt_)) + 1,
+                            Eigen::VectorXd::Zero(n));
+    w.sensor_history.assign(static_cast<size_t>(std::lround(plant_.sensors.sensor_latency_s / dt_)) + 1, sensors_);
+    w.fresh = sensors_;
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    const SensorModelConfig& sm = plant_.sensors;
+    for (Vector6d* bias : {&w.left_ft_bias, &w.right_ft_bias})
+      for (int i = 0; i < 6; ++i) (*bias)[i] = (i < 3 ? sm.ft_torque_bias_nm : sm.ft_force_bias_n) * gauss(rng_);
+    for (int i = 0; i < 3; ++i) w.gyro_bias[i] = sm.gyro_bias_rad_s * gauss(rng_);
+    for (int i = 0; i < 3; ++i) w.accel_bias[i] = sm.accel_bias_m_s2 * gauss(rng_);
+  }
   reset(Configuration(sim_model_));
 }
 
@@ -231,6 +290,12 @@ void MujocoWorld::reset(const Configuration& q) {
   Impl& w = *impl_;
   mj_resetData(w.m, w.d);
   setJointTargets(q.joints_rad);
+  if (realistic()) {
+    for (auto& t : w.target_history) t = w.commanded_targets;
+    w.target_head = 0;
+    for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = w.commanded_targets[j];
+    w.filters_primed = false;
+  }
   setConfiguration(q);
   time_s_ = 0.0;
   w.diverged = false;
@@ -241,7 +306,9 @@ void MujocoWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
   Impl& w = *impl_;
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
     const auto& joint = sim_model_.joints[j];
-    w.d->ctrl[w.actuator[j]] = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
+    const double target = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
+    if (realistic()) w.commanded_targets[j] = target;
+    else w.d->ctrl[w.actuator[j]] = target;
   }
 }
 
@@ -258,6 +325,14 @@ void MujocoWorld::setPushes(const std::vector<Push>& pushes) {
 
 void MujocoWorld::step() {
   Impl& w = *impl_;
+  if (realistic()) {
+    // The servos get the targets commanded command_latency_s ago (whole physics steps).
+    const int n = static_cast<int>(w.target_history.size());
+    w.target_head = (w.target_head + 1) % n;
+    w.target_history[w.target_head] = w.commanded_targets;
+    const Eigen::VectorXd& delayed = w.target_history[(w.target_head + 1) % n];
+    for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = delayed[j];
+  }
   mju_zero(w.d->xfrc_applied, 6 * w.m->nbody);
   for (size_t i = 0; i < pushes_.size(); ++i) {
     const Push& p = pushes_[i];
@@ -275,8 +350,24 @@ void MujocoWorld::step() {
   refresh();
 }
 
-Eigen::Vector3d MujocoWorld::ankleDeflection(bool) const { return Eigen::Vector3d::Zero(); }
-Eigen::Vector3d MujocoWorld::ankleBushTorque(bool) const { return Eigen::Vector3d::Zero(); }
+// As BulletWorld's: the foot's rotation from its rest pose on the ankle, as a rotation vector.
+Eigen::Vector3d MujocoWorld::ankleDeflection(bool left) const {
+  if (!impl_->has_bush) return Eigen::Vector3d::Zero();
+  const int foot = left ? impl_->left_foot_body : impl_->right_foot_body;
+  const auto& body = sim_model_.bodies[foot];
+  const Eigen::Matrix3d R_rest = bodyPose(body.parent).linear() * body.X_parent_body.linear();
+  const Eigen::AngleAxisd relative(R_rest.transpose() * bodyPose(foot).linear());
+  return relative.angle() * relative.axis();
+}
+
+// The hinges' spring and damper torques, −K θ − D θ̇ per axis, as MuJoCo applied them.
+Eigen::Vector3d MujocoWorld::ankleBushTorque(bool left) const {
+  if (!impl_->has_bush) return Eigen::Vector3d::Zero();
+  const int side = left ? 0 : 1;
+  Eigen::Vector3d torque;
+  for (int i = 0; i < 3; ++i) torque[i] = impl_->d->qfrc_passive[impl_->bush_dof[side][i]];
+  return torque;
+}
 
 Configuration MujocoWorld::configuration() const {
   Configuration q(sim_model_);
@@ -368,10 +459,43 @@ void MujocoWorld::refreshTruth() {
 }
 
 // Ankle sensors: MuJoCo's force/torque sensor at a site reports, in the site frame, the wrench of
-// the parent (the ankle) on the site's body (the foot) about the site, including the foot's own
-// weight and inertia. The project's reading is the ground's wrench on the foot minus its inertial
-// force, with the static weight of the foot removed: the negative of MuJoCo's plus the foot's weight.
+// the parent (the ankle, or the bush above the foot) on the site's body (the foot) about the site,
+// including the foot's own weight and inertia. The project's reading is the ground's wrench on the
+// foot minus its inertial force, with the static weight of the foot removed: the negative of
+// MuJoCo's plus the foot's weight, moved to the sensor frame on the ankle side (with a bush, the
+// frame above it, as BulletWorld's realistic sensor; with rigid feet the two coincide).
+Vector6d MujocoWorld::ankleReading(bool left) const {
+  const Impl& w = *impl_;
+  const mjData* d = w.d;
+  const int foot_body = left ? w.left_foot_body : w.right_foot_body;
+  const int sensor_frame = left ? w.left_sensor_frame : w.right_sensor_frame;
+  const int force_adr = left ? w.left_force_adr : w.right_force_adr;
+  const int torque_adr = left ? w.left_torque_adr : w.right_torque_adr;
+  const auto& foot = sim_model_.bodies[foot_body];
+  const Eigen::Isometry3d X_W_foot = bodyPose(foot_body);
+  const Eigen::Isometry3d X_W_site = X_W_foot * sim_model_.frames[sensor_frame].X_body_frame;
+  const Eigen::Isometry3d X_W_sensor = bodyPose(foot.parent) * foot.X_parent_body * sim_model_.frames[sensor_frame].X_body_frame;
+  const Eigen::Vector3d weight_W(0.0, 0.0, foot.mass_kg * kGravity_mps2);
+  const Eigen::Vector3d com_W = X_W_foot * foot.com_B;
+  const Eigen::Vector3d force_W =
+      -(X_W_site.linear() * Eigen::Vector3d(d->sensordata[force_adr], d->sensordata[force_adr + 1], d->sensordata[force_adr + 2])) +
+      weight_W;
+  const Eigen::Vector3d torque_site_W =
+      -(X_W_site.linear() * Eigen::Vector3d(d->sensordata[torque_adr], d->sensordata[torque_adr + 1], d->sensordata[torque_adr + 2])) +
+      (com_W - X_W_site.translation()).cross(weight_W);
+  const Eigen::Vector3d torque_W = torque_site_W + (X_W_site.translation() - X_W_sensor.translation()).cross(force_W);
+  Vector6d wrench;
+  wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
+  wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
+  return wrench;
+}
+
 void MujocoWorld::refreshSensors() {
+  if (realistic()) refreshRealisticSensors();
+  else refreshIdealSensors();
+}
+
+void MujocoWorld::refreshIdealSensors() {
   Impl& w = *impl_;
   const mjData* d = w.d;
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -380,27 +504,13 @@ void MujocoWorld::refreshSensors() {
     sensors_.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]] + noisy(noise_.encoder_noise_rad);
     sensors_.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
   }
-  auto ankleWrench = [&](int foot_body, int sensor_frame, int force_adr, int torque_adr) {
-    const auto& foot = sim_model_.bodies[foot_body];
-    const Eigen::Isometry3d X_W_foot = bodyPose(foot_body);
-    const Eigen::Isometry3d X_W_sensor = X_W_foot * sim_model_.frames[sensor_frame].X_body_frame;
-    const Eigen::Vector3d weight_W(0.0, 0.0, foot.mass_kg * kGravity_mps2);
-    const Eigen::Vector3d com_W = X_W_foot * foot.com_B;
-    const Eigen::Matrix3d R_sensor_W = X_W_sensor.linear().transpose();
-    Vector6d wrench;
-    wrench.head<3>() = -Eigen::Vector3d(d->sensordata[torque_adr], d->sensordata[torque_adr + 1], d->sensordata[torque_adr + 2]) +
-                       R_sensor_W * (com_W - X_W_sensor.translation()).cross(weight_W);
-    wrench.tail<3>() = -Eigen::Vector3d(d->sensordata[force_adr], d->sensordata[force_adr + 1], d->sensordata[force_adr + 2]) +
-                       R_sensor_W * weight_W;
+  sensors_.left_ankle_wrench = ankleReading(true);
+  sensors_.right_ankle_wrench = ankleReading(false);
+  for (Vector6d* wrench : {&sensors_.left_ankle_wrench, &sensors_.right_ankle_wrench})
     for (int i = 0; i < 3; ++i) {
-      wrench[i] += noisy(noise_.torque_noise_nm);
-      wrench[3 + i] += noisy(noise_.force_noise_n);
+      (*wrench)[i] += noisy(noise_.torque_noise_nm);
+      (*wrench)[3 + i] += noisy(noise_.force_noise_n);
     }
-    return wrench;
-  };
-  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_force_adr, w.left_torque_adr);
-  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_force_adr, w.right_torque_adr);
-
   const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
   for (int i = 0; i < 3; ++i) {
     sensors_.imu_angular_velocity[i] = d->sensordata[w.gyro_adr + i] + noisy(noise_.gyro_noise_rad_s);
@@ -415,6 +525,73 @@ void MujocoWorld::refreshSensors() {
   }
   sensors_.imu_orientation_W = orientation;
   sensors_.time_s = time_s_;
+}
+
+// The realistic plant's sensors, with BulletWorld's pipeline and the shared models of
+// runner/sim/SensorModel.h: F/T and accelerometer low-passes (lowPassWeight), per-run offsets,
+// white noise drawn per reading time (gaussianAt), then sensor_latency_s in a ring of physics steps.
+void MujocoWorld::refreshRealisticSensors() {
+  Impl& w = *impl_;
+  const mjData* d = w.d;
+  int channel = 0;
+  auto noisy = [&](double sigma) {
+    const int c = channel++;
+    return sigma > 0.0 ? sigma * gaussianAt(noise_.noise_seed, time_s_, c) : 0.0;
+  };
+  const SensorModelConfig& sm = plant_.sensors;
+  SensorReadings& r = w.fresh;
+  for (int j = 0; j < sim_model_.numJoints(); ++j) {
+    r.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]] + noisy(noise_.encoder_noise_rad);
+    r.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
+  }
+  const Vector6d left_raw = ankleReading(true), right_raw = ankleReading(false);
+  const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
+  const Eigen::Vector3d accel_raw =
+      time_s_ <= 0.0 ? Eigen::Vector3d(X_W_imu.linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2))
+                     : Eigen::Vector3d(d->sensordata[w.accel_adr], d->sensordata[w.accel_adr + 1], d->sensordata[w.accel_adr + 2]);
+  if (!w.filters_primed) {
+    w.left_ft_filtered = left_raw;
+    w.right_ft_filtered = right_raw;
+    w.accel_filtered = accel_raw;
+    w.filters_primed = true;
+  }
+  const double a_ft = lowPassWeight(sm.ft_cutoff_hz, dt_);
+  const double a_acc = lowPassWeight(sm.accel_cutoff_hz, dt_);
+  w.left_ft_filtered += a_ft * (left_raw - w.left_ft_filtered);
+  w.right_ft_filtered += a_ft * (right_raw - w.right_ft_filtered);
+  w.accel_filtered += a_acc * (accel_raw - w.accel_filtered);
+  r.left_ankle_wrench = w.left_ft_filtered + w.left_ft_bias;
+  r.right_ankle_wrench = w.right_ft_filtered + w.right_ft_bias;
+  for (int i = 0; i < 3; ++i) {
+    r.left_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
+    r.left_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
+    r.right_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
+    r.right_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
+  }
+  const Eigen::Vector3d gyro(d->sensordata[w.gyro_adr], d->sensordata[w.gyro_adr + 1], d->sensordata[w.gyro_adr + 2]);
+  r.imu_angular_velocity = gyro + w.gyro_bias;
+  r.imu_linear_acceleration = w.accel_filtered + w.accel_bias;
+  for (int i = 0; i < 3; ++i) {
+    r.imu_angular_velocity[i] += noisy(sm.gyro_white_noise_rad_s);
+    r.imu_linear_acceleration[i] += noisy(sm.accel_white_noise_m_s2);
+  }
+  Eigen::Quaterniond orientation(X_W_imu.linear());
+  if (noise_.imu_orientation_noise_rad > 0.0) {
+    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
+                            noisy(noise_.imu_orientation_noise_rad));
+    if (e.norm() > 0) orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized())) * orientation;
+  }
+  r.imu_orientation_W = orientation;
+  r.time_s = time_s_;
+  const int n = static_cast<int>(w.sensor_history.size());
+  if (time_s_ <= 0.0) {
+    for (auto& h : w.sensor_history) h = r;
+    w.sensor_head = 0;
+  } else {
+    w.sensor_head = (w.sensor_head + 1) % n;
+    w.sensor_history[w.sensor_head] = r;
+  }
+  sensors_ = w.sensor_history[(w.sensor_head + 1) % n];
 }
 
 }  // namespace stairlab

@@ -2,8 +2,9 @@
 // result can be checked in a second engine. The MJCF is written at construction from the robot
 // model parsed from the URDF (feet as their own bodies, locked joints merged) and the scene keys:
 // a free root joint, the ground and stairs as boxes, one position servo per joint bounded by the
-// URDF effort, force/torque sites at the ankle sensor frames, an IMU site. The only code that
-// includes MuJoCo.
+// URDF effort, force/torque sites at the ankle sensor frames, an IMU site; for the realistic plant
+// the ankle bushes as three passive hinges per foot, the command latency and BulletWorld's sensor
+// pipeline on the shared models (runner/sim/SensorModel.h). The only code that includes MuJoCo.
 #pragma once
 
 #include <memory>
@@ -55,6 +56,9 @@ class MujocoWorld : public SimWorld {
   void refresh();
   void refreshTruth();
   void refreshSensors();
+  void refreshIdealSensors();
+  void refreshRealisticSensors();
+  Vector6d ankleReading(bool left) const;  // the ankle sensor's noiseless reading now
   SceneConfig scene_;
   SensorNoiseConfig noise_;
   ServoConfig servo_;

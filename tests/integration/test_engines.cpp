@@ -109,6 +109,25 @@ TEST_P(Engines, PaperStaircaseClimbedWithThePapersTuning) {
   EXPECT_LT(m.dcm_error_rms_m, 0.03);
 }
 
+// The realistic plant stands in either engine: the weight is carried (1 %), and each ankle bush,
+// deflected by the foot's load, holds it with its spring: torque −K θ within 5 % at rest.
+TEST_P(Engines, RealisticPlantStandsOnItsAnkleBushes) {
+  PlantConfig plant;
+  plant.model = PlantModel::kRealistic;
+  const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()), {}, {}, {}, plant);
+  const RobotModel model = loadRobotModel(defaultUrdfPath());
+  const StandResult r = runStand(*world, halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath())), 2.0);
+  EXPECT_NEAR(r.truth_force_ratio, 1.0, 0.01);
+  EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
+  const Eigen::Vector3d K(plant.ankle.ankle_roll_stiffness_nm_rad, plant.ankle.ankle_pitch_stiffness_nm_rad,
+                          plant.ankle.ankle_yaw_stiffness_nm_rad);
+  for (bool left : {true, false}) {
+    const Eigen::Vector3d theta = world->ankleDeflection(left);
+    EXPECT_GT(theta.norm(), 1e-5);
+    EXPECT_LT((world->ankleBushTorque(left) + K.cwiseProduct(theta)).norm(), 0.05 * K.cwiseProduct(theta).norm() + 1e-3);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(BothEngines, Engines, testing::Values("bullet", "mujoco"),
                          [](const testing::TestParamInfo<std::string>& info) { return info.param; });
 
