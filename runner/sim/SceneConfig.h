@@ -19,8 +19,8 @@ struct SceneConfig : StairGeometry {
   std::string engine = "bullet";  // physics engine: "bullet" or "mujoco" (runner/sim/SimWorld.h)
   // MuJoCo's ideal-plant servo: a position actuator of stiffness mujoco_servo_stiffness × the
   // joint's URDF effort, with joint damping making the same 1/s ratio as the ideal servo's
-  // position gain, and a rotor inertia on every joint (runner/sim/README.md: how these were
-  // chosen). Contacts: critically damped, of time constant mujoco_contact_time_constant_s.
+  // position gain, and a rotor inertia on every joint (README "Do the engines agree?": how these
+  // were chosen). Contacts: critically damped, of time constant mujoco_contact_time_constant_s.
   double mujoco_servo_stiffness = 20.0;          // N m/rad per N m of effort limit
   double mujoco_armature_kg_m2 = 0.02;           // rotor inertia added to every joint
   int mujoco_solver_iterations = 100;
