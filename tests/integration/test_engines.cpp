@@ -128,6 +128,20 @@ TEST_P(Engines, RealisticPlantStandsOnItsAnkleBushes) {
   }
 }
 
+// Same experiment, same numbers: two realistic-plant runs (noise, latency, bushes) of 1 s give
+// bit-identical metrics in either engine.
+TEST_P(Engines, SameExperimentGivesBitIdenticalMetrics) {
+  const ExperimentConfig experiment =
+      loadExperiment(std::string(STAIRLAB_SOURCE_DIR) + "/experiments/paper-fig4-com-admittance.yaml",
+                     {"scene.engine=" + GetParam(), "simulation.plant.model=realistic", "simulation.duration_s=1"});
+  const ClosedLoopMetrics a = runClosedLoop(closedLoopSetup(experiment));
+  const ClosedLoopMetrics b = runClosedLoop(closedLoopSetup(experiment));
+  EXPECT_EQ(a.dcm_error_rms_m, b.dcm_error_rms_m);
+  EXPECT_EQ(a.zmp_error_rms_m, b.zmp_error_rms_m);
+  EXPECT_EQ(a.max_knee_torque_nm, b.max_knee_torque_nm);
+  EXPECT_EQ(a.foot_slip_max_m, b.foot_slip_max_m);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothEngines, Engines, testing::Values("bullet", "mujoco"),
                          [](const testing::TestParamInfo<std::string>& info) { return info.param; });
 
