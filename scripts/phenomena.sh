@@ -2,6 +2,7 @@
 # Runs the phenomena of issue 9 §3 (README "Does the simulation behave like HRP-4?") on one plant
 # and leaves databases, traces and the trace measures under results/phenomena/PLANT/.
 #   scripts/phenomena.sh ideal|realistic|rigid      (rigid: realistic without the ankle bushes)
+#   ENGINE=mujoco scripts/phenomena.sh PLANT        (the same in MuJoCo: results/phenomena-mujoco/PLANT/)
 set -eu
 plant=${1:?usage: scripts/phenomena.sh ideal|realistic|rigid}
 case "$plant" in
@@ -11,8 +12,11 @@ case "$plant" in
   *) echo "scripts/phenomena.sh: unknown plant '$plant' (ideal, realistic or rigid)" >&2; exit 2 ;;
 esac
 bin=${STAIRLAB:-build/stairlab}
+engine=${ENGINE:-bullet}
+set -- "$@" scene.engine=$engine
 jobs=${JOBS:-1}  # sweeps share the machine: JOBS=2 on an idle one
 out=results/phenomena/$plant
+[ "$engine" = bullet ] || out=results/phenomena-$engine/$plant
 mkdir -p "$out"
 "$bin" sweep experiments/phenomena-kp-threshold.yaml "$@" --db "$out/kp.db" --jobs "$jobs" > "$out/kp.log"
 if [ "$plant" = realistic ]; then

@@ -36,6 +36,7 @@ std::string pose(const Eigen::Isometry3d& X) {
 // How the MJCF's servos and feet are built: the servo's stiffness-to-damping ratio [1/s] and, for
 // the realistic plant's flexible ankles, the bush (nullptr: rigid feet).
 struct MjcfPlant {
+  double servo_stiffness_per_effort_1_rad = 20.0;  // actuator kp per N·m of URDF effort
   double servo_ratio_1_s = 100.0;
   const AnkleFlexibilityConfig* bush = nullptr;
 };
@@ -49,7 +50,7 @@ void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const M
     // Joint damping is the servo's velocity gain (implicit in MuJoCo's Euler step); the position
     // gain of the actuator is servo_ratio_1_s times it (the ideal servo's servo_position_gain / dt,
     // the realistic one's servo_position_gain_1_s).
-    const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
+    const double kp = plant.servo_stiffness_per_effort_1_rad * joint.effort_limit_nm;
     const double damping = kp / plant.servo_ratio_1_s;
     xml += "<joint name=\"" + joint.name + "\" type=\"hinge\" axis=\"" + vec(body.axis) + "\" limited=\"true\" range=\"" +
            num(joint.lower_rad) + " " + num(joint.upper_rad) + "\" damping=\"" + num(damping) + "\" armature=\"" +
@@ -115,7 +116,7 @@ std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const M
   writeBody(model, 0, scene, plant, xml);
   xml += "</worldbody>\n<actuator>\n";
   for (const RobotModel::Joint& joint : model.joints) {
-    const double kp = scene.mujoco_servo_stiffness * joint.effort_limit_nm;
+    const double kp = plant.servo_stiffness_per_effort_1_rad * joint.effort_limit_nm;
     xml += "<position name=\"" + joint.name + "\" joint=\"" + joint.name + "\" kp=\"" + num(kp) +
            "\" ctrllimited=\"true\" ctrlrange=\"" + num(joint.lower_rad) + " " + num(joint.upper_rad) +
            "\" forcelimited=\"true\" forcerange=\"" + num(-joint.effort_limit_nm) + " " + num(joint.effort_limit_nm) +
@@ -204,7 +205,14 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
       throw std::runtime_error(urdf_path + ": link '" + b.name + "': expected a positive mass");
 
   MjcfPlant mjcf_plant;
+  mjcf_plant.servo_stiffness_per_effort_1_rad = scene_.mujoco_servo_stiffness;
   mjcf_plant.servo_ratio_1_s = realistic() ? plant_.servo.servo_position_gain_1_s : servo_.servo_position_gain / dt_;
+  if (realistic() && plant_.servo.servo_law == ServoLaw::kTorquePd) {
+    // The realistic plant's torque-level PD (ServoModel.h): K = effort / saturation error, D = K T_d,
+    // as MuJoCo's position actuator (spring) and the joint's damping (implicit).
+    mjcf_plant.servo_stiffness_per_effort_1_rad = 1.0 / plant_.servo.pd_saturation_error_rad;
+    mjcf_plant.servo_ratio_1_s = 1.0 / plant_.servo.pd_damping_time_s;
+  }
   if (realistic() && plant_.ankle.ankle_flexibility) mjcf_plant.bush = &plant_.ankle;
   mjcf_ = buildMjcf(sim_model_, scene_, mjcf_plant, dt_);
   auto vfs = std::make_unique<mjVFS>();
