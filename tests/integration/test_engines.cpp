@@ -16,6 +16,7 @@
 #include "runner/experiment/HalfSitting.h"
 #include "runner/sim/ClosedLoop.h"
 #include "runner/sim/MujocoWorld.h"
+#include "runner/sim/ServoModel.h"
 #include "runner/sim/SimWorld.h"
 #include "runner/sim/Stand.h"
 #include "runner/store/ResultsDatabase.h"
@@ -125,6 +126,36 @@ TEST_P(Engines, RealisticPlantStandsOnItsAnkleBushes) {
     const Eigen::Vector3d theta = world->ankleDeflection(left);
     EXPECT_GT(theta.norm(), 1e-5);
     EXPECT_LT((world->ankleBushTorque(left) + K.cwiseProduct(theta)).norm(), 0.05 * K.cwiseProduct(theta).norm() + 1e-3);
+  }
+}
+
+// The realistic plant's torque-level PD servo (ServoModel.h) is the same law in either engine:
+// standing 1.5 s, each leg joint's applied torque is K (q* − q) − D q̇ with the shared gains, within
+// 5 % (Bullet's soft motor row is solved by 10 Gauss-Seidel iterations; MuJoCo's spring plus its
+// implicit joint damping is exact up to the step's integration).
+TEST_P(Engines, RealisticPdServoAppliesItsLaw) {
+  PlantConfig plant;
+  plant.model = PlantModel::kRealistic;
+  plant.servo.command_latency_s = 0.0;
+  plant.sensors.ft_force_noise_n = plant.sensors.ft_torque_noise_nm = 0.0;
+  plant.sensors.gyro_white_noise_rad_s = plant.sensors.accel_white_noise_m_s2 = 0.0;
+  const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()), {}, {}, {}, plant);
+  const RobotModel model = loadRobotModel(defaultUrdfPath());
+  const Configuration q0 = halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath()));
+  world->reset(q0);
+  for (int k = 0; k < 1500; ++k) {
+    world->setJointTargets(q0.joints_rad);
+    world->step();
+  }
+  const RobotModel& sim = world->simModel();
+  for (const char* name : {"L_KNEE_P", "R_KNEE_P", "L_HIP_P", "R_HIP_P", "L_ANKLE_P", "R_ANKLE_P"}) {
+    const int j = sim.jointIndex(name);
+    const PdServoGains g = pdServoGains(plant.servo, sim.joints[j].effort_limit_nm);
+    const double q = world->sensors().joint_positions_rad[j], v = world->sensors().joint_velocities_rad_s[j];
+    const double expected = g.stiffness_nm_rad * (q0.joints_rad[j] - q) - g.damping_nms_rad * v;
+    const double applied = world->truth().joint_torques_nm[j];
+    EXPECT_GT(std::abs(applied), 1.0) << name;  // the legs carry the robot's weight
+    EXPECT_NEAR(applied, expected, 0.05 * std::abs(expected) + 0.05) << name;
   }
 }
 
