@@ -23,6 +23,13 @@ namespace stairlab {
 struct WalkingConfig {
   double chest_pitch_rad = 0.2;                  // chest task target (controller-facts: 0.2 on stairs, 0.1 walking)
   double com_admittance_offset_limit_m = 0.05;   // bound on the integrated CoM admittance shift (x, y)
+  // Yaw given to the observer's imu frame: false, the planned contacts' mean heading; true, the IK
+  // model's imu yaw (controller-facts: "the controller's yaw"). Off by default: measured better
+  // DCM tracking but fewer steps within 3 cm (README, "Landing drift").
+  bool observer_yaw_from_model = false;
+  // Landed contacts take the horizontal sole position the observer measured at touchdown (the IK's
+  // model keeps its own frame, offset by modelOffset()); off: contacts stay at the plan.
+  bool reanchor_landings = false;
 };
 
 template <class V>
@@ -30,6 +37,10 @@ void visitFields(WalkingConfig& c, V&& v) {
   v("chest_pitch_rad", c.chest_pitch_rad, FieldInfo{"rad", interval(-0.5, 0.5), "pitch of the chest task target"});
   v("com_admittance_offset_limit_m", c.com_admittance_offset_limit_m,
     FieldInfo{"m", nonNegative(0.5), "bound on the integrated CoM admittance shift in x and y"});
+  v("observer_yaw_from_model", c.observer_yaw_from_model,
+    FieldInfo{"", Domain{}, "observer's imu yaw from the IK model (true) or the planned contacts' mean heading"});
+  v("reanchor_landings", c.reanchor_landings,
+    FieldInfo{"", Domain{}, "landed contacts take the horizontal sole position measured at touchdown"});
 }
 
 struct StabilizerConfig {

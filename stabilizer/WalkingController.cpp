@@ -23,6 +23,9 @@ SoleRectangle soleOf(const Contact& c) {
   return r;
 }
 
+// ZYX yaw of a rotation: heading of its x axis in the horizontal plane.
+double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
 Eigen::Vector3d lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double s) { return a + s * (b - a); }
 
 }  // namespace
@@ -38,6 +41,7 @@ WalkingController::WalkingController(const RobotModel& model, const FootstepPlan
       omega_(lipmOmega(gait.plan.com_height_m)),
       left_sole_(model.requireFrame(config.ik.ik_left_foot_frame)),
       right_sole_(model.requireFrame(config.ik.ik_right_foot_frame)),
+      imu_frame_(model.requireFrame(DcmObserverFrames{}.imu)),
       mpc_(config.mpc, gait.plan.com_height_m),
       observer_(model, config.observer),
       observer_input_(model),
@@ -48,6 +52,9 @@ WalkingController::WalkingController(const RobotModel& model, const FootstepPlan
         return ik;
       }(), Configuration(model)),
       com_height_(makeComHeightPlan(plan, gait.plan.com_height_m, gait.com_lift)),
+      estimated_contacts_(plan.contacts.size()),
+      model_contacts_(plan.contacts.size()),
+      landed_(plan.contacts.size(), 0),
       targets_rad_(half_sitting) {
   preview_.resize(config.mpc.mpc_horizon_steps);
   ik_.posture().target_rad = half_sitting;
@@ -111,6 +118,11 @@ void WalkingController::reset(const Configuration& q) {
   pending_landing_contact_ = -1;
   touchdown_phase_index_ = -1;
   peak_window_end_s_ = -1.0;
+  for (size_t i = 0; i < plan_.contacts.size(); ++i) {
+    estimated_contacts_[i] = model_contacts_[i] = plan_.contacts[i].pose_W;
+    landed_[i] = i < 2 ? 1 : 0;  // the two initial contacts are where the robot starts
+  }
+  landing_contact_ = -1;
   targets_rad_ = q.joints_rad;
   KinematicsData data(model_);
   forwardKinematics(model_, q, data);
@@ -173,22 +185,60 @@ void WalkingController::updatePattern() {
   c.dcm_ref = Eigen::Vector3d(dcm_xy.x(), dcm_xy.y(), c.com_ref.z());
 }
 
-// DCM observer, on the contacts in use: planned poses (a swinging foot keeps its takeoff pose
-// until its touchdown, then takes its landing pose).
+void WalkingController::reanchorLanding(int contact, const Eigen::Vector2d& measured_xy,
+                                        const Eigen::Vector2d& model_xy) {
+  if (config_.walking.reanchor_landings) {
+    estimated_contacts_[contact].translation().head<2>() = measured_xy;
+    model_contacts_[contact].translation().head<2>() = model_xy;
+  }
+  landed_[contact] = 1;
+  if (landing_contact_ == contact) landing_contact_ = -1;
+}
+
+Eigen::Vector2d WalkingController::modelOffset() const {
+  const Cycle& c = cycle_;
+  auto offset = [&](int i) -> Eigen::Vector2d {
+    return (model_contacts_[i].translation() - estimated_contacts_[i].translation()).head<2>();
+  };
+  return c.rho * offset(c.left_contact) + (1.0 - c.rho) * offset(c.right_contact);
+}
+
+// The landing awaited in this single support: a landing not detected by the end of its single
+// support is re-anchored on its last single-support measurement when the next phase begins.
+void WalkingController::trackLanding() {
+  const Cycle& c = cycle_;
+  const bool awaited_here = c.single_support && c.phase.swing_to_contact == landing_contact_;
+  if (landing_contact_ >= 0 && !awaited_here) reanchorLanding(landing_contact_, landing_measured_xy_, landing_model_xy_);
+  if (c.single_support && !c.early_contact && !landed_[c.phase.swing_to_contact] &&
+      landing_contact_ != c.phase.swing_to_contact) {
+    landing_contact_ = c.phase.swing_to_contact;
+    landing_foot_ = c.phase.swing_foot;
+    landing_measured_xy_ = landing_model_xy_ = plannedPose(landing_contact_).translation().head<2>();
+  }
+}
+
+// DCM observer, on the contacts in use at their estimated poses (a swinging foot keeps its
+// takeoff pose until its touchdown, then takes its landing pose). The imu frame's yaw is the
+// contacts' mean heading or, with observer_yaw_from_model, the IK model's (controller-facts: "the
+// controller's yaw"): the torso turns against the feet while walking, and the mean heading then
+// turns the estimated stance-to-swing foot vector (up to 2.5 cm at a landing, ideal plant).
 void WalkingController::observe(const ControllerInput& input) {
   Cycle& c = cycle_;
+  trackLanding();
   const int swing_contact = c.early_contact ? c.phase.swing_to_contact : c.phase.swing_from_contact;
-  const int left_contact = c.phase.left_contact >= 0 ? c.phase.left_contact : swing_contact;
-  const int right_contact = c.phase.right_contact >= 0 ? c.phase.right_contact : swing_contact;
-  c.X_W_left = &contactPose(left_contact);
-  c.X_W_right = &contactPose(right_contact);
+  c.left_contact = c.phase.left_contact >= 0 ? c.phase.left_contact : swing_contact;
+  c.right_contact = c.phase.right_contact >= 0 ? c.phase.right_contact : swing_contact;
+  c.X_W_left = &estimatedPose(c.left_contact);
+  c.X_W_right = &estimatedPose(c.right_contact);
   const auto start = Clock::now();
   observer_input_.joints_rad = input.joint_positions_rad;
   observer_input_.imu_orientation_W = input.imu_orientation_W;
   observer_input_.imu_angular_velocity_rad_s = input.imu_angular_velocity;
   observer_input_.imu_linear_acceleration_m_s2 = input.imu_linear_acceleration;
   observer_input_.expected_acceleration_W = c.comdd_ref;
-  observer_input_.reference_yaw_rad = meanContactYaw(*c.X_W_left, *c.X_W_right);
+  observer_input_.reference_yaw_rad = config_.walking.observer_yaw_from_model
+                                          ? yawOf(framePose(model_, ik_.kinematics(), imu_frame_).linear())
+                                          : meanContactYaw(*c.X_W_left, *c.X_W_right);
   observer_input_.left_wrench_sensor = input.left_ankle_wrench;
   observer_input_.right_wrench_sensor = input.right_ankle_wrench;
   observer_input_.left_contact_W = *c.X_W_left;
@@ -199,12 +249,19 @@ void WalkingController::observe(const ControllerInput& input) {
   c.measured = &observer_.update(observer_input_, dt_);
   diag_.observer_us = microseconds(start);
   c.zmp_valid = c.measured->zmp_status == ZmpStatus::kValid;
+  if (landing_contact_ >= 0) {
+    const FootWrenchEstimate& foot = landing_foot_ == Foot::kLeft ? c.measured->left : c.measured->right;
+    landing_measured_xy_ = foot.X_W_sole.translation().head<2>();
+    landing_model_xy_ =
+        framePose(model_, ik_.kinematics(), landing_foot_ == Foot::kLeft ? left_sole_ : right_sole_).translation().head<2>();
+  }
 }
 
 // Touchdown of the swing foot (TouchdownDetector): looked for from touchdown_min_progress of its
 // single support on, and after it in the next double support if it came late (then only
-// recorded). One detected in its single support switches the rest of it to double-support control
-// with the landed foot at its planned pose. Also tracks the force peak after each touchdown.
+// recorded). One detected in its single support re-anchors the landed contact on the measured sole
+// and switches the rest of the single support to double-support control. Also tracks the force
+// peak after each touchdown.
 void WalkingController::detectTouchdown() {
   Cycle& c = cycle_;
   const TouchdownConfig& config = config_.touchdown;
@@ -224,7 +281,7 @@ void WalkingController::detectTouchdown() {
   TouchdownInput in;
   in.single_support_progress = in_its_single_support ? (time_s_ - phase.start_s) / (phase.end_s - phase.start_s) : 1.0;
   in.sole_position_W = foot.X_W_sole.translation();
-  in.target_position_W = contactPose(pending_landing_contact_).translation();
+  in.target_position_W = plannedPose(pending_landing_contact_).translation();
   in.vertical_force_n = foot.wrench_W_at_sole[5];
   if (!touchdownDetected(in, config)) return;
   ++diag_.touchdowns;
@@ -235,9 +292,13 @@ void WalkingController::detectTouchdown() {
   pending_landing_phase_ = -1;
   if (!in_its_single_support) return;
   touchdown_phase_index_ = phase.index;
+  if (landing_contact_ == phase.swing_to_contact) {
+    reanchorLanding(landing_contact_, landing_measured_xy_, landing_model_xy_);
+  }
   if (!config.touchdown_switches_phase) return;
   c.early_contact = true;
-  (phase.swing_foot == Foot::kLeft ? c.X_W_left : c.X_W_right) = &contactPose(phase.swing_to_contact);
+  (phase.swing_foot == Foot::kLeft ? c.left_contact : c.right_contact) = phase.swing_to_contact;
+  (phase.swing_foot == Foot::kLeft ? c.X_W_left : c.X_W_right) = &estimatedPose(phase.swing_to_contact);
 }
 
 // DCM feedback (Sec. II-B): commanded ZMP, then the net wrench of eq. (wrench-pi) about z_d.
@@ -260,7 +321,7 @@ void WalkingController::distributeWrench() {
   const auto start = Clock::now();
   if (c.single_support && !c.early_contact) {
     distributor_.distributeSingleSupport(c.phase.support_foot, c.desired, c.zmp_ref,
-                                         contactPose(c.phase.support_contact), distribution_);
+                                         estimatedPose(c.phase.support_contact), distribution_);
   } else {
     distributor_.distributeDoubleSupport(c.desired, c.zmp_ref, *c.X_W_left, *c.X_W_right, c.rho, distribution_);
   }
@@ -281,14 +342,18 @@ Vector6d WalkingController::contactVelocity(Foot foot) const {
 
 // Whole-body admittance on the feet (Sec. III-A, III-B): foot damping drives the contact tasks'
 // angular velocities, foot force difference control their vertical velocities in double
-// support; in single support the swing foot follows its trajectory.
+// support; in single support the swing foot follows its trajectory. Poses are the model's: the
+// swing goes from where the model holds the foot to the planned landing shifted by modelOffset(),
+// i.e. to the plan as seen from the measured stance sole.
 void WalkingController::footAdmittance() {
   const Cycle& c = cycle_;
   const GaitPhase& phase = c.phase;
   if (c.single_support && !c.early_contact) {
-    ik_.setFootContact(phase.support_foot, contactPose(phase.support_contact), contactVelocity(phase.support_foot), true);
+    ik_.setFootContact(phase.support_foot, modelPose(phase.support_contact), contactVelocity(phase.support_foot), true);
     if (swing_phase_index_ != phase.index) {
-      swing_ = SwingFootTrajectory(contactPose(phase.swing_from_contact), contactPose(phase.swing_to_contact),
+      Eigen::Isometry3d landing = plannedPose(phase.swing_to_contact);
+      landing.translation().head<2>() += modelOffset();
+      swing_ = SwingFootTrajectory(modelPose(phase.swing_from_contact), landing,
                                    phase.end_s - phase.start_s, gait_.plan.swing_height_m, gait_.swing,
                                    swingFootShape(gait_.swing, phase.swing_foot));
       swing_phase_index_ = phase.index;
@@ -313,8 +378,8 @@ void WalkingController::footAdmittance() {
   const FootVerticalVelocities vz = footForceDifferenceVelocities(ffdc, config_.admittance);
   v_left[5] = vz.left_mps;
   v_right[5] = vz.right_mps;
-  ik_.setFootContact(Foot::kLeft, *c.X_W_left, v_left, false);
-  ik_.setFootContact(Foot::kRight, *c.X_W_right, v_right, false);
+  ik_.setFootContact(Foot::kLeft, modelPose(c.left_contact), v_left, false);
+  ik_.setFootContact(Foot::kRight, modelPose(c.right_contact), v_right, false);
 }
 
 // CoM admittance (Sec. III-C, updateComAdmittance) on the CoM task, and the chest task.
@@ -330,6 +395,7 @@ void WalkingController::comAdmittance() {
       in, dt_, config_.walking.com_admittance_offset_limit_m, config_.admittance, com_admittance_);
   ComTask& com = ik_.com();
   com.target_position_W = c.com_ref + targets.position_offset_W;
+  com.target_position_W.head<2>() += modelOffset();
   com.target_velocity_W = c.comd_ref + targets.velocity_offset_W;
   com.target_acceleration_W = targets.acceleration_W;
   ik_.setChestPitch(config_.walking.chest_pitch_rad);

@@ -3,9 +3,16 @@
 // feedback, wrench distribution, whole-body admittance (foot damping, foot force difference
 // control, CoM admittance) and whole-body IK, in that order, every control period. The plan's
 // timing is fixed: a touchdown detected before the end of a single support switches the rest of
-// it to double-support control (as the paper's code does); the MPC and the phases do not shift. No globals: many
-// controllers run side by side; nothing is allocated per cycle after construction.
+// it to double-support control (as the paper's code does); the MPC and the phases do not shift.
+// With walking.reanchor_landings, a landed contact takes the horizontal sole position the
+// observer measured at its touchdown (relative to the stance sole), so the observer, the wrench
+// distribution and the next swing target see where the foot is, not where the plan put it, and a
+// measured landing error is corrected by the next step instead of inherited. The IK's model keeps
+// its own frame, offset from the estimate by what the model's soles and the measured ones differ. No
+// globals: many controllers run side by side; nothing is allocated per cycle after construction.
 #pragma once
+
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -148,7 +155,8 @@ class WalkingController {
                     comdd_ref = Eigen::Vector3d::Zero();
     Eigen::Vector3d zmp_ref = Eigen::Vector3d::Zero(), dcm_ref = Eigen::Vector3d::Zero();
     double surface_z = 0.0;                          // height of the ZMP plane in W
-    const Eigen::Isometry3d* X_W_left = nullptr;     // contacts in use (planned poses)
+    int left_contact = -1, right_contact = -1;        // contacts in use
+    const Eigen::Isometry3d* X_W_left = nullptr;     // their estimated poses (plan until landed)
     const Eigen::Isometry3d* X_W_right = nullptr;
     const DcmObserverState* measured = nullptr;
     bool zmp_valid = false;
@@ -170,7 +178,17 @@ class WalkingController {
   void solveIk();
   void recordDiagnostics();
   Vector6d contactVelocity(Foot foot) const;
-  const Eigen::Isometry3d& contactPose(int contact) const { return plan_.contacts[contact].pose_W; }
+  const Eigen::Isometry3d& plannedPose(int contact) const { return plan_.contacts[contact].pose_W; }
+  // Where the observer believes a contact's sole is (W) and where the IK's model holds it: the
+  // planned pose, with the horizontal position measured at its landing once it landed.
+  const Eigen::Isometry3d& estimatedPose(int contact) const { return estimated_contacts_[contact]; }
+  const Eigen::Isometry3d& modelPose(int contact) const { return model_contacts_[contact]; }
+  // Records a landing: the sole's horizontal position as measured (W) and in the IK's model.
+  void reanchorLanding(int contact, const Eigen::Vector2d& measured_xy, const Eigen::Vector2d& model_xy);
+  // Horizontal offset [m] of the IK's model frame from the estimate: model minus estimated
+  // position of the contacts in use, weighted by rho like the observer's anchor.
+  Eigen::Vector2d modelOffset() const;
+  void trackLanding();
 
   const RobotModel& model_;
   const FootstepPlan& plan_;
@@ -178,7 +196,7 @@ class WalkingController {
   StabilizerConfig config_;
   double dt_;
   double omega_;
-  int left_sole_, right_sole_;
+  int left_sole_, right_sole_, imu_frame_;
 
   ModelPredictiveControl mpc_;
   MpcPreview preview_;
@@ -202,6 +220,13 @@ class WalkingController {
   int touchdown_phase_index_ = -1;
   Foot peak_foot_ = Foot::kLeft;
   double peak_window_end_s_ = -1.0;
+  // Landing re-anchoring: estimated and model poses per contact; the contact whose landing is
+  // awaited (-1: none) and the last single-support measurement of its sole (W and model).
+  std::vector<Eigen::Isometry3d> estimated_contacts_, model_contacts_;
+  std::vector<char> landed_;
+  int landing_contact_ = -1;
+  Foot landing_foot_ = Foot::kLeft;
+  Eigen::Vector2d landing_measured_xy_ = Eigen::Vector2d::Zero(), landing_model_xy_ = Eigen::Vector2d::Zero();
   double time_s_ = 0.0;
   Eigen::VectorXd targets_rad_;
   Cycle cycle_;

@@ -1,5 +1,7 @@
 // Acceptance of the closed loop: HRP-4 in Bullet with the paper's controller and gains climbs the
 // paper's staircase and others, walks on flat ground, and runs are deterministic.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "runner/sim/ClosedLoop.h"
@@ -37,6 +39,37 @@ TEST(ClosedLoop, PaperStaircaseWithPaperGainsIsClimbed) {
   EXPECT_GT(m.zmp_error_rms_walking_m, 0.0);
   EXPECT_LE(m.zmp_error_rms_walking_m, m.zmp_error_max_m);
   EXPECT_GT(m.touchdown_force_peak_n, 0.0);
+}
+
+// Where the observer puts each landed sole (the swing sole at the end of its single support),
+// replayed from a recorded run of the ideal plant, whose soles land within millimetres of the plan
+// (feet_on_final_contacts above): the imu's yaw is the controller's, so the torso's turn against
+// the feet does not swing the estimated foot about the stance sole (the default, the contacts'
+// mean heading, puts the left landings up to 2.5 cm ahead).
+TEST(ClosedLoop, ObserverSeesTheLandingsNearTheirContacts) {
+  const ClosedLoopSetup setup = closedLoopSetup(
+      loadExperiment(experiment("paper-airbus-staircase.yaml"), {"stabilizer.walking.observer_yaw_from_model=true"}));
+  const ClosedLoopRecording rec = recordControllerInputs(setup, 0.0);
+  WalkingController controller(rec.model, rec.plan, rec.half_sitting, setup.gait, setup.stabilizer,
+                               setup.control_period_s);
+  controller.reset(rec.initial);
+  GaitPhase previous = phaseAt(rec.plan, 0.0);
+  double worst_m = 0.0;
+  int landings = 0;
+  for (const ControllerInput& input : rec.inputs) {
+    const GaitPhase phase = phaseAt(rec.plan, controller.time());
+    if (previous.kind == PhaseKind::kSingleSupport && phase.index != previous.index) {
+      const FootWrenchEstimate& sole =
+          previous.swing_foot == Foot::kLeft ? controller.observer().left : controller.observer().right;
+      const Eigen::Vector3d miss = sole.X_W_sole.translation() - rec.plan.contacts[previous.swing_to_contact].pose_W.translation();
+      worst_m = std::max(worst_m, miss.head<2>().norm());
+      ++landings;
+    }
+    previous = phase;
+    controller.step(input);
+  }
+  EXPECT_EQ(landings, 10);
+  EXPECT_LT(worst_m, 0.008);  // measured 2.4 mm; the mean-heading yaw gave 25 mm
 }
 
 // A run that ends before the first swing has no walking part: its walking metrics are 0, while
