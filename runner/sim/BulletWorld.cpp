@@ -1,4 +1,5 @@
 #include "runner/sim/BulletWorld.h"
+#include "runner/sim/RealisticSensorChain.h"
 
 #include "runner/sim/AnkleBush.h"
 #include "runner/sim/PdServoMotor.h"
@@ -94,15 +95,9 @@ struct BulletWorld::Impl {
   Eigen::VectorXd commanded_targets;                          // last setJointTargets, clamped
   std::vector<Eigen::VectorXd> target_history;                // ring: targets of the last physics steps
   int target_head = 0;
-  std::vector<SensorReadings> sensor_history;                 // ring: readings of the last physics steps
-  int sensor_head = 0;
-  SensorReadings fresh;                                       // this step's reading before the delay
-  Vector6d left_ft_filtered = Vector6d::Zero(), right_ft_filtered = Vector6d::Zero();
-  Eigen::Vector3d accel_filtered = Eigen::Vector3d::Zero();
-  Vector6d left_ft_bias = Vector6d::Zero(), right_ft_bias = Vector6d::Zero();
-  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
+  RealisticSensorChain sensor_chain;                          // filters, offsets, noise, latency
+  SensorReadings fresh;                                       // this step's true reading, then noisy
   Eigen::Vector3d previous_left_foot_com_W = Eigen::Vector3d::Zero(), previous_right_foot_com_W = Eigen::Vector3d::Zero();
-  bool filters_primed = false;
 
   ~Impl() {
     for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
@@ -286,15 +281,9 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
     w.commanded_targets = Eigen::VectorXd::Zero(n);
     w.target_history.assign(static_cast<size_t>(std::lround(plant_.servo.command_latency_s / dt_)) + 1,
                             Eigen::VectorXd::Zero(n));
-    w.sensor_history.assign(static_cast<size_t>(std::lround(plant_.sensors.sensor_latency_s / dt_)) + 1, sensors_);
     w.fresh = sensors_;
     // Per-run constant offsets, drawn once from the seeded generator.
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    const SensorModelConfig& sm = plant_.sensors;
-    for (Vector6d* bias : {&w.left_ft_bias, &w.right_ft_bias})
-      for (int i = 0; i < 6; ++i) (*bias)[i] = (i < 3 ? sm.ft_torque_bias_nm : sm.ft_force_bias_n) * gauss(rng_);
-    for (int i = 0; i < 3; ++i) w.gyro_bias[i] = sm.gyro_bias_rad_s * gauss(rng_);
-    for (int i = 0; i < 3; ++i) w.accel_bias[i] = sm.accel_bias_m_s2 * gauss(rng_);
+    w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
   }
   reset(Configuration(sim_model_));
 }
@@ -332,7 +321,7 @@ void BulletWorld::reset(const Configuration& q) {
     for (auto& t : w.target_history) t = w.commanded_targets;
     w.target_head = 0;
     applyMotorTargets(w.commanded_targets);
-    w.filters_primed = false;
+    w.sensor_chain.restart();
   }
   time_s_ = 0.0;
   w.has_previous_velocity = false;
@@ -615,16 +604,10 @@ void BulletWorld::refreshIdealSensors() {
 // in a ring of physics steps.
 void BulletWorld::refreshRealisticSensors() {
   Impl& w = *impl_;
-  int channel = 0;
-  auto noisy = [&](double sigma) {
-    const int c = channel++;
-    return sigma > 0.0 ? sigma * gaussianAt(noise_.noise_seed, time_s_, c) : 0.0;
-  };
-  const SensorModelConfig& sm = plant_.sensors;
   SensorReadings& r = w.fresh;
 
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    r.joint_positions_rad[j] = w.body->getJointPos(w.joint_link[j]) + noisy(noise_.encoder_noise_rad);
+    r.joint_positions_rad[j] = w.body->getJointPos(w.joint_link[j]);
     r.joint_velocities_rad_s[j] = w.body->getJointVel(w.joint_link[j]);
   }
 
@@ -656,10 +639,10 @@ void BulletWorld::refreshRealisticSensors() {
     wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
     return wrench;
   };
-  const Vector6d left_raw = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_sole_frame,
-                                        truth_.left_contact_wrench_W, w.previous_left_foot_com_W);
-  const Vector6d right_raw = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_sole_frame,
-                                         truth_.right_contact_wrench_W, w.previous_right_foot_com_W);
+  r.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_sole_frame,
+                                     truth_.left_contact_wrench_W, w.previous_left_foot_com_W);
+  r.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_sole_frame,
+                                      truth_.right_contact_wrench_W, w.previous_right_foot_com_W);
 
   const Eigen::Isometry3d X_W_root = bodyPose(0);
   const Eigen::Vector3d omega_W = toEigen(w.body->getBaseOmega());
@@ -673,55 +656,10 @@ void BulletWorld::refreshRealisticSensors() {
   w.previous_imu_velocity_W = imu_velocity_W;
   w.has_previous_velocity = true;
   const Eigen::Matrix3d R_imu_W = X_W_imu.linear().transpose();
-  const Eigen::Vector3d accel_raw = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
-
-  if (!w.filters_primed) {
-    w.left_ft_filtered = left_raw;
-    w.right_ft_filtered = right_raw;
-    w.accel_filtered = accel_raw;
-    w.filters_primed = true;
-  }
-  const double a_ft = lowPassWeight(sm.ft_cutoff_hz, dt_);
-  const double a_acc = lowPassWeight(sm.accel_cutoff_hz, dt_);
-  w.left_ft_filtered += a_ft * (left_raw - w.left_ft_filtered);
-  w.right_ft_filtered += a_ft * (right_raw - w.right_ft_filtered);
-  w.accel_filtered += a_acc * (accel_raw - w.accel_filtered);
-
-  r.left_ankle_wrench = w.left_ft_filtered + w.left_ft_bias;
-  r.right_ankle_wrench = w.right_ft_filtered + w.right_ft_bias;
-  for (int i = 0; i < 3; ++i) {
-    r.left_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
-    r.left_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
-    r.right_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
-    r.right_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
-  }
-  r.imu_angular_velocity = R_imu_W * omega_W + w.gyro_bias;
-  r.imu_linear_acceleration = w.accel_filtered + w.accel_bias;
-  for (int i = 0; i < 3; ++i) {
-    r.imu_angular_velocity[i] += noisy(sm.gyro_white_noise_rad_s);
-    r.imu_linear_acceleration[i] += noisy(sm.accel_white_noise_m_s2);
-  }
-  // The robot's own attitude output (kept for controllers that read it; the controller's observer
-  // estimates roll and pitch from the gyro and accelerometer instead): the true orientation, plus
-  // simulation.imu_orientation_noise_rad if set.
-  Eigen::Quaterniond orientation(X_W_imu.linear());
-  if (noise_.imu_orientation_noise_rad > 0.0) {
-    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
-                            noisy(noise_.imu_orientation_noise_rad));
-    if (e.norm() > 0) orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized())) * orientation;
-  }
-  r.imu_orientation_W = orientation;
-  r.time_s = time_s_;
-
-  const int n = static_cast<int>(w.sensor_history.size());
-  if (time_s_ <= 0.0) {
-    for (auto& h : w.sensor_history) h = r;
-    w.sensor_head = 0;
-  } else {
-    w.sensor_head = (w.sensor_head + 1) % n;
-    w.sensor_history[w.sensor_head] = r;
-  }
-  sensors_ = w.sensor_history[(w.sensor_head + 1) % n];
+  r.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
+  r.imu_angular_velocity = R_imu_W * omega_W;
+  r.imu_orientation_W = Eigen::Quaterniond(X_W_imu.linear());
+  sensors_ = w.sensor_chain.update(r, time_s_, noise_);
 }
 
 }  // namespace stairlab

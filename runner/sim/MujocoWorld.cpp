@@ -1,4 +1,5 @@
 #include "runner/sim/MujocoWorld.h"
+#include "runner/sim/RealisticSensorChain.h"
 
 #include <algorithm>
 #include <charconv>
@@ -164,14 +165,8 @@ struct MujocoWorld::Impl {
   Eigen::VectorXd commanded_targets;
   std::vector<Eigen::VectorXd> target_history;
   int target_head = 0;
-  std::vector<SensorReadings> sensor_history;
-  int sensor_head = 0;
-  SensorReadings fresh;
-  Vector6d left_ft_filtered = Vector6d::Zero(), right_ft_filtered = Vector6d::Zero();
-  Eigen::Vector3d accel_filtered = Eigen::Vector3d::Zero();
-  Vector6d left_ft_bias = Vector6d::Zero(), right_ft_bias = Vector6d::Zero();
-  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
-  bool filters_primed = false;
+  RealisticSensorChain sensor_chain;  // filters, offsets, noise, latency (shared with Bullet)
+  SensorReadings fresh;               // this step's true reading, then noisy
 
   ~Impl() {
     if (d) mj_deleteData(d);
@@ -266,14 +261,8 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
     w.commanded_targets = Eigen::VectorXd::Zero(n);
     w.target_history.assign(static_cast<size_t>(std::lround(plant_.servo.command_latency_s / dt_)) + 1,
                             Eigen::VectorXd::Zero(n));
-    w.sensor_history.assign(static_cast<size_t>(std::lround(plant_.sensors.sensor_latency_s / dt_)) + 1, sensors_);
     w.fresh = sensors_;
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    const SensorModelConfig& sm = plant_.sensors;
-    for (Vector6d* bias : {&w.left_ft_bias, &w.right_ft_bias})
-      for (int i = 0; i < 6; ++i) (*bias)[i] = (i < 3 ? sm.ft_torque_bias_nm : sm.ft_force_bias_n) * gauss(rng_);
-    for (int i = 0; i < 3; ++i) w.gyro_bias[i] = sm.gyro_bias_rad_s * gauss(rng_);
-    for (int i = 0; i < 3; ++i) w.accel_bias[i] = sm.accel_bias_m_s2 * gauss(rng_);
+    w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
   }
   reset(Configuration(sim_model_));
 }
@@ -302,7 +291,7 @@ void MujocoWorld::reset(const Configuration& q) {
     for (auto& t : w.target_history) t = w.commanded_targets;
     w.target_head = 0;
     for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = w.commanded_targets[j];
-    w.filters_primed = false;
+    w.sensor_chain.restart();
   }
   setConfiguration(q);
   time_s_ = 0.0;
@@ -541,65 +530,20 @@ void MujocoWorld::refreshIdealSensors() {
 void MujocoWorld::refreshRealisticSensors() {
   Impl& w = *impl_;
   const mjData* d = w.d;
-  int channel = 0;
-  auto noisy = [&](double sigma) {
-    const int c = channel++;
-    return sigma > 0.0 ? sigma * gaussianAt(noise_.noise_seed, time_s_, c) : 0.0;
-  };
-  const SensorModelConfig& sm = plant_.sensors;
   SensorReadings& r = w.fresh;
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    r.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]] + noisy(noise_.encoder_noise_rad);
+    r.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]];
     r.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
   }
-  const Vector6d left_raw = ankleReading(true), right_raw = ankleReading(false);
+  r.left_ankle_wrench = ankleReading(true);
+  r.right_ankle_wrench = ankleReading(false);
   const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
-  const Eigen::Vector3d accel_raw =
+  r.imu_linear_acceleration =
       time_s_ <= 0.0 ? Eigen::Vector3d(X_W_imu.linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2))
                      : Eigen::Vector3d(d->sensordata[w.accel_adr], d->sensordata[w.accel_adr + 1], d->sensordata[w.accel_adr + 2]);
-  if (!w.filters_primed) {
-    w.left_ft_filtered = left_raw;
-    w.right_ft_filtered = right_raw;
-    w.accel_filtered = accel_raw;
-    w.filters_primed = true;
-  }
-  const double a_ft = lowPassWeight(sm.ft_cutoff_hz, dt_);
-  const double a_acc = lowPassWeight(sm.accel_cutoff_hz, dt_);
-  w.left_ft_filtered += a_ft * (left_raw - w.left_ft_filtered);
-  w.right_ft_filtered += a_ft * (right_raw - w.right_ft_filtered);
-  w.accel_filtered += a_acc * (accel_raw - w.accel_filtered);
-  r.left_ankle_wrench = w.left_ft_filtered + w.left_ft_bias;
-  r.right_ankle_wrench = w.right_ft_filtered + w.right_ft_bias;
-  for (int i = 0; i < 3; ++i) {
-    r.left_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
-    r.left_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
-    r.right_ankle_wrench[i] += noisy(sm.ft_torque_noise_nm);
-    r.right_ankle_wrench[3 + i] += noisy(sm.ft_force_noise_n);
-  }
-  const Eigen::Vector3d gyro(d->sensordata[w.gyro_adr], d->sensordata[w.gyro_adr + 1], d->sensordata[w.gyro_adr + 2]);
-  r.imu_angular_velocity = gyro + w.gyro_bias;
-  r.imu_linear_acceleration = w.accel_filtered + w.accel_bias;
-  for (int i = 0; i < 3; ++i) {
-    r.imu_angular_velocity[i] += noisy(sm.gyro_white_noise_rad_s);
-    r.imu_linear_acceleration[i] += noisy(sm.accel_white_noise_m_s2);
-  }
-  Eigen::Quaterniond orientation(X_W_imu.linear());
-  if (noise_.imu_orientation_noise_rad > 0.0) {
-    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
-                            noisy(noise_.imu_orientation_noise_rad));
-    if (e.norm() > 0) orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized())) * orientation;
-  }
-  r.imu_orientation_W = orientation;
-  r.time_s = time_s_;
-  const int n = static_cast<int>(w.sensor_history.size());
-  if (time_s_ <= 0.0) {
-    for (auto& h : w.sensor_history) h = r;
-    w.sensor_head = 0;
-  } else {
-    w.sensor_head = (w.sensor_head + 1) % n;
-    w.sensor_history[w.sensor_head] = r;
-  }
-  sensors_ = w.sensor_history[(w.sensor_head + 1) % n];
+  r.imu_angular_velocity = Eigen::Vector3d(d->sensordata[w.gyro_adr], d->sensordata[w.gyro_adr + 1], d->sensordata[w.gyro_adr + 2]);
+  r.imu_orientation_W = Eigen::Quaterniond(X_W_imu.linear());
+  sensors_ = w.sensor_chain.update(r, time_s_, noise_);
 }
 
 }  // namespace stairlab

@@ -1,0 +1,39 @@
+// The realistic plant's sensor chain, one code for both engines: F/T and accelerometer low-pass,
+// per-run offsets, white noise that depends only on (seed, reading time, channel), and the sensor
+// latency as a ring of whole physics steps. An engine hands it each step's true readings.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "runner/sim/PlantConfig.h"
+#include "runner/sim/SensorModel.h"
+#include "runner/sim/SimWorld.h"
+
+namespace stairlab {
+
+class RealisticSensorChain {
+ public:
+  // Sizes the ring for config.sensor_latency_s at dt_s, fills it with `initial`, and draws the
+  // offsets from `rng` (left F/T, right F/T, gyro, accelerometer: the order fixes the numbers).
+  void start(const SensorModelConfig& config, double dt_s, const SensorReadings& initial, std::mt19937& rng);
+  // A new run from time 0: the filters take the next reading as their state.
+  void restart() { filters_primed_ = false; }
+  // `truth` holds this step's true joint states, raw ankle wrenches (sensor frame), IMU angular
+  // velocity and proper acceleration (IMU frame) and orientation; it is overwritten with the noisy
+  // reading. Returns the reading of sensor_latency_s ago. Allocates nothing.
+  const SensorReadings& update(SensorReadings& truth, double time_s, const SensorNoiseConfig& noise);
+
+ private:
+  SensorModelConfig config_;
+  double dt_s_ = 0.001;
+  std::vector<SensorReadings> history_;
+  int head_ = 0;
+  Vector6d left_ft_filtered_ = Vector6d::Zero(), right_ft_filtered_ = Vector6d::Zero();
+  Eigen::Vector3d accel_filtered_ = Eigen::Vector3d::Zero();
+  Vector6d left_ft_bias_ = Vector6d::Zero(), right_ft_bias_ = Vector6d::Zero();
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
+  bool filters_primed_ = false;
+};
+
+}  // namespace stairlab
