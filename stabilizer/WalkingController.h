@@ -27,7 +27,7 @@
 
 namespace stairlab {
 
-// What the robot's sensors report (see runner/BulletWorld.h for the conventions).
+// What the robot's sensors report (see runner/sim/SimWorld.h for the conventions).
 struct ControllerInput {
   Eigen::VectorXd joint_positions_rad;                                    // model joint order
   Eigen::Quaterniond imu_orientation_W = Eigen::Quaterniond::Identity();  // IMU frame in W

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 
 namespace stairlab {
 
