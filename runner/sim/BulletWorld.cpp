@@ -1,4 +1,5 @@
 #include "runner/sim/BulletWorld.h"
+#include "runner/sim/DelayLine.h"
 #include "runner/sim/RealisticSensorChain.h"
 
 #include "runner/sim/AnkleBush.h"
@@ -93,8 +94,7 @@ struct BulletWorld::Impl {
   std::vector<AnkleBush> bushes;                               // [left, right] when the ankles are flexible
   std::vector<int> bush_foot_body;                            // sim body of each bush's foot
   Eigen::VectorXd commanded_targets;                          // last setJointTargets, clamped
-  std::vector<Eigen::VectorXd> target_history;                // ring: targets of the last physics steps
-  int target_head = 0;
+  DelayLine<Eigen::VectorXd> target_delay;                   // targets of the last physics steps
   RealisticSensorChain sensor_chain;                          // filters, offsets, noise, latency
   SensorReadings fresh;                                       // this step's true reading, then noisy
   Eigen::Vector3d previous_left_foot_com_W = Eigen::Vector3d::Zero(), previous_right_foot_com_W = Eigen::Vector3d::Zero();
@@ -279,8 +279,7 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
   if (realistic()) {
     const int n = sim_model_.numJoints();
     w.commanded_targets = Eigen::VectorXd::Zero(n);
-    w.target_history.assign(static_cast<size_t>(std::lround(plant_.servo.command_latency_s / dt_)) + 1,
-                            Eigen::VectorXd::Zero(n));
+    w.target_delay.start(plant_.servo.command_latency_s, dt_, Eigen::VectorXd::Zero(n));
     w.fresh = sensors_;
     // Per-run constant offsets, drawn once from the seeded generator.
     w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
@@ -318,8 +317,7 @@ void BulletWorld::reset(const Configuration& q) {
   setConfiguration(q);
   setJointTargets(q.joints_rad);
   if (realistic()) {
-    for (auto& t : w.target_history) t = w.commanded_targets;
-    w.target_head = 0;
+    w.target_delay.fill(w.commanded_targets);
     applyMotorTargets(w.commanded_targets);
     w.sensor_chain.restart();
   }
@@ -357,10 +355,7 @@ void BulletWorld::step() {
   Impl& w = *impl_;
   if (realistic()) {
     // The servos get the targets commanded command_latency_s ago (whole physics steps).
-    const int n = static_cast<int>(w.target_history.size());
-    w.target_head = (w.target_head + 1) % n;
-    w.target_history[w.target_head] = w.commanded_targets;
-    applyMotorTargets(w.target_history[(w.target_head + 1) % n]);
+    applyMotorTargets(w.target_delay.push(w.commanded_targets));
     for (auto& bush : w.bushes) bush.apply();
   }
   for (size_t i = 0; i < pushes_.size(); ++i) {

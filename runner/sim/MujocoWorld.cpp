@@ -1,4 +1,5 @@
 #include "runner/sim/MujocoWorld.h"
+#include "runner/sim/DelayLine.h"
 #include "runner/sim/RealisticSensorChain.h"
 
 #include <algorithm>
@@ -163,8 +164,7 @@ struct MujocoWorld::Impl {
   bool has_bush = false;
   int bush_qpos[2][3] = {}, bush_dof[2][3] = {};
   Eigen::VectorXd commanded_targets;
-  std::vector<Eigen::VectorXd> target_history;
-  int target_head = 0;
+  DelayLine<Eigen::VectorXd> target_delay;  // targets of the last physics steps
   RealisticSensorChain sensor_chain;  // filters, offsets, noise, latency (shared with Bullet)
   SensorReadings fresh;               // this step's true reading, then noisy
 
@@ -259,8 +259,7 @@ MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene,
   if (realistic()) {
     const int n = sim_model_.numJoints();
     w.commanded_targets = Eigen::VectorXd::Zero(n);
-    w.target_history.assign(static_cast<size_t>(std::lround(plant_.servo.command_latency_s / dt_)) + 1,
-                            Eigen::VectorXd::Zero(n));
+    w.target_delay.start(plant_.servo.command_latency_s, dt_, Eigen::VectorXd::Zero(n));
     w.fresh = sensors_;
     w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
   }
@@ -288,8 +287,7 @@ void MujocoWorld::reset(const Configuration& q) {
   mj_resetData(w.m, w.d);
   setJointTargets(q.joints_rad);
   if (realistic()) {
-    for (auto& t : w.target_history) t = w.commanded_targets;
-    w.target_head = 0;
+    w.target_delay.fill(w.commanded_targets);
     for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = w.commanded_targets[j];
     w.sensor_chain.restart();
   }
@@ -324,10 +322,7 @@ void MujocoWorld::step() {
   Impl& w = *impl_;
   if (realistic()) {
     // The servos get the targets commanded command_latency_s ago (whole physics steps).
-    const int n = static_cast<int>(w.target_history.size());
-    w.target_head = (w.target_head + 1) % n;
-    w.target_history[w.target_head] = w.commanded_targets;
-    const Eigen::VectorXd& delayed = w.target_history[(w.target_head + 1) % n];
+    const Eigen::VectorXd& delayed = w.target_delay.push(w.commanded_targets);
     for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = delayed[j];
   }
   mju_zero(w.d->xfrc_applied, 6 * w.m->nbody);

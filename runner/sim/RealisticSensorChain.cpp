@@ -1,15 +1,12 @@
 #include "runner/sim/RealisticSensorChain.h"
 
-#include <cmath>
-
 namespace stairlab {
 
 void RealisticSensorChain::start(const SensorModelConfig& config, double dt_s, const SensorReadings& initial,
                                  std::mt19937& rng) {
   config_ = config;
   dt_s_ = dt_s;
-  history_.assign(static_cast<size_t>(std::lround(config.sensor_latency_s / dt_s)) + 1, initial);
-  head_ = 0;
+  delay_.start(config.sensor_latency_s, dt_s, initial);
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (Vector6d* bias : {&left_ft_bias_, &right_ft_bias_})
     for (int i = 0; i < 6; ++i) (*bias)[i] = (i < 3 ? config.ft_torque_bias_nm : config.ft_force_bias_n) * gauss(rng);
@@ -62,15 +59,9 @@ const SensorReadings& RealisticSensorChain::update(SensorReadings& r, double tim
   }
   r.time_s = time_s;
 
-  const int n = static_cast<int>(history_.size());
-  if (time_s <= 0.0) {
-    for (auto& h : history_) h = r;
-    head_ = 0;
-  } else {
-    head_ = (head_ + 1) % n;
-    history_[head_] = r;
-  }
-  return history_[(head_ + 1) % n];
+  if (time_s > 0.0) return delay_.push(r);
+  delay_.fill(r);  // a new run: no older reading exists
+  return r;
 }
 
 }  // namespace stairlab

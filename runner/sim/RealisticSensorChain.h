@@ -4,8 +4,8 @@
 #pragma once
 
 #include <random>
-#include <vector>
 
+#include "runner/sim/DelayLine.h"
 #include "runner/sim/PlantConfig.h"
 #include "runner/sim/SensorModel.h"
 #include "runner/sim/SimWorld.h"
@@ -27,8 +27,7 @@ class RealisticSensorChain {
  private:
   SensorModelConfig config_;
   double dt_s_ = 0.001;
-  std::vector<SensorReadings> history_;
-  int head_ = 0;
+  DelayLine<SensorReadings> delay_;
   Vector6d left_ft_filtered_ = Vector6d::Zero(), right_ft_filtered_ = Vector6d::Zero();
   Eigen::Vector3d accel_filtered_ = Eigen::Vector3d::Zero();
   Vector6d left_ft_bias_ = Vector6d::Zero(), right_ft_bias_ = Vector6d::Zero();
