@@ -99,14 +99,6 @@ class StopSignals {
   struct sigaction old_pipe_ {};
 };
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read the experiment file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string selfExecutable() {
   char buffer[4096];
   const ssize_t n = readlink("/proc/self/exe", buffer, sizeof buffer - 1);
@@ -436,7 +428,7 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   ExperimentInfo info;
   info.name = plan.name;
   info.file_path = options.experiment_path;
-  info.file_content = readFile(options.experiment_path);  // file_hash left empty: the database hashes it
+  info.file_content = readExperimentText(options.experiment_path);  // file_hash left empty: the database hashes it
 
   const std::filesystem::path parent = std::filesystem::path(options.db_path).parent_path();
   if (!parent.empty() && !std::filesystem::exists(parent)) std::filesystem::create_directories(parent);
@@ -456,6 +448,15 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
 }
 
 }  // namespace
+
+std::string readExperimentText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot read the experiment file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 
 std::string sweepExecutable(const SweepOptions& options) {
   const std::string executable = options.executable.empty() ? selfExecutable() : options.executable;

@@ -68,4 +68,7 @@ int runPlannedSweep(const SweepOptions& options, const RunPlan& plan, ResultsDat
 // The binary the children run: options.executable, else this process's; throws when not executable.
 std::string sweepExecutable(const SweepOptions& options);
 
+// The experiment file's bytes, as the database stores them (std::invalid_argument when unreadable).
+std::string readExperimentText(const std::string& path);
+
 }  // namespace stairlab

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "runner/common/ExitCode.h"
@@ -21,14 +19,6 @@ namespace stairlab {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read the experiment file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string lastComponent(const std::string& key) {
   const size_t dot = key.rfind('.');
@@ -143,7 +133,7 @@ int tune(const TuneOptions& options) {
   ExperimentInfo info;
   info.name = configured.name;
   info.file_path = options.experiment_path;
-  info.file_content = readFile(options.experiment_path);
+  info.file_content = readExperimentText(options.experiment_path);
   const int64_t experiment = db.ensureExperiment(info);
   TuningStore store(db);
   TuningRow row;
