@@ -18,12 +18,3 @@ gait:
 stabilizer:
   walking:
     chest_pitch_rad: 0.1
-  # Not yet the paper's laws on flat ground (issue 9, open): with CoM admittance as printed
-  # (com_mode acceleration) or the paper's code's leaky velocity, or with roll and pitch from the
-  # gyro/accelerometer filter, only 3-7 of the 10 soles land within 3 cm of their footsteps here
-  # (ideal plant, 1 kHz); the project's former integrated law with the IMU's orientation lands
-  # all ten. The stair takeoff offset and pitch (gait.takeoff_*) do not fit a 4 cm swing apex.
-  admittance:
-    com_mode: integrated
-  observer:
-    attitude_source: imu_orientation

@@ -19,6 +19,8 @@ struct ClosedLoopMetrics {
   double climb_time_s = 0.0;
   double touchdown_force_peak_n = 0.0;
   int feet_on_final_contacts = 0;
+  double landing_error_max_m = 0.0;
+  double landing_drift_max_m = 0.0;
   double plan_duration_s = 0.0;
   double dcm_error_rms_m = 0.0;
   double dcm_error_max_m = 0.0;
@@ -54,7 +56,7 @@ void visitFields(M& m, auto&& v) {
     FieldInfo{"", {}, "\"\", base_low, base_tilt, body_contact:LINK@(x,y,z) or nan (see FallDetector.h)"});
   v("steps_planned", m.steps_planned, FieldInfo{"1", nonNegative(), "swings of the footstep plan"});
   v("steps_completed", m.steps_completed,
-    FieldInfo{"1", nonNegative(), "swings whose sole ended within 3 cm of the planned contact"});
+    FieldInfo{"1", nonNegative(), "swings whose sole ended within 3 cm of the planned contact, relative to the stance sole (truth)"});
   v("climb_time_s", m.climb_time_s,
     FieldInfo{"s", nonNegative(),
               "measured time of the last touchdown (0 if a step was missed); planned: the plan's duration minus "
@@ -63,6 +65,14 @@ void visitFields(M& m, auto&& v) {
     FieldInfo{"N", nonNegative(), "largest sensed vertical force of a landing foot within 0.1 s after its touchdown"});
   v("feet_on_final_contacts", m.feet_on_final_contacts,
     FieldInfo{"1", interval(0, 1), "1 when both soles end within 3 cm of the plan's last two contacts"});
+  v("landing_error_max_m", m.landing_error_max_m,
+    FieldInfo{"m", nonNegative(),
+              "largest 3-D miss of a swing sole at the end of its single support, relative to the stance sole: "
+              "(p_swing − p_stance) − (c_swing − c_stance), truth against plan"});
+  v("landing_drift_max_m", m.landing_drift_max_m,
+    FieldInfo{"m", nonNegative(),
+              "largest 3-D distance of a swing sole from its planned contact in the world at the end of its single "
+              "support (truth): the drift the open-loop plan accumulates"});
   v("plan_duration_s", m.plan_duration_s, FieldInfo{"s", nonNegative(), "duration of the footstep plan"});
   v("dcm_error_rms_m", m.dcm_error_rms_m, FieldInfo{"m", nonNegative(), "RMS of ‖ξ_d − ξ_m‖ (pattern vs observer DCM)"});
   v("dcm_error_max_m", m.dcm_error_max_m, FieldInfo{"m", nonNegative(), "max of ‖ξ_d − ξ_m‖"});

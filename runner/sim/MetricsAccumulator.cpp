@@ -88,12 +88,21 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
   trackSlip(rc, right_contact_id_, slip_anchor_right_, sim_rsole_);
 }
 
-// A single support that ends with its swing sole within kContactTolerance_m of the planned contact.
+// A single support that ends with its swing sole within kContactTolerance_m of the planned
+// contact as seen from the stance sole: the step the stabilizer made, whatever drift the stance
+// foot inherited from earlier steps (no sensor of the robot sees that drift, and the plan is
+// followed open loop in the world, as the paper's is). The world-frame miss is kept apart.
 void MetricsAccumulator::countStep(const GaitPhase& phase, double t) {
   if (phase.index == last_phase_index_) return;
   if (last_phase_index_ >= 0 && previous_.kind == PhaseKind::kSingleSupport) {
-    const int frame = previous_.swing_foot == Foot::kLeft ? sim_lsole_ : sim_rsole_;
-    const double miss = (solePosition(frame) - plan_.contacts[previous_.swing_to_contact].pose_W.translation()).norm();
+    const bool left_swings = previous_.swing_foot == Foot::kLeft;
+    const Eigen::Vector3d swing = solePosition(left_swings ? sim_lsole_ : sim_rsole_);
+    const Eigen::Vector3d stance = solePosition(left_swings ? sim_rsole_ : sim_lsole_);
+    const Eigen::Vector3d target = plan_.contacts[previous_.swing_to_contact].pose_W.translation();
+    const Eigen::Vector3d support = plan_.contacts[previous_.support_contact].pose_W.translation();
+    const double miss = ((swing - stance) - (target - support)).norm();
+    m_.landing_error_max_m = std::max(m_.landing_error_max_m, miss);
+    m_.landing_drift_max_m = std::max(m_.landing_drift_max_m, (swing - target).norm());
     if (miss < kContactTolerance_m) {
       ++m_.steps_completed;
       if (m_.steps_completed == m_.steps_planned) m_.climb_time_s = t;

@@ -67,7 +67,7 @@ inline bool parse(std::string_view text, PlantModel& m) {
 // `simulation.plant.*`: the plant switch, the realistic plant's parts (ignored by `ideal`) and
 // the pushes (both models).
 struct PlantConfig {
-  PlantModel model = PlantModel::kIdeal;
+  PlantModel model = PlantModel::kRealistic;
   AnkleFlexibilityConfig ankle;
   ServoModelConfig servo;
   SensorModelConfig sensors;
@@ -76,7 +76,7 @@ struct PlantConfig {
 
 template <class V>
 void visitFields(PlantConfig& c, V&& v) {
-  v("model", c.model, FieldInfo{"", {}, "'ideal' (rigid feet, per-step servo, ideal sensors) or 'realistic'"});
+  v("model", c.model, FieldInfo{"", {}, "'realistic' (ankle bushes, PD servos with latency, sensor models; runner/sim/README.md) or 'ideal' (rigid feet, per-step servo, ideal sensors)"});
   v("ankle", c.ankle);
   v("servo", c.servo);
   v("sensors", c.sensors);

@@ -21,6 +21,14 @@ SceneConfig scene(const std::string& name) {
   return s;
 }
 
+// The ideal plant (rigid feet, noiseless sensors): the sensor-against-truth and momentum checks
+// below are about it; the realistic plant's sensor chain has its own tests.
+PlantConfig idealPlant() {
+  PlantConfig p;
+  p.model = PlantModel::kIdeal;
+  return p;
+}
+
 // Bullet integrates and stores link frames at their CoMs on principal axes; converting back to
 // URDF link frames through our model must give our forward kinematics to round-off (1e-9).
 TEST(BulletWorld, ForwardKinematicsEqualsBulletLinkTransforms) {
@@ -53,7 +61,7 @@ class Standing : public ::testing::Test {
 };
 
 TEST_F(Standing, TenSecondsOnFlatGround) {
-  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"));
+  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"), {}, {}, {}, idealPlant());
   const StandResult r = runStand(world, halfSittingOnGround(model, half_sitting), 10.0);
   EXPECT_LT(r.base_drift_m, 0.005);
   EXPECT_LT(r.base_tilt_rad, 0.01);
@@ -71,7 +79,7 @@ TEST_F(Standing, TenSecondsOnFlatGround) {
 
 TEST_F(Standing, OneFootOnTheFirstStepFiveSecondsWithoutSlipping) {
   const SceneConfig stairs = scene("airbus-staircase.yaml");
-  BulletWorld world(defaultUrdfPath(), stairs);
+  BulletWorld world(defaultUrdfPath(), stairs, {}, {}, {}, idealPlant());
   Configuration q = halfSittingOnGround(model, half_sitting);
   // Right sole on the ground behind the first riser, left sole centred on the first tread.
   const double riser = stairs.first_riser_x_m;
@@ -99,7 +107,7 @@ TEST_F(Standing, OneFootOnTheFirstStepFiveSecondsWithoutSlipping) {
 // 0.11 N; bound 0.5 N (0.13 % of the weight: what 10 solver iterations leave between the contact
 // impulses and the velocities they produce).
 TEST_F(Standing, ContactManifoldsEqualTheRateOfLinearMomentum) {
-  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"));
+  BulletWorld world(defaultUrdfPath(), scene("flat.yaml"), {}, {}, {}, idealPlant());
   const Configuration q0 = halfSittingOnGround(model, half_sitting);
   world.reset(q0);
   const RobotModel& sim = world.simModel();
@@ -135,14 +143,15 @@ TEST_F(Standing, ContactManifoldsEqualTheRateOfLinearMomentum) {
   EXPECT_LT(worst, 0.5);
 }
 
-// Sensor noise is seeded: same seed, same readings; it is off by default.
+// The ideal plant's sensor noise is seeded: same seed, same readings; it is off by default.
 TEST_F(Standing, SensorNoiseIsSeededAndOffByDefault) {
   SensorNoiseConfig noise;
   noise.force_noise_n = 1.0;
   noise.encoder_noise_rad = 1e-3;
   noise.noise_seed = 5;
-  BulletWorld a(defaultUrdfPath(), scene("flat.yaml"), noise), b(defaultUrdfPath(), scene("flat.yaml"), noise);
-  BulletWorld clean(defaultUrdfPath(), scene("flat.yaml"));
+  BulletWorld a(defaultUrdfPath(), scene("flat.yaml"), noise, {}, {}, idealPlant());
+  BulletWorld b(defaultUrdfPath(), scene("flat.yaml"), noise, {}, {}, idealPlant());
+  BulletWorld clean(defaultUrdfPath(), scene("flat.yaml"), {}, {}, {}, idealPlant());
   const Configuration q = halfSittingOnGround(model, half_sitting);
   for (BulletWorld* w : {&a, &b, &clean}) {
     w->reset(q);

@@ -51,9 +51,12 @@ TEST_P(Engines, StandingForceBalanceWithinOnePercent) {
 
 // The ankle sensors' force and CoP, moved to the sole, equal the contact truth once settled: the
 // sign convention (ground on foot) and the foot's weight removal are the same in both engines.
-// Tolerances: 0.5 N (a foot's inertial force while settling) and 1 mm of CoP.
+// Tolerances: 0.5 N (a foot's inertial force while settling) and 1 mm of CoP. The ideal plant:
+// the realistic one adds noise, biases, a low-pass and latency on purpose.
 TEST_P(Engines, AnkleSensorsAgreeWithContactTruth) {
-  const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()));
+  PlantConfig ideal;
+  ideal.model = PlantModel::kIdeal;
+  const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()), {}, {}, {}, ideal);
   const RobotModel model = loadRobotModel(defaultUrdfPath());
   const StandResult r = runStand(*world, halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath())), 2.0);
   EXPECT_LT(r.sensor_force_error_max_n, 0.5);
