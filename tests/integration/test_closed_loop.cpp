@@ -19,6 +19,10 @@ ClosedLoopMetrics run(const std::string& name, const std::vector<std::string>& o
 void expectClimbed(const ClosedLoopMetrics& m) {
   EXPECT_EQ(m.fell, 0) << m.fall_reason << " at " << m.fall_time_s << " s";
   EXPECT_EQ(m.steps_completed, m.steps_planned);
+  // Every step counted: each landing within the 3 cm tolerance relative to its stance sole; the
+  // world-frame drift of the open-loop plan is at least the last landing's own miss, so positive.
+  EXPECT_LT(m.landing_error_max_m, 0.03);
+  EXPECT_GT(m.landing_drift_max_m, 0.0);
   EXPECT_EQ(m.feet_on_final_contacts, 1);
   // The last swing foot lands at the end of the last single support, plan duration minus the
   // final double support (0.6 s): within 10 % of the plan.
@@ -48,7 +52,8 @@ TEST(ClosedLoop, PaperStaircaseWithPaperGainsIsClimbed) {
 // mean heading, puts the left landings up to 2.5 cm ahead).
 TEST(ClosedLoop, ObserverSeesTheLandingsNearTheirContacts) {
   const ClosedLoopSetup setup = closedLoopSetup(
-      loadExperiment(experiment("paper-airbus-staircase.yaml"), {"stabilizer.walking.observer_yaw_from_model=true"}));
+      loadExperiment(experiment("paper-airbus-staircase.yaml"),
+                     {"simulation.plant.model=ideal", "stabilizer.walking.observer_yaw_from_model=true"}));
   const ClosedLoopRecording rec = recordControllerInputs(setup, 0.0);
   WalkingController controller(rec.model, rec.plan, rec.half_sitting, setup.gait, setup.stabilizer,
                                setup.control_period_s);
@@ -91,7 +96,7 @@ TEST(ClosedLoop, OtherStaircasesAreClimbedWithTheSameGains) {
 
 // The flat walk with the paper's laws: every step on the ideal plant; on the realistic plant
 // (the default) no fall, and at most one landing beyond 3 cm of its footstep (measured on seeds
-// 0-3: 9, 10, 10, 9 of 10, the worst landing 3.1-4.0 cm short; the ankle bushes tilt the robot
+// 0-3: 9, 10, 10, 9 of 10, the two misses 3.3 and 4.0 cm short; the ankle bushes tilt the robot
 // about the stance sole, see README "Simulation set-up").
 TEST(ClosedLoop, FlatWalkDoesNotFall) {
   const ClosedLoopMetrics ideal = run("flat-walk.yaml", {"simulation.plant.model=ideal"});
