@@ -10,7 +10,11 @@ Reads `stairlab run --trace` CSV files and prints one line per file:
                  changes after the peak, settling time (from the push's end until |e_x| stays
                  below 10 % of the peak, at least 2 mm).
   tilt TRACE...  per single support: largest root-link tilt from vertical (base_tilt_rad, truth)
-                 and its largest excess over the IK's commanded tilt, and the most heel-ward measured ZMP relative to the pattern ZMP (min zmp_x - zmp_ref_x).
+                 and its largest excess over the IK's commanded tilt, and the most heel-ward measured ZMP relative to the pattern ZMP (min zmp_x - zmp_ref_x);
+                 then the heel tilt of the stance sole (L or R: the foot the wrench QP loads),
+                 from its truth pitch (<side>_sole_pitch_rad, > 0 toe down): its largest heel-down
+                 pitch (max of -pitch, the toe lifting), in rad, and the time it spends more than
+                 0.01 rad heel-down, in s.
 """
 import argparse
 import cmath
@@ -108,6 +112,9 @@ def push(path, push_time_s, push_duration_s):
           f"sign changes after peak {sign_changes(e[ipk:])}  settling (10 %, >= 2 mm) {tail}")
 
 
+HEEL_TILT_RAD = 0.01
+
+
 def tilt(path):
     c = load(path)
     out = []
@@ -119,8 +126,13 @@ def tilt(path):
         tilt_max = max(c["base_tilt_rad"][i] for i in idx)
         heel = min(c["zmp_x"][i] - c["zmp_ref_x"][i] for i in idx if c["zmp_valid"][i] > 0.5)
         excess = max(c["base_tilt_rad"][i] - c["commanded_base_tilt_rad"][i] for i in idx)
+        left = sum(c["left_fz_target_n"][i] - c["right_fz_target_n"][i] for i in idx) > 0
+        pitch = c["left_sole_pitch_rad" if left else "right_sole_pitch_rad"]
+        heel_down = max(-pitch[i] for i in idx)
+        tilted_s = sum(1 for i in idx if -pitch[i] > HEEL_TILT_RAD) * (c["time_s"][1] - c["time_s"][0])
         out.append(f"SS{s}: tilt_max {tilt_max:.4f} rad (over commanded {excess:.4f}), "
-                   f"min(zmp_x - zmp_ref_x) {heel:.4f} m")
+                   f"min(zmp_x - zmp_ref_x) {heel:.4f} m, {'L' if left else 'R'} sole heel-down max "
+                   f"{heel_down:.4f} rad, {tilted_s:.3f} s beyond {HEEL_TILT_RAD} rad")
     print(f"{path}: " + "; ".join(out))
 
 

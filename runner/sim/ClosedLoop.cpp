@@ -117,6 +117,7 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     row.q_rad.setZero(rig.model.numJoints());
   }
   Configuration truth_q(rig.model);
+  const TraceSoleFrames soles = traceSoleFrames(world.simModel());
   MetricsAccumulator metrics(rig.model, rig.plan, world, control_steps, rig.physics_per_control);
   const FallDetector fall_detector(setup.scene);
   std::string fall_reason;
@@ -133,7 +134,7 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
     metrics.addCycle(cycle_ms, controller.diagnostics());
     if (trace) {
       world.readConfiguration(truth_q);
-      fillTraceRow(controller.diagnostics(), world.truth(), truth_q, controller.ik().configuration().base_orientation_W, row);
+      fillTraceRow(controller.diagnostics(), world, soles, truth_q, controller.ik().configuration().base_orientation_W, row);
       trace->write(row);
     }
     fall_reason = fall_detector.fallReason(world.truth(), targets);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "runner/sim/BulletWorld.h"
+#include "runner/sim/SimWorld.h"
 #include "stabilizer/WalkingController.h"
 
 namespace stairlab {
@@ -13,10 +13,26 @@ double tiltFromVertical(const Eigen::Quaterniond& orientation_W) {
   return std::acos(std::clamp((orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
 }
 
+// Roll and pitch of R = Rz(yaw) Ry(pitch) Rx(roll).
+void rollPitch(const Eigen::Matrix3d& R, double& roll, double& pitch) {
+  pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  roll = std::atan2(R(2, 1), R(2, 2));
+}
+
+Eigen::Matrix3d soleRotation_W(const SimWorld& world, int frame) {
+  const RobotModel::Frame& f = world.simModel().frames[frame];
+  return world.bodyPose(f.body).linear() * f.X_body_frame.linear();
+}
+
 }  // namespace
 
-void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth, const Configuration& truth_q,
-                  const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row) {
+TraceSoleFrames traceSoleFrames(const RobotModel& sim_model) {
+  return {sim_model.requireFrame("l_sole"), sim_model.requireFrame("r_sole")};
+}
+
+void fillTraceRow(const ControllerDiagnostics& d, const SimWorld& world, const TraceSoleFrames& soles,
+                  const Configuration& truth_q, const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row) {
+  const GroundTruth& truth = world.truth();
   row.time_s = d.time_s;
   row.phase = toString(d.phase);
   row.step = d.step;
@@ -59,6 +75,8 @@ void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth, cons
   row.root_yaw = std::atan2(R(1, 0), R(0, 0));
   row.root_pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   row.root_roll = std::atan2(R(2, 1), R(2, 2));
+  rollPitch(soleRotation_W(world, soles.left), row.left_sole_roll_rad, row.left_sole_pitch_rad);
+  rollPitch(soleRotation_W(world, soles.right), row.right_sole_roll_rad, row.right_sole_pitch_rad);
   row.q_rad = truth_q.joints_rad;
 }
 

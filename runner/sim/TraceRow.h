@@ -30,6 +30,7 @@ struct TraceRow {
   double left_fx_truth_n = 0.0, left_fy_truth_n = 0.0, right_fx_truth_n = 0.0, right_fy_truth_n = 0.0;
   double base_tilt_rad = 0.0, commanded_base_tilt_rad = 0.0;
   double root_x = 0.0, root_y = 0.0, root_z = 0.0, root_roll = 0.0, root_pitch = 0.0, root_yaw = 0.0;
+  double left_sole_roll_rad = 0.0, left_sole_pitch_rad = 0.0, right_sole_roll_rad = 0.0, right_sole_pitch_rad = 0.0;
   Eigen::VectorXd tau_nm;  // one column per joint, model order
   Eigen::VectorXd q_rad;   // one column per joint, model order
 };
@@ -79,15 +80,34 @@ void visitFields(R& r, auto&& v) {
   v("root_roll", r.root_roll, FieldInfo{"rad", {}, "root link orientation R = Rz(yaw) Ry(pitch) Rx(roll), roll (truth)"});
   v("root_pitch", r.root_pitch, FieldInfo{"rad", {}, "root link orientation, pitch (truth)"});
   v("root_yaw", r.root_yaw, FieldInfo{"rad", {}, "root link orientation, yaw (truth)"});
+  v("left_sole_roll_rad", r.left_sole_roll_rad,
+    FieldInfo{"rad", interval(-std::numbers::pi, std::numbers::pi),
+              "left sole frame orientation in W, Rz Ry Rx as root_*, roll (truth; > 0: left edge up)"});
+  v("left_sole_pitch_rad", r.left_sole_pitch_rad,
+    FieldInfo{"rad", interval(-std::numbers::pi / 2, std::numbers::pi / 2),
+              "left sole frame orientation, pitch (truth; > 0: toe down, heel up; < 0: heel down, toe up)"});
+  v("right_sole_roll_rad", r.right_sole_roll_rad,
+    FieldInfo{"rad", interval(-std::numbers::pi, std::numbers::pi), "the same for the right sole, roll"});
+  v("right_sole_pitch_rad", r.right_sole_pitch_rad,
+    FieldInfo{"rad", interval(-std::numbers::pi / 2, std::numbers::pi / 2), "the same for the right sole, pitch"});
   v("tau_", r.tau_nm, FieldInfo{"N·m", {}, "motor torque of each joint over the last physics step (truth)"});
   v("q_", r.q_rad, FieldInfo{"rad", {}, "angle of each joint (truth): with the root pose, the robot's configuration for replay"});
 }
 
 struct Configuration;
+struct RobotModel;
+class SimWorld;
 
-// Fills `row` (whose tau_nm and q_rad have one entry per joint) from one cycle; `truth_q` is the
-// simulated robot's configuration (BulletWorld::readConfiguration). Allocates nothing.
-void fillTraceRow(const ControllerDiagnostics& d, const GroundTruth& truth, const Configuration& truth_q,
-                  const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row);
+// The simulated robot's sole frames (`l_sole`, `r_sole` of SimWorld::simModel(): on the realistic
+// plant they sit on the foot below the ankle bush, the body that touches the ground).
+struct TraceSoleFrames {
+  int left = -1, right = -1;
+};
+TraceSoleFrames traceSoleFrames(const RobotModel& sim_model);
+
+// Fills `row` (whose tau_nm and q_rad have one entry per joint) from one cycle of `world`;
+// `truth_q` is the simulated robot's configuration (SimWorld::readConfiguration). Allocates nothing.
+void fillTraceRow(const ControllerDiagnostics& d, const SimWorld& world, const TraceSoleFrames& soles,
+                  const Configuration& truth_q, const Eigen::Quaterniond& commanded_base_orientation_W, TraceRow& row);
 
 }  // namespace stairlab

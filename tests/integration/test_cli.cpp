@@ -78,7 +78,7 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
       {{"run", kFlat, "--out", folder}, "stairlab: command line: option '--out': '" + folder + "' is a directory, expected a file path"},
       {{"run", kFlat, "--trace", folder}, "stairlab: command line: option '--trace': '" + folder + "' is a directory, expected a file path"},
       {{"plot", json, "--out", folder},
-       "stairlab plot: " + json + ": not a trace of `stairlab run --trace` (its header lacks 40 of the trace columns: "
+       "stairlab plot: " + json + ": not a trace of `stairlab run --trace` (its header lacks 44 of the trace columns: "
                                   "time_s, phase, step, dcm_ref_x, ...)"},
   };
   for (const Case& c : cases) {
