@@ -32,12 +32,14 @@ for kp in 5 30 45; do for cop in 0.005 0.01 0.02; do
   "$bin" run experiments/phenomena-kp-threshold.yaml "$@" stabilizer.dcm.kp=$kp \
     stabilizer.admittance.cop_x=$cop stabilizer.admittance.cop_y=$cop --trace "$out/kp$kp-cop$cop.csv" > /dev/null
 done; done
-seeds=0; [ "$plant" = realistic ] && seeds="0 1 2"
-for seed in $seeds; do for com in "0 0" "20 10"; do x=${com% *}; y=${com#* }
+seeds=0 firsts=right
+if [ "$plant" = realistic ]; then seeds="0 1 2" firsts="right left"; fi
+for first in $firsts; do for seed in $seeds; do for com in "0 0" "20 10"; do x=${com% *}; y=${com#* }
+  f=$out/fig4-$first-com$x-seed$seed
   "$bin" run experiments/paper-fig4-com-admittance.yaml "$@" stabilizer.admittance.com_x=$x \
-    stabilizer.admittance.com_y=$y simulation.noise_seed=$seed \
-    --trace "$out/fig4-com$x-seed$seed.csv" --json > "$out/fig4-com$x-seed$seed.json"
-done; done
+    stabilizer.admittance.com_y=$y simulation.noise_seed=$seed gait.first_swing_foot=$first \
+    --trace "$f.csv" --json > "$f.json"
+done; done; done
 for g in "1 10" "2 5"; do p=${g% *}; i=${g#* }
   "$bin" run experiments/phenomena-standing-push.yaml "$@" stabilizer.dcm.kp=$p stabilizer.dcm.ki=$i \
     --trace "$out/push-p$p-i$i.csv" --json > "$out/push-p$p-i$i.json"
