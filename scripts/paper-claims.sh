@@ -2,7 +2,7 @@
 # Issue 10 §4: runs experiments/paper-claims.yaml's three sweeps into one database and writes the
 # report (101 distinct runs of 8 s simulated; about 4 minutes at --jobs 1). Resumable: run it
 # again after an interruption. JOBS (default 2) sets --jobs; STAIRLAB the binary.
-# Usage: scripts/paper-claims.sh [DB] [OUT_DIR] [extra key=value words for every sweep, e.g. simulation.plant.model=realistic]
+# Usage: scripts/paper-claims.sh [DB] [OUT_DIR] [extra key=value words for every sweep, e.g. simulation.plant.model=ideal]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DB=${1:-results/paper-claims.db}
