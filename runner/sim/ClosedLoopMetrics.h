@@ -56,7 +56,8 @@ void visitFields(M& m, auto&& v) {
     FieldInfo{"", {}, "\"\", base_low, base_tilt, body_contact:LINK@(x,y,z) or nan (see FallDetector.h)"});
   v("steps_planned", m.steps_planned, FieldInfo{"1", nonNegative(), "swings of the footstep plan"});
   v("steps_completed", m.steps_completed,
-    FieldInfo{"1", nonNegative(), "swings whose sole ended within 3 cm of the planned contact, relative to the stance sole (truth)"});
+    FieldInfo{"1", nonNegative(),
+              "swings whose sole ended within 3 cm of the planned contact, relative to the stance sole (truth)"});
   v("climb_time_s", m.climb_time_s,
     FieldInfo{"s", nonNegative(),
               "measured time of the last touchdown (0 if a step was missed); planned: the plan's duration minus "

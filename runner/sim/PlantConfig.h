@@ -76,7 +76,10 @@ struct PlantConfig {
 
 template <class V>
 void visitFields(PlantConfig& c, V&& v) {
-  v("model", c.model, FieldInfo{"", {}, "'realistic' (ankle bushes, PD servos with latency, sensor models; runner/sim/README.md) or 'ideal' (rigid feet, per-step servo, ideal sensors)"});
+  v("model", c.model,
+    FieldInfo{"", {},
+              "'realistic' (ankle bushes, PD servos with latency, sensor models; runner/sim/README.md) or 'ideal' "
+              "(rigid feet, per-step servo, ideal sensors)"});
   v("ankle", c.ankle);
   v("servo", c.servo);
   v("sensors", c.sensors);
