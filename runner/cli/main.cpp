@@ -273,6 +273,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--shard", sweep_options.shard, "I/N or slurm: run only the points whose index is I mod N (own --db per shard)");
   sweep->add_flag("--dry-run", sweep_options.dry_run, "print the number of runs and the first few, run nothing");
   sweep->add_flag("--retry-failed", sweep_options.retry_failed, "run again the points whose run errored");
+  sweep->add_flag("--reclaim-other-hosts", sweep_options.reclaim_other_hosts,
+                  "run again the runs another host left running in this database (that host's sweep is gone)");
   sweep->add_flag("--fail-fast", sweep_options.fail_fast, "stop starting runs at the first error");
   sweep->add_option("--run-timeout", sweep_options.run_timeout_s,
                     "wall-clock limit of one run in s, stored as error 'timeout' (default: 20 x simulated time + 60 s)");

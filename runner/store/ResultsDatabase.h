@@ -172,6 +172,7 @@ class ResultsDatabase {
 
   // The provenance stored with every later claim (default: currentProvenance() at the first).
   void setProvenance(const Provenance& provenance);
+  const Provenance& provenance() const { return provenance_; }
 
   // In one transaction: no row -> insert as running by this process (host, pid, start time, boot)
   // with the provenance and `assets` (kRun); done -> kSkip; running by a claimer that is no longer

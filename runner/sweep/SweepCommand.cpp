@@ -157,8 +157,9 @@ void warnAboutOtherBuilds(ResultsDatabase& db, int64_t experiment, const Provena
                  p.binary_sha256.empty() ? "unknown" : p.binary_sha256.substr(0, 12).c_str(), db.path().c_str());
 }
 
-// A shard's database has one writer, its array task: `running` rows of another host are an
-// earlier attempt of that task that died on another node, so they are run again.
+// `running` rows of another host, taken to be dead: a shard's database has one writer, its array
+// task, so they are an earlier attempt of that task on another node (or the user said so with
+// --reclaim-other-hosts). They are marked interrupted and run again.
 void interruptOtherHostsRuns(ResultsDatabase& db, int64_t experiment, const std::string& host) {
   const QueryResult stale = db.query("SELECT id FROM runs WHERE experiment_id = " + std::to_string(experiment) +
                                      " AND status = 'running' AND COALESCE(host, '') != " + sqlStringLiteral(host));
@@ -166,7 +167,21 @@ void interruptOtherHostsRuns(ResultsDatabase& db, int64_t experiment, const std:
   for (const auto& row : stale.rows) ids.push_back(std::stoll(row[0].text));
   if (ids.empty()) return;
   db.interruptRuns(ids);
-  std::fprintf(stderr, "sweep: %zu runs left running by another host in this shard's database are run again\n", ids.size());
+  std::fprintf(stderr, "sweep: %zu runs left running by another host in this database are run again\n", ids.size());
+}
+
+// Once, when points wait for `running` rows of other hosts: which hosts, and the way out.
+void explainOtherHostsWait(ResultsDatabase& db, int64_t experiment, const std::string& host) {
+  const QueryResult held = db.query("SELECT COALESCE(host, ''), COUNT(*) FROM runs WHERE experiment_id = " +
+                                    std::to_string(experiment) + " AND status = 'running' AND COALESCE(host, '') != " +
+                                    sqlStringLiteral(host) + " GROUP BY 1 ORDER BY 1");
+  if (held.rows.empty()) return;
+  std::string hosts;
+  for (const auto& row : held.rows) hosts += (hosts.empty() ? "" : ", ") + row[0].text + " (" + row[1].text + ")";
+  std::fprintf(stderr,
+               "sweep: waiting for runs another host holds as running: %s; if that sweep is gone, rerun with "
+               "--reclaim-other-hosts\n",
+               hosts.c_str());
 }
 
 // The summary line and the exit code.
@@ -253,6 +268,10 @@ class SweepExecution {
         const size_t index = next_++;
         if (!claimAndStart(index, false)) waiting_.push_back(index);
         progress_.update(s_, inFlight(), waiting(), "");
+      }
+      if (!explained_wait_ && next_ >= runs_.size() && !waiting_.empty()) {
+        explained_wait_ = true;
+        timed([&] { explainOtherHostsWait(db_, experiment_, db_.provenance().host); });
       }
       recheckWaiting();
       if (pool_.size() == 0 && (stopping() || (next_ >= runs_.size() && waiting_.empty()))) return;
@@ -388,6 +407,7 @@ class SweepExecution {
   std::map<size_t, int64_t> run_of_;  // point index -> run id, for the children in flight
   size_t next_ = 0;
   std::deque<size_t> waiting_;        // points another live sweep is running
+  bool explained_wait_ = false;       // the other hosts' hold has been reported
   Clock::time_point last_recheck_ = Clock::now();
   bool interrupted_ = false, fail_stop_ = false;
 };
@@ -439,7 +459,7 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   const int64_t experiment = timedCall(s, [&] {
     const int64_t id = db.ensureExperiment(info);
     warnAboutOtherBuilds(db, id, provenance);
-    if (shard.active()) interruptOtherHostsRuns(db, id, provenance.host);
+    if (shard.active() || options.reclaim_other_hosts) interruptOtherHostsRuns(db, id, provenance.host);
     return id;
   });
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));

@@ -23,6 +23,7 @@ struct SweepOptions {
   std::string executable;         // the stairlab binary run by the children; empty = this process's
   double run_timeout_s = 0.0;     // wall-clock limit of one run; 0 = 20 x its simulated time + 60 s
   std::string shard;              // "I/N" or "slurm" (runner/sweep/Shard.h): run only that slice; empty = all
+  bool reclaim_other_hosts = false;  // runs left `running` by another host are run again (that host is gone)
 };
 
 // What a sweep did. Counts are over the sweep's points: done = completed now or earlier.
@@ -53,6 +54,9 @@ struct SweepSummary {
 // With a shard, only its slice runs, and its database is taken to have that shard's task as its
 // one writer: runs left `running` by another host (an earlier attempt of the task, on another
 // node) are marked interrupted and run again.
+// Without one, a `running` row of another host (a database on a shared file system) is waited
+// for, since this host cannot tell whether that process lives; the sweep says so once, and
+// reclaim_other_hosts runs such rows again as a shard does.
 int runSweepCommand(const SweepOptions& options);
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary);
 

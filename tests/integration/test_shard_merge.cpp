@@ -209,6 +209,48 @@ TEST(ShardSweep, MergedShardsEqualTheWholeSweep) {
   EXPECT_EQ(doneMetrics(dir.file("merged.db")), whole);
 }
 
+// An unsharded sweep on a database another host holds a run of (a shared file system) cannot
+// tell whether that sweep lives: it waits, says once which host holds what and how to reclaim;
+// with --reclaim-other-hosts it runs that point again and completes. 2 s runs, 2 points.
+TEST(ShardSweep, OtherHostsRunningRowsAreExplainedAndReclaimedOnRequest) {
+  TempDir dir;
+  const std::vector<std::string> args = {"scene.step_height_m=0.12", "stabilizer.dcm.ki=20", "stabilizer.dcm.kp=4,5",
+                                         "simulation.duration_s=2"};
+  const RunPlan plan = planRuns(kExperiment, args, false, Shard{});
+  ASSERT_EQ(plan.runs.size(), 2u);
+  const std::string db = dir.file("shared.db");
+  {
+    ResultsDatabase d = ResultsDatabase::open(db);
+    const int64_t e = d.ensureExperiment({"ci-sanity", kExperiment, readText(kExperiment), ""});
+    d.claimRun(e, plan.runs[1].config_hash, "{}", 0, false);
+    d.query("UPDATE runs SET host = 'node-7', pid = 1");
+  }
+  std::string words;
+  for (const std::string& a : args) words += " " + a;
+  const std::string log = dir.file("wait.log");
+  const std::string waiting = "timeout 8 " + stairlabBinary() + " sweep " + kExperiment + words + " --db " + db +
+                              " --jobs 1 2> " + log;
+  EXPECT_NE(std::system(waiting.c_str()), 0);  // stopped by the timeout, still waiting
+  EXPECT_NE(readText(log).find("waiting for runs another host holds as running: node-7 (1); if that sweep is gone, "
+                               "rerun with --reclaim-other-hosts"),
+            std::string::npos)
+      << readText(log);
+
+  SweepOptions o;
+  o.experiment_path = kExperiment;
+  o.args = args;
+  o.jobs = 1;
+  o.executable = stairlabBinary();
+  o.db_path = db;
+  o.reclaim_other_hosts = true;
+  SweepSummary summary;
+  ASSERT_EQ(runSweepCommand(o, summary), 0);
+  EXPECT_EQ(summary.done, 2);
+  EXPECT_EQ(summary.executed, 1);  // the point held by node-7; the other was done while waiting
+  ResultsDatabase d = ResultsDatabase::open(db);
+  EXPECT_EQ(d.query("SELECT COUNT(*) FROM runs WHERE status = 'done'").rows[0][0].text, "2");
+}
+
 TEST(ShardMerge, MergesRunsOnceAndExperimentsOnce) {
   TempDir dir;
   addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
