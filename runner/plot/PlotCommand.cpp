@@ -32,11 +32,8 @@ std::string traceHeaderProblem(const std::string& path) {
     begin = end + 1;
   }
   std::vector<std::string> missing;
-  TraceRow row;
-  visitFields(row, [&](const char* key, const auto& value, const FieldInfo&) {
-    if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, Eigen::VectorXd>)
-      if (!present.contains(key)) missing.emplace_back(key);
-  });
+  for (const std::string& key : scalarTraceColumns())
+    if (!present.contains(key)) missing.push_back(key);
   if (missing.empty()) return {};
   std::string list;
   for (size_t i = 0; i < missing.size() && i < 4; ++i) list += (i ? ", " : "") + missing[i];

@@ -65,7 +65,9 @@ void visitFields(M& m, auto&& v) {
   v("touchdown_force_peak_n", m.touchdown_force_peak_n,
     FieldInfo{"N", nonNegative(), "largest sensed vertical force of a landing foot within 0.1 s after its touchdown"});
   v("feet_on_final_contacts", m.feet_on_final_contacts,
-    FieldInfo{"1", interval(0, 1), "1 when both soles end within 3 cm of the plan's last two contacts"});
+    FieldInfo{"1", interval(0, 1),
+              "1 when both soles end within 3 cm of the plan's last two contacts in the world (the open-loop plan's "
+              "drift included, see landing_drift_max_m)"});
   v("landing_error_max_m", m.landing_error_max_m,
     FieldInfo{"m", nonNegative(),
               "largest 3-D miss of a swing sole at the end of its single support, relative to the stance sole: "

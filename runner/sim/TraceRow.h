@@ -4,7 +4,9 @@
 #pragma once
 
 #include <numbers>
+#include <string>
 #include <type_traits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -92,6 +94,17 @@ void visitFields(R& r, auto&& v) {
     FieldInfo{"rad", interval(-std::numbers::pi / 2, std::numbers::pi / 2), "the same for the right sole, pitch"});
   v("tau_", r.tau_nm, FieldInfo{"N·m", {}, "motor torque of each joint over the last physics step (truth)"});
   v("q_", r.q_rad, FieldInfo{"rad", {}, "angle of each joint (truth): with the root pose, the robot's configuration for replay"});
+}
+
+// Names of the trace's scalar columns in file order (the per-joint tau_/q_ families aside): what
+// a file must carry to be a trace.
+inline std::vector<std::string> scalarTraceColumns() {
+  std::vector<std::string> names;
+  TraceRow row;
+  visitFields(row, [&](const char* key, const auto& value, const FieldInfo&) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, Eigen::VectorXd>) names.emplace_back(key);
+  });
+  return names;
 }
 
 struct Configuration;

@@ -16,6 +16,7 @@
 #include "runner/common/ExitCode.h"
 #include "runner/cli/OutputsCommand.h"
 #include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/sim/TraceRow.h"
 
 namespace stairlab {
 namespace {
@@ -78,7 +79,8 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
       {{"run", kFlat, "--out", folder}, "stairlab: command line: option '--out': '" + folder + "' is a directory, expected a file path"},
       {{"run", kFlat, "--trace", folder}, "stairlab: command line: option '--trace': '" + folder + "' is a directory, expected a file path"},
       {{"plot", json, "--out", folder},
-       "stairlab plot: " + json + ": not a trace of `stairlab run --trace` (its header lacks 44 of the trace columns: "
+       "stairlab plot: " + json + ": not a trace of `stairlab run --trace` (its header lacks " +
+           std::to_string(scalarTraceColumns().size()) + " of the trace columns: "
                                   "time_s, phase, step, dcm_ref_x, ...)"},
   };
   for (const Case& c : cases) {

@@ -160,7 +160,8 @@ TEST(PlotCommand, NonTraceFileIsOneLine) {
   const fs::path json = dir / "result.json";
   std::ofstream(json) << "{\n  \"status\": \"done\"\n}\n";
   EXPECT_EQ(traceHeaderProblem(json.string()),
-            json.string() + ": not a trace of `stairlab run --trace` (its header lacks 44 of the trace columns: "
+            json.string() + ": not a trace of `stairlab run --trace` (its header lacks " +
+                std::to_string(scalarTraceColumns().size()) + " of the trace columns: "
                             "time_s, phase, step, dcm_ref_x, ...)");
   const fs::path binary = dir / "blob.bin";
   {
