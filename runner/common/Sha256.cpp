@@ -2,9 +2,10 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
+
+#include "runner/common/FileBytes.h"
 
 namespace stairlab {
 
@@ -57,12 +58,9 @@ std::string sha256Hex(const std::string& bytes) {
 }
 
 std::string sha256OfFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": cannot read");
-  return sha256Hex(bytes.str());
+  const std::optional<std::string> bytes = readFileBytes(path);
+  if (!bytes) throw std::runtime_error(path + ": cannot read");
+  return sha256Hex(*bytes);
 }
 
 }  // namespace stairlab

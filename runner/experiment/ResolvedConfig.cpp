@@ -8,10 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <sstream>
+#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
+#include "runner/common/FileBytes.h"
 #include "runner/common/Json.h"
 #include "runner/common/Sha256.h"
 #include "runner/experiment/YamlConfig.h"
@@ -152,11 +153,9 @@ ExperimentConfig loadResolvedConfigFile(const std::string& path) {
     text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
     return loadResolvedConfig(text, "stdin");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw YamlConfigError(path + ": cannot read the resolved config");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return loadResolvedConfig(bytes.str(), path);
+  const std::optional<std::string> bytes = readFileBytes(path);
+  if (!bytes) throw YamlConfigError(path + ": cannot read the resolved config");
+  return loadResolvedConfig(*bytes, path);
 }
 
 }  // namespace stairlab

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 
 #include "runner/common/ExitCode.h"
+#include "runner/common/FileBytes.h"
 #include "runner/common/Json.h"
 #include "runner/common/StorageError.h"
 #include "runner/replay/ReplayRun.h"
@@ -17,11 +17,9 @@ namespace {
 const std::string kTemplatePath = std::string(STAIRLAB_SOURCE_DIR) + "/runner/replay/replay.html";
 
 std::string readText(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read " + what);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::optional<std::string> text = readFileBytes(path);
+  if (!text) throw std::runtime_error(path + ": cannot read " + what);
+  return std::move(*text);
 }
 
 // Appends numbers to a JSON array body with a fixed number of decimals ("-0" written as "0").

@@ -13,9 +13,8 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +22,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "runner/common/ExitCode.h"
+#include "runner/common/FileBytes.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/store/StorageReserve.h"
 #include "runner/sweep/ChildPool.h"
@@ -470,11 +470,9 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
 }  // namespace
 
 std::string readExperimentText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read the experiment file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::optional<std::string> text = readFileBytes(path);
+  if (!text) throw std::invalid_argument(path + ": cannot read the experiment file");
+  return std::move(*text);
 }
 
 

@@ -1,0 +1,13 @@
+// The whole content of a file, read as bytes: the one reader behind experiment files, resolved
+// configs, the replay template and file hashes, each of which words its own error.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace stairlab {
+
+// nullopt when `path` is a directory or cannot be opened or read to its end.
+std::optional<std::string> readFileBytes(const std::string& path);
+
+}  // namespace stairlab
