@@ -305,6 +305,8 @@ int main(int argc, char** argv) {
   ReportOptions report_options;
   report->add_option("db", report_options.db_path, "results database")->required();
   report->add_option("--out", report_options.out_dir, "output directory")->required();
+  report->add_option("--experiment", report_options.experiment,
+                     "report only this experiment's runs (default: every run, as one study)");
 
   CLI::App* keys = app.add_subcommand("keys", "Print every experiment key: type, unit, domain, default, meaning");
   bool keys_markdown = false;

@@ -26,7 +26,20 @@ int runReportCommand(const ReportOptions& options) {
     return kExitBadInput;
   }
   try {
-    ResultsDatabase::openReadOnly(options.db_path);
+    ResultsDatabase db = ResultsDatabase::openReadOnly(options.db_path);
+    if (!options.experiment.empty()) {
+      std::string names;
+      bool found = false;
+      for (const auto& row : db.query("SELECT DISTINCT name FROM experiments ORDER BY name").rows) {
+        found = found || row[0].text == options.experiment;
+        names += (names.empty() ? "" : ", ") + row[0].text;
+      }
+      if (!found) {
+        std::fprintf(stderr, "stairlab report: command line: option '--experiment': %s holds no experiment '%s' (it holds: %s)\n",
+                     options.db_path.c_str(), options.experiment.c_str(), names.empty() ? "none" : names.c_str());
+        return kExitBadInput;
+      }
+    }
   } catch (const ResultsDatabaseError& e) {
     std::fprintf(stderr, "stairlab report: %s\n", e.what());
     return kExitBadInput;
@@ -55,8 +68,10 @@ int runReportCommand(const ReportOptions& options) {
   for (const auto& [key, text] : flattenedParameters(ExperimentConfig{})) defaults.add(key, text);
   const std::string defaults_path = (fs::path(options.out_dir) / "paper-tuning.json").string();
   writeFileAtomically(defaults_path, defaults.str() + "\n");
-  return runChildProcess({python, kScript, "--db", options.db_path, "--out", options.out_dir, "--defaults", defaults_path},
-                         false, "stairlab report");
+  std::vector<std::string> args = {python, kScript, "--db", options.db_path, "--out", options.out_dir, "--defaults",
+                                   defaults_path};
+  if (!options.experiment.empty()) args.insert(args.end(), {"--experiment", options.experiment});
+  return runChildProcess(args, false, "stairlab report");
 }
 
 }  // namespace stairlab

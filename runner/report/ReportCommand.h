@@ -14,11 +14,13 @@ namespace stairlab {
 struct ReportOptions {
   std::string db_path;
   std::string out_dir;
+  std::string experiment;  // report this experiment's runs only; empty = every run (one study)
 };
 
 // Exit status: 0 done (an empty or one-run database gives a report that says so), 2 bad input
-// (no such database, not a stairlab file, DIR is a file, no python3-matplotlib), 3 DIR cannot be
-// written.
+// (no such database, not a stairlab file, no such experiment in it, DIR is a file, no
+// python3-matplotlib), 3 DIR cannot be written. A database of several experiments read without
+// `experiment` is reported as one study, and the report says so.
 int runReportCommand(const ReportOptions& options);
 
 }  // namespace stairlab

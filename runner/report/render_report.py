@@ -47,7 +47,7 @@ def interval_text(ci, scale=1000.0, unit="mm"):
             f" ({ci['method']})")
 
 
-def build(db, out_dir, status_counts, runs, tunings, defaults):
+def build(db, out_dir, status_counts, runs, tunings, defaults, all_experiments=(), chosen=None):
     doc = Document()
     summary = {"database": db, "status_counts": status_counts, "done_runs": len(runs)}
     doc.h(1, f"stairlab report: `{db}`")
@@ -60,7 +60,14 @@ def build(db, out_dir, status_counts, runs, tunings, defaults):
         plants[key] = plants.get(key, 0) + 1
     summary["plants"] = [{"plant": k[0], "physics_rate_hz": k[1], "control_period_s": k[2], "runs": n}
                          for k, n in sorted(plants.items())]
-    doc.p(f"Runs in the database: {counts}. Experiments: {', '.join(experiments) or 'none'}.")
+    if chosen:
+        doc.p(f"Runs of experiment `{chosen}`: {counts} (the database holds {', '.join(all_experiments)}).")
+    else:
+        doc.p(f"Runs in the database: {counts}. Experiments: {', '.join(experiments) or 'none'}.")
+        if len(experiments) > 1:
+            doc.p(f"The database holds {len(experiments)} experiments; this report treats their runs as one study. "
+                  f"`stairlab report {db} --experiment NAME` reports one of them.")
+    summary["experiment"] = chosen
     if plants:
         doc.p("Plant: " + "; ".join(f"**{k[0]}** at {k[1]} Hz physics, control period {k[2]} s ({n} runs)"
                                      for k, n in sorted(plants.items())) + " (read from the stored configs).")
@@ -353,14 +360,15 @@ def main():
     parser.add_argument("--db", required=True)
     parser.add_argument("--out", required=True)
     parser.add_argument("--defaults", required=True, help="JSON {dotted key: default text}")
+    parser.add_argument("--experiment", help="report only this experiment's runs")
     args = parser.parse_args()
     try:
         with open(args.defaults, encoding="utf-8") as f:
             defaults = json.load(f)
         out_dir = args.out
         os.makedirs(out_dir, exist_ok=True)
-        status_counts, runs, tunings = load(args.db)
-        doc, summary = build(args.db, out_dir, status_counts, runs, tunings, defaults)
+        status_counts, runs, tunings, experiments = load(args.db, args.experiment)
+        doc, summary = build(args.db, out_dir, status_counts, runs, tunings, defaults, experiments, args.experiment)
     except (InputError, OSError, sqlite3.Error, json.JSONDecodeError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

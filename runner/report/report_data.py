@@ -92,16 +92,22 @@ def connect_read_only(path):
         return sqlite3.connect(base + "?mode=ro&immutable=1", uri=True)
 
 
-def load(path):
+def load(path, experiment=None):
+    """Status counts, done runs and tunings of one experiment (None: all), and every experiment's name."""
     con = connect_read_only(path)
     tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type IN ('table', 'view')")}
     if not {"runs", "experiments", "parameters", "metrics"} <= tables:
         raise InputError(f"{path}: not a stairlab results database (no runs, parameters and metrics tables)")
-    status_counts = dict(con.execute("SELECT status, count(*) FROM runs GROUP BY status ORDER BY status"))
+    names = [r[0] for r in con.execute("SELECT DISTINCT name FROM experiments ORDER BY name")]
+    only = " AND e.name = ?" if experiment else ""
+    bound = (experiment,) if experiment else ()
+    status_counts = dict(con.execute(
+        "SELECT r.status, count(*) FROM runs r JOIN experiments e ON e.id = r.experiment_id WHERE 1" + only +
+        " GROUP BY r.status ORDER BY r.status", bound))
     runs = {}
     for run_id, name, seed, config_json in con.execute(
             "SELECT r.id, e.name, r.seed, r.config_json FROM runs r JOIN experiments e ON e.id = r.experiment_id"
-            " WHERE r.status = 'done' ORDER BY r.id"):
+            " WHERE r.status = 'done'" + only + " ORDER BY r.id", bound):
         try:
             config = json.loads(config_json) if config_json else {}
         except json.JSONDecodeError:
@@ -117,8 +123,10 @@ def load(path):
             runs[run_id].metrics[name] = float(value_real) if value_real is not None else value_text
     tunings = []
     if {"tunings", "tune_evaluations"} <= tables:
-        for tid, experiment, algorithm, objective, status, best in con.execute(
+        for tid, tuned, algorithm, objective, status, best in con.execute(
                 "SELECT id, experiment, algorithm, objective, status, best_evaluation FROM tunings ORDER BY id"):
+            if experiment and tuned != experiment:
+                continue
             row = con.execute("SELECT params_json, objective, falls, runs FROM tune_evaluations"
                               " WHERE tuning_id = ? AND idx = ?", (tid, best)).fetchone() if best is not None else None
             count = con.execute("SELECT count(*) FROM tune_evaluations WHERE tuning_id = ?", (tid,)).fetchone()[0]
@@ -128,11 +136,11 @@ def load(path):
                     params = {k: (float(v) if isinstance(v, (int, float)) else v) for k, v in json.loads(row[0]).items()}
                 except (json.JSONDecodeError, AttributeError):
                     params = {}
-            tunings.append({"id": tid, "experiment": experiment, "algorithm": algorithm, "objective": objective,
+            tunings.append({"id": tid, "experiment": tuned, "algorithm": algorithm, "objective": objective,
                             "status": status, "evaluations": count, "best_index": best, "best_params": params,
                             "best_objective": row[1] if row else None, "best_falls": row[2] if row else None})
     con.close()
-    return status_counts, [runs[k] for k in sorted(runs)], tunings
+    return status_counts, [runs[k] for k in sorted(runs)], tunings, names
 
 
 class Study:

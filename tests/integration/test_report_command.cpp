@@ -59,8 +59,9 @@ struct SyntheticRun {
 
 class SyntheticDatabase {
  public:
-  explicit SyntheticDatabase(const std::string& path) : db_(ResultsDatabase::open(path)) {
-    experiment_ = db_.ensureExperiment({"synthetic", "synthetic.yaml", "name: synthetic\n", ""});
+  explicit SyntheticDatabase(const std::string& path, const std::string& name = "synthetic")
+      : db_(ResultsDatabase::open(path)) {
+    experiment_ = db_.ensureExperiment({name, name + ".yaml", "name: " + name + "\n", ""});
   }
 
   void add(const SyntheticRun& r) {
@@ -303,6 +304,33 @@ TEST(ReportCommand, OneRunDatabaseGivesAReportSayingSo) {
   const std::string md = readFile(out + "/report.md");
   EXPECT_NE(md.find("holds one finished run"), std::string::npos);
   EXPECT_NE(md.find("dcm_error_rms_m"), std::string::npos);
+}
+
+// Two experiments in one database: reported as one study with a line saying so, or one of them
+// with --experiment; an experiment the database does not hold is a one-line error, nothing written.
+TEST(ReportCommand, ReportsOneExperimentOfSeveralOnRequest) {
+  TempDir tmp;
+  const std::string db = tmp.file("two.db");
+  {
+    SyntheticDatabase alpha(db, "alpha");
+    for (double kp : {4.0, 6.0}) alpha.add(SyntheticRun{.kp = kp});
+  }
+  {
+    SyntheticDatabase beta(db, "beta");
+    for (double kp : {3.0, 5.0, 8.0}) beta.add(SyntheticRun{.kp = kp});
+  }
+  ASSERT_EQ(runReportCommand({db, tmp.file("all")}), 0);
+  const std::string all = readFile(tmp.file("all") + "/report.md");
+  EXPECT_NE(all.find("Runs in the database: 5 done. Experiments: alpha, beta."), std::string::npos) << all;
+  EXPECT_NE(all.find("holds 2 experiments; this report treats their runs as one study"), std::string::npos);
+
+  ASSERT_EQ(runReportCommand({db, tmp.file("beta"), "beta"}), 0);
+  const std::string beta = readFile(tmp.file("beta") + "/report.md");
+  EXPECT_NE(beta.find("Runs of experiment `beta`: 3 done (the database holds alpha, beta)."), std::string::npos) << beta;
+  EXPECT_EQ(beta.find("one study"), std::string::npos);
+
+  EXPECT_EQ(runReportCommand({db, tmp.file("gamma"), "gamma"}), 2);
+  EXPECT_FALSE(fs::exists(tmp.file("gamma")));
 }
 
 TEST(ReportCommand, RefusesWhatIsNoDatabase) {
