@@ -47,6 +47,10 @@ struct FieldInfo {
   const char* unit = "";  // SI unit: "m", "s", "N/m", "1/s", "1" (dimensionless); "" for text and names
   Domain domain;
   const char* doc = "";
+  bool wall_clock = false;  // an output that measures the machine (wall time), never bit-identical
 };
+
+// FieldInfo{unit, domain, doc, kWallClock}: a timing output, skipped where runs are compared.
+constexpr bool kWallClock = true;
 
 }  // namespace stairlab

@@ -7,8 +7,12 @@ namespace stairlab {
 JsonObject ClosedLoopMetrics::toJson() const { return fieldsJson(*this); }
 
 bool isTimingMetric(const std::string& key) {
-  return key == "ctrl_cycle_median_ms" || key == "ctrl_cycle_p99_ms" || key == "physics_step_median_ms" ||
-         key == "realtime_factor" || key == "wall_time_s" || key == "controller_share";
+  bool timing = false;
+  const ClosedLoopMetrics metrics;
+  visitFields(metrics, [&](const char* name, const auto&, const FieldInfo& info) {
+    if (info.wall_clock && key == name) timing = true;
+  });
+  return timing;
 }
 
 }  // namespace stairlab

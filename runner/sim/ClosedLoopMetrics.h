@@ -95,15 +95,20 @@ void visitFields(M& m, auto&& v) {
   v("qp_failures", m.qp_failures, FieldInfo{"1", nonNegative(), "wrench distribution QP failures (each falls back)"});
   v("mpc_failures", m.mpc_failures, FieldInfo{"1", nonNegative(), "MPC solve failures (each falls back)"});
   v("ik_failures", m.ik_failures, FieldInfo{"1", nonNegative(), "whole-body IK failures (each falls back)"});
-  v("ctrl_cycle_median_ms", m.ctrl_cycle_median_ms, FieldInfo{"ms", nonNegative(), "median wall time of a controller step"});
-  v("ctrl_cycle_p99_ms", m.ctrl_cycle_p99_ms, FieldInfo{"ms", nonNegative(), "99th percentile of the controller step's wall time"});
-  v("physics_step_median_ms", m.physics_step_median_ms, FieldInfo{"ms", nonNegative(), "median wall time of one Bullet step"});
-  v("realtime_factor", m.realtime_factor, FieldInfo{"1", nonNegative(), "simulated time / wall time"});
-  v("wall_time_s", m.wall_time_s, FieldInfo{"s", nonNegative(), "wall time of the run (set-up included)"});
-  v("controller_share", m.controller_share, FieldInfo{"1", nonNegative(), "controller wall time / wall_time_s"});
+  v("ctrl_cycle_median_ms", m.ctrl_cycle_median_ms,
+    FieldInfo{"ms", nonNegative(), "median wall time of a controller step", kWallClock});
+  v("ctrl_cycle_p99_ms", m.ctrl_cycle_p99_ms,
+    FieldInfo{"ms", nonNegative(), "99th percentile of the controller step's wall time", kWallClock});
+  v("physics_step_median_ms", m.physics_step_median_ms,
+    FieldInfo{"ms", nonNegative(), "median wall time of one physics step (either engine)", kWallClock});
+  v("realtime_factor", m.realtime_factor, FieldInfo{"1", nonNegative(), "simulated time / wall time", kWallClock});
+  v("wall_time_s", m.wall_time_s, FieldInfo{"s", nonNegative(), "wall time of the run (set-up included)", kWallClock});
+  v("controller_share", m.controller_share,
+    FieldInfo{"1", nonNegative(), "controller wall time / wall_time_s", kWallClock});
 }
 
-// Metrics whose values measure the machine, not the simulation (never bit-identical).
+// Metrics whose values measure the machine, not the simulation (never bit-identical): the fields
+// marked kWallClock.
 bool isTimingMetric(const std::string& key);
 
 }  // namespace stairlab

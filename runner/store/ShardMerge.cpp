@@ -148,7 +148,7 @@ std::vector<std::string> wallTimeMetrics() {
   std::vector<std::string> names;
   const ClosedLoopMetrics metrics;
   visitFields(metrics, [&](const char* key, const auto&, const FieldInfo& info) {
-    if (std::string(info.doc).find("wall time") != std::string::npos) names.emplace_back(key);
+    if (info.wall_clock) names.emplace_back(key);
   });
   return names;
 }
