@@ -127,6 +127,15 @@ SwingFootTrajectory::SwingFootTrajectory(const Eigen::Isometry3d& takeoff_W,
     height_[k] = hermiteQuintic<Quintic>(knots_s_[k], knots_s_[k + 1] - knots_s_[k], knot[k],
                                          knot[k + 1]);
   }
+  if (config.swing_height_profile == "half_swing") {
+    half_swing_height_ = true;
+    const double half = 0.5 * duration_s;
+    half_height_[0] = hermiteQuintic<Quintic>(0.0, half, Derivatives{p0.z(), 0.0, 0.0}, Derivatives{apex_z_W_m_, 0.0, 0.0});
+    half_height_[1] = hermiteQuintic<Quintic>(half, half, Derivatives{apex_z_W_m_, 0.0, 0.0}, Derivatives{p1.z(), 0.0, 0.0});
+  } else if (config.swing_height_profile != "knots") {
+    throw std::invalid_argument("SwingFootTrajectory: swing_height_profile = " + config.swing_height_profile +
+                                " (expected knots or half_swing)");
+  }
   const Derivatives rest0{0.0, 0.0, 0.0}, rest1{1.0, 0.0, 0.0};
   takeoff_law_ = hermiteQuintic<Quintic>(0.0, t1, rest0, rest1);
   time_law_ = hermiteQuintic<Quintic>(t1, t3 - t1, rest0, rest1);
@@ -155,7 +164,8 @@ SwingFootState SwingFootTrajectory::evaluate(double t_s) const {
   while (piece < 3 && t >= knots_s_[piece + 1]) {
     ++piece;
   }
-  const Derivatives z = evalQuintic(height_[piece], t);
+  const Derivatives z = !half_swing_height_ ? evalQuintic(height_[piece], t)
+                                             : evalQuintic(half_height_[t < 0.5 * knots_s_[4] ? 0 : 1], t);
   const Derivatives theta = evalQuintic(pitch_[piece], t);
   Derivatives s, st;
   if (t >= knots_s_[3]) {

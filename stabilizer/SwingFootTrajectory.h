@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -29,6 +30,11 @@ struct SwingFootConfig {
   double takeoff_pitch_left_rad = 0.6;
   double takeoff_pitch_right_rad = 0.6;
   double landing_pitch_rad = 0.0;  // toe-up pitch before the landing phase (paper's code: 0)
+  // Height law: "knots" (the five knots below, with the two ratios), or "half_swing": one
+  // rest-to-rest quintic from the takeoff height to the apex over the first half of the single
+  // support and one down to the landing height over the second half, the ratios unused (the
+  // paper's code, lipm_walking_controller SwingFoot: z independent of the takeoff phase).
+  std::string swing_height_profile = "knots";
 };
 
 template <class V>
@@ -51,6 +57,9 @@ void visitFields(SwingFootConfig& c, V&& v) {
     FieldInfo{"rad", interval(-1.0, 1.0), "right swing: toe-down pitch reached at the end of takeoff"});
   v("landing_pitch_rad", c.landing_pitch_rad,
     FieldInfo{"rad", interval(-1.0, 1.0), "toe-up pitch reached at the start of the landing phase"});
+  v("swing_height_profile", c.swing_height_profile,
+    FieldInfo{"", oneOf("knots|half_swing"),
+              "'knots': height through the takeoff/apex/landing knots and ratios; 'half_swing': rest-to-rest up to the apex at half the single support, then down (paper's code)"});
 }
 
 // Shape of one swing, read from the config for the swinging foot: takeoff offset along the
@@ -77,6 +86,8 @@ struct SwingFootState {
 // -> z_apex at t2 (zero vertical velocity) -> z1 + r_l (z_apex - z1) at t3 -> z1 (landing), with
 // z_apex = min(z0, z1) + swing_height_m, one quintic per interval; interior knot velocities are
 // monotonicity-preserving means of the neighbouring slopes, accelerations three-point estimates.
+// With swing_height_profile = half_swing the height is instead z0 -> z_apex on [0, T/2] and
+// z_apex -> z1 on [T/2, T], each the rest-to-rest quintic law below (the paper's code).
 // Horizontal position: on [t0, t1] from p0 to p0 + d, d = takeoff_offset_m times the takeoff
 // sole's x axis projected on the ground; on [t1, t3] straight on to p1; each with the
 // rest-to-rest quintic time law 10s³ - 15s⁴ + 6s⁵. Orientation R(t) = slerp(R0, R1, s(t)) Ry(θ(t)),
@@ -112,6 +123,8 @@ class SwingFootTrajectory {
 
   std::array<double, 5> knots_s_{};
   std::array<Quintic, 4> height_;
+  bool half_swing_height_ = false;  // swing_height_profile == "half_swing"
+  std::array<Quintic, 2> half_height_;  // z(t) on [0, T/2] and [T/2, T] when half_swing_height_
   std::array<Quintic, 4> pitch_;  // θ(t) [rad]
   Quintic takeoff_law_;  // s_t(t) in [0, 1] on [t0, t1]
   Quintic time_law_;     // s(t) in [0, 1] on [t1, t3]

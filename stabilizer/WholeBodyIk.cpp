@@ -180,6 +180,14 @@ WholeBodyIk::WholeBodyIk(const RobotModel& model, const IkConfig& config, const 
   com_.stiffness << config.com_stiffness_xy, config.com_stiffness_xy, config.com_stiffness_z;
   com_.damping = 2.0 * com_.stiffness.cwiseSqrt();
   com_.target_position_W = centerOfMass(data_);
+  if (config.com_joints == "legs") {
+    com_.active_columns =
+        chainColumns(model, left_foot_.frame).cwiseMax(chainColumns(model, right_foot_.frame));
+  } else if (config.com_joints == "all") {
+    com_.active_columns = Eigen::VectorXd::Ones(nv_);
+  } else {
+    throw std::invalid_argument("WholeBodyIk: com_joints = " + config.com_joints + " (expected all or legs)");
+  }
 
   posture_.active = true;
   posture_.weight = Eigen::VectorXd::Constant(nj_, config.posture_weight);
@@ -257,6 +265,15 @@ void WholeBodyIk::updateKinematics() {
   velocityKinematics(model_, data_, v_, vel_);
 }
 
+Eigen::VectorXd WholeBodyIk::chainColumns(const RobotModel& model, int frame) {
+  Eigen::VectorXd columns = Eigen::VectorXd::Zero(model.numVelocities());
+  columns.head<6>().setOnes();
+  for (int b = model.frames[frame].body; b >= 0; b = model.bodies[b].parent) {
+    if (model.bodies[b].joint >= 0) columns[6 + model.bodies[b].joint] = 1.0;
+  }
+  return columns;
+}
+
 void WholeBodyIk::jointVelocityBounds(int j, double& lo, double& hi) const {
   const double dt = config_.ik_dt_s;
   const double q = q_.joints_rad[j];
@@ -314,8 +331,8 @@ IkStatus WholeBodyIk::solve() {
   // Costs, each  w_i || J_i vdot + J̇_i v - xdd_i ||^2  per axis, with the tracking law
   //   xdd_i = K (x_c - x) + B (xd_c - xd) + xdd_c  of Sec. III-D, in this order:
   //   left foot, right foot (contact 10000 / swing 500), chest orientation (100), pelvis
-  //   orientation (10), CoM (1000), posture (10, J = [0 I], J̇ = 0), regularization
-  //   ik_regularization_weight ||vdot||^2.
+  //   orientation (10), CoM (1000; Jacobian columns outside com_joints zeroed), posture (10,
+  //   J = [0 I], J̇ = 0), regularization ik_regularization_weight ||vdot||^2.
   //   Stacked as || A vdot - b ||^2 + (posture) + eps ||vdot||^2: H = A'A + diag, g = -A'b - ...
   // Constraints (inequalities, two per joint j, in joint order):
   //   vdot_j <= (v+_max_j - v_j)/dt,   -vdot_j <= -(v+_min_j - v_j)/dt
@@ -333,6 +350,9 @@ IkStatus WholeBodyIk::solve() {
     const Eigen::Vector3d xdd = com_.stiffness.cwiseProduct(com_.target_position_W - centerOfMass(data_)) +
                                 com_.damping.cwiseProduct(com_.target_velocity_W - xd) + com_.target_acceleration_W;
     const Eigen::Vector3d rhs = xdd - comAccelerationBias(model_, data_, vel_);
+    for (int col = 0; col < nv_; ++col) {
+      if (com_.active_columns[col] == 0.0) Jc.col(col).setZero();
+    }
     for (int k = 0; k < 3; ++k) {
       if (com_.weight[k] <= 0.0) continue;
       const double s = std::sqrt(com_.weight[k]);

@@ -37,6 +37,10 @@ struct IkConfig {
   double com_weight = 1000.0;
   double com_stiffness_xy = 1000.0;
   double com_stiffness_z = 100.0;
+  // Generalized velocities the CoM task may move: "all" (every joint), or "legs": the floating base
+  // and the joints on the chains from the root to the two sole frames, as the paper's code
+  // (lipm_walking_controller, com active_joints = Root + the twelve leg joints).
+  std::string com_joints = "all";
   double swing_foot_weight = 500.0;
   double swing_foot_stiffness = 2000.0;
   double chest_weight = 100.0;                   // on the three angular axes
@@ -69,6 +73,8 @@ void visitFields(IkConfig& c, V&& v) {
   v("com_weight", c.com_weight, FieldInfo{"1", kWeight, "weight w of the CoM task"});
   v("com_stiffness_xy", c.com_stiffness_xy, FieldInfo{"1/s^2", kStiffness, "horizontal stiffness K of the CoM task"});
   v("com_stiffness_z", c.com_stiffness_z, FieldInfo{"1/s^2", kStiffness, "vertical stiffness K of the CoM task"});
+  v("com_joints", c.com_joints,
+    FieldInfo{"", oneOf("all|legs"), "'all': the CoM task may move every joint; 'legs': only the floating base and the leg chains to the soles (paper's code)"});
   v("swing_foot_weight", c.swing_foot_weight, FieldInfo{"1", kWeight, "weight w of the swing foot task"});
   v("swing_foot_stiffness", c.swing_foot_stiffness, FieldInfo{"1/s^2", kStiffness, "stiffness K of the swing foot task"});
   v("chest_weight", c.chest_weight, FieldInfo{"1", kWeight, "weight w of the chest orientation task"});
@@ -110,7 +116,8 @@ struct FrameTask {
   Vector6d target_acceleration_W = Vector6d::Zero();  // [angular accel.; origin acceleration]
 };
 
-// CoM task (3D, W).
+// CoM task (3D, W). Columns of the CoM Jacobian whose `active_columns` entry is 0 are zeroed: the
+// task neither moves those velocities nor counts them (their motion still enters x, xd and J̇v).
 struct ComTask {
   bool active = false;
   Eigen::Vector3d weight = Eigen::Vector3d::Zero();
@@ -119,6 +126,7 @@ struct ComTask {
   Eigen::Vector3d target_position_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_velocity_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_acceleration_W = Eigen::Vector3d::Zero();
+  Eigen::VectorXd active_columns;  // 6 + n entries in {0, 1}; sized at construction (do not resize)
 };
 
 // Joint-space task (n joints, model order), e.g. towards the half-sitting posture.
@@ -224,6 +232,8 @@ class WholeBodyIk {
   int failureCount() const { return failure_count_; }
   const IkConfig& config() const { return config_; }
   const RobotModel& model() const { return model_; }
+  // Columns (of v) on the chain from the root to `frame`'s body: the base's 6, then the joints.
+  static Eigen::VectorXd chainColumns(const RobotModel& model, int frame);
   // Bounds on v+ of joint j for the current state (see the class comment).
   void jointVelocityBounds(int j, double& lo, double& hi) const;
 

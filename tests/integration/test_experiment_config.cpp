@@ -314,10 +314,10 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
       {{"stabilizer.ik.ik_dt_s=0.005"}, "command line: unknown key 'stabilizer.ik.ik_dt_s' (keys under 'stabilizer.ik': "
                                         "contact_weight, foot_contact_stiffness, foot_contact_damping, "
                                         "support_foot_linear_stiffness, com_weight, com_stiffness_xy, com_stiffness_z, "
-                                        "swing_foot_weight, swing_foot_stiffness, chest_weight, chest_stiffness, "
-                                        "pelvis_weight, pelvis_stiffness, posture_weight, posture_stiffness, "
-                                        "ik_regularization_weight, ik_joint_limit_margin_rad, ik_velocity_limit_ratio, "
-                                        "ik_left_foot_frame, ik_right_foot_frame, ik_chest_frame)"},
+                                        "com_joints, swing_foot_weight, swing_foot_stiffness, chest_weight, "
+                                        "chest_stiffness, pelvis_weight, pelvis_stiffness, posture_weight, "
+                                        "posture_stiffness, ik_regularization_weight, ik_joint_limit_margin_rad, "
+                                        "ik_velocity_limit_ratio, ik_left_foot_frame, ik_right_foot_frame, ik_chest_frame)"},
       {{"stabilizer.dcm.kp=8", "stabilizer.dcm.kp=9"},
        "command line: key 'stabilizer.dcm.kp' given twice ('stabilizer.dcm.kp=8', 'stabilizer.dcm.kp=9'): expected "
        "each key once"},

@@ -92,8 +92,9 @@ TEST(SwingFootTrajectory, DefaultsAreTheControllerNumbers) {
   EXPECT_EQ(config.landing_duration_s, 0.1);   // controller-facts: landing phase 0.1 s
   std::set<std::string> keys;
   SwingFootConfig mutable_config;
-  visitFields(mutable_config, [&](const char* key, double&, const FieldInfo&) { keys.insert(key); });
-  EXPECT_EQ(keys.size(), 9u);
+  visitFields(mutable_config, [&](const char* key, auto&, const FieldInfo&) { keys.insert(key); });
+  EXPECT_EQ(keys.size(), 10u);
+  EXPECT_EQ(config.swing_height_profile, "knots");
   // controller-facts: takeoff offset −3 cm right, −2 cm left, takeoff pitch 0.6 rad right.
   EXPECT_EQ(config.takeoff_offset_right_m, -0.03);
   EXPECT_EQ(config.takeoff_offset_left_m, -0.02);
@@ -292,46 +293,89 @@ void expectClearsStairs(const StairGeometry& stairs, const GaitConfig& gait) {
 // The shaped swings of the paper's code (takeoff offset and pitch per foot, SwingFootConfig
 // defaults) on the Airbus staircase: the sole's bottom edge, pitched, never enters a tread (heel
 // and toe checked against the tread under each) and passes every nosing it straddles with at
-// least 1 cm (a design margin: the toe of a pitched sole is lower than its centre).
+// least 1 cm (a design margin: the toe of a pitched sole is lower than its centre). Both height
+// profiles (swing_height_profile); half_swing within kHalfSwingToeDip of the treads.
 TEST(SwingFootTrajectory, ShapedAirbusSwingsClearTheNosings) {
   constexpr double kNosingClearance = 0.01;
+  // half_swing lifts the sole centre slower than the toe-down pitch lowers the toe: the toe
+  // dips 0.57 mm into its tread early in the takeoff (as in the paper's code, which pitches the
+  // sole about its centre too); bounded here at 1 mm.
+  constexpr double kHalfSwingToeDip = 0.001;
   const StairGeometry stairs;
   const GaitConfig gait;
   const FootstepPlan plan = makeStairPlan(stairs, gait);
-  const SwingFootConfig config;
-  auto treadUnder = [&](double x) {
-    int tread = 0;
-    for (int j = 1; j <= stairs.num_steps; ++j) {
-      if (riserX(stairs, j) < x) tread = j;
-    }
-    return tread;
-  };
-  for (int i = 1; i <= plan.numSteps(); ++i) {
-    SCOPED_TRACE("step " + std::to_string(i));
-    const Contact& from = plan.contacts[i - 1];
-    const Contact& to = plan.contacts[i + 1];
-    const SwingFootShape shape = swingFootShape(config, to.foot);
-    EXPECT_NE(shape.takeoff_pitch_rad, 0.0);
-    const SwingFootTrajectory trajectory(from.pose_W, to.pose_W, gait.single_support_s, gait.swing_height_m,
-                                         config, shape);
-    double min_nosing = 1e9;
-    for (double t = 0.0; t <= gait.single_support_s; t += 5e-4) {
-      const Eigen::Isometry3d X = trajectory.evaluate(t).pose_W;
-      const Eigen::Vector3d heel = X * Eigen::Vector3d(-from.half_length_m, 0.0, 0.0);
-      const Eigen::Vector3d toe = X * Eigen::Vector3d(from.half_length_m, 0.0, 0.0);
-      for (const Eigen::Vector3d& p : {heel, toe}) {
-        ASSERT_GE(p.z(), treadHeight(stairs, treadUnder(p.x())) - kExactTol) << "t = " << t;
-      }
+  for (const char* profile : {"knots", "half_swing"}) {
+    SCOPED_TRACE(profile);
+    SwingFootConfig config;
+    config.swing_height_profile = profile;
+    auto treadUnder = [&](double x) {
+      int tread = 0;
       for (int j = 1; j <= stairs.num_steps; ++j) {
-        const double x = riserX(stairs, j);
-        if (heel.x() < x && x < toe.x()) {
-          const double z = heel.z() + (x - heel.x()) / (toe.x() - heel.x()) * (toe.z() - heel.z());
-          min_nosing = std::min(min_nosing, z - treadHeight(stairs, j));
+        if (riserX(stairs, j) < x) tread = j;
+      }
+      return tread;
+    };
+    for (int i = 1; i <= plan.numSteps(); ++i) {
+      SCOPED_TRACE("step " + std::to_string(i));
+      const Contact& from = plan.contacts[i - 1];
+      const Contact& to = plan.contacts[i + 1];
+      const SwingFootShape shape = swingFootShape(config, to.foot);
+      EXPECT_NE(shape.takeoff_pitch_rad, 0.0);
+      const SwingFootTrajectory trajectory(from.pose_W, to.pose_W, gait.single_support_s, gait.swing_height_m,
+                                           config, shape);
+      double min_nosing = 1e9, worst_dip = 0.0;
+      for (double t = 0.0; t <= gait.single_support_s; t += 5e-4) {
+        const Eigen::Isometry3d X = trajectory.evaluate(t).pose_W;
+        const Eigen::Vector3d heel = X * Eigen::Vector3d(-from.half_length_m, 0.0, 0.0);
+        const Eigen::Vector3d toe = X * Eigen::Vector3d(from.half_length_m, 0.0, 0.0);
+        for (const Eigen::Vector3d& p : {heel, toe}) {
+          worst_dip = std::min(worst_dip, p.z() - treadHeight(stairs, treadUnder(p.x())));
+        }
+        for (int j = 1; j <= stairs.num_steps; ++j) {
+          const double x = riserX(stairs, j);
+          if (heel.x() < x && x < toe.x()) {
+            const double z = heel.z() + (x - heel.x()) / (toe.x() - heel.x()) * (toe.z() - heel.z());
+            min_nosing = std::min(min_nosing, z - treadHeight(stairs, j));
+          }
         }
       }
+      EXPECT_GE(min_nosing, kNosingClearance);
+      EXPECT_GE(worst_dip, profile == std::string("knots") ? -kExactTol : -kHalfSwingToeDip) << "tread entered";
     }
-    EXPECT_GE(min_nosing, kNosingClearance);
   }
+}
+
+// swing_height_profile = half_swing (the paper's code): the height is the rest-to-rest quintic
+// z0 + (z_apex - z0)(10s³ - 15s⁴ + 6s⁵), s = t / (T/2), up to the apex at T/2, then the same law
+// down to the landing height, whatever the height ratios; x, y and pitch keep the knots' laws.
+TEST(SwingFootTrajectory, HalfSwingHeightIsTheRestToRestQuinticOfEachHalf) {
+  const double z0 = 0.0, z1 = 0.185, apex = z0 + 0.24;
+  SwingFootConfig knots, half;
+  half.swing_height_profile = "half_swing";
+  half.takeoff_height_ratio = 0.3;  // unused by half_swing
+  const SwingFootShape shape{-0.03, 0.6, 0.0};
+  const SwingFootTrajectory a(pose(0, 0, z0), pose(0.24, 0, z1), kSingleSupport, 0.24, knots, shape);
+  const SwingFootTrajectory b(pose(0, 0, z0), pose(0.24, 0, z1), kSingleSupport, 0.24, half, shape);
+  const double T2 = 0.5 * kSingleSupport;
+  for (double t = 0.0; t <= kSingleSupport; t += 0.01) {
+    const bool up = t < T2;
+    const double s = up ? t / T2 : (t - T2) / T2;
+    const double from = up ? z0 : apex, to = up ? apex : z1;
+    const double law = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    const double law_v = 30.0 * s * s * (1.0 - s) * (1.0 - s) / T2;
+    const SwingFootState x = b.evaluate(t), y = a.evaluate(t);
+    EXPECT_NEAR(x.pose_W.translation().z(), from + (to - from) * law, kExactTol) << "t = " << t;
+    EXPECT_NEAR(x.velocity_W.z(), (to - from) * law_v, 1e-10) << "t = " << t;
+    EXPECT_NEAR((x.pose_W.translation() - y.pose_W.translation()).head<2>().norm(), 0.0, kExactTol) << "t = " << t;
+    EXPECT_LT(Eigen::AngleAxisd(x.pose_W.linear() * y.pose_W.linear().transpose()).angle(), 1e-12) << "t = " << t;
+  }
+  // Slower lift than the knots' profile: at the end of takeoff (0.42 s) 68% of the rise, not 90%.
+  EXPECT_LT(b.evaluate(half.takeoff_duration_s).pose_W.translation().z(),
+            a.evaluate(knots.takeoff_duration_s).pose_W.translation().z() - 0.04);
+  SwingFootConfig bad;
+  bad.swing_height_profile = "fast";
+  EXPECT_EQ(thrownMessage([&] { SwingFootTrajectory(pose(0, 0, 0), pose(0.2, 0, 0), kSingleSupport, 0.1, bad); }),
+            "SwingFootTrajectory: swing_height_profile = fast (expected knots or half_swing)");
 }
 
 // Takeoff offset and pitch: at the end of the takeoff phase the sole has moved by the offset

@@ -1,6 +1,7 @@
 // Whole-body IK (Sec. III-D) against independent computations: the closed-form response of the
 // tracking law, brute-force joint-limit checks, the weighted-average equilibrium of two conflicting
 // tasks, finite differences of J v for J̇ v, and the HRP-4 CoM-shift claim of the brief.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -417,6 +418,62 @@ TEST(WholeBodyIk, Hrp4ShiftsItsComSidewaysWithFeetFixed) {
   EXPECT_LT(worst_foot_m, 0.001);
   EXPECT_LT(worst_foot_rad, 0.001);
   EXPECT_EQ(ik.failureCount(), 0);
+}
+
+// The CoM task restricted to the legs and the floating base (paper's code): the columns it may
+// use are exactly the base and the twelve joints from the root to the soles, and with the feet
+// fixed and the posture target at the start, a sideways CoM shift leaves the neck and arm joints
+// where they started (the chest joints serve the chest task, which the base's motion disturbs)
+// while the CoM still reaches its target. On "all" the arms help.
+TEST(WholeBodyIk, ComTaskOnLegsLeavesUpperBodyJointsAlone) {
+  const RobotModel model = loadRobotModel(kHrp4Urdf);
+  Configuration q0(model);
+  q0.base_position_W = Eigen::Vector3d(0.0, 0.0, 0.75);
+  q0.joints_rad = readHalfSitting(model);
+  const std::vector<std::string> legs = {"R_HIP_Y", "R_HIP_R", "R_HIP_P", "R_KNEE_P", "R_ANKLE_P", "R_ANKLE_R",
+                                         "L_HIP_Y", "L_HIP_R", "L_HIP_P", "L_KNEE_P", "L_ANKLE_P", "L_ANKLE_R"};
+  double upper_body_motion_rad[2] = {0.0, 0.0};
+  for (int mode = 0; mode < 2; ++mode) {
+    IkConfig config;
+    config.com_joints = mode == 0 ? "legs" : "all";
+    WholeBodyIk ik(model, config, q0);
+    if (mode == 0) {
+      Eigen::VectorXd expected = Eigen::VectorXd::Zero(model.numVelocities());
+      expected.head<6>().setOnes();
+      for (const std::string& name : legs) expected[6 + model.jointIndex(name)] = 1.0;
+      EXPECT_EQ(ik.com().active_columns, expected);
+    }
+    const Eigen::Isometry3d L0 = eePose(ik, ik.leftFoot().frame);
+    const Eigen::Isometry3d R0 = eePose(ik, ik.rightFoot().frame);
+    ik.setFootContact(Foot::kLeft, L0, Vector6d::Zero(), false);
+    ik.setFootContact(Foot::kRight, R0, Vector6d::Zero(), false);
+    const Eigen::Vector3d com_target = centerOfMass(ik.kinematics()) + Eigen::Vector3d(0.0, 0.03, 0.0);
+    ik.com().target_position_W = com_target;
+    for (int k = 0; k < 200; ++k) ASSERT_EQ(ik.solve(), IkStatus::kSolved) << "cycle " << k;
+    EXPECT_LT((centerOfMass(ik.kinematics()) - com_target).norm(), 0.002) << config.com_joints;
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const std::string& name = model.joints[j].name;
+      if (std::find(legs.begin(), legs.end(), name) != legs.end() || name.rfind("CHEST_", 0) == 0) continue;
+      upper_body_motion_rad[mode] =
+          std::max(upper_body_motion_rad[mode], std::abs(ik.configuration().joints_rad[j] - q0.joints_rad[j]));
+    }
+  }
+  // Zero up to the solver's round-off: nothing but the posture task (at rest on its target) and
+  // the regularization acts on the neck and arms.
+  EXPECT_LT(upper_body_motion_rad[0], 1e-9);
+  EXPECT_GT(upper_body_motion_rad[1], 1e-4);
+}
+
+TEST(WholeBodyIk, RejectsAnUnknownComJointSet) {
+  const RobotModel model = armModel();
+  IkConfig config = armConfig();
+  config.com_joints = "arms";
+  try {
+    WholeBodyIk ik(model, config, armStart(model));
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "WholeBodyIk: com_joints = arms (expected all or legs)");
+  }
 }
 
 }  // namespace
