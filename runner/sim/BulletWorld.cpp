@@ -338,10 +338,7 @@ void BulletWorld::applyMotorTargets(const Eigen::VectorXd& targets_rad) {
 
 void BulletWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
   if (realistic()) {
-    for (int j = 0; j < sim_model_.numJoints(); ++j) {
-      const auto& joint = sim_model_.joints[j];
-      impl_->commanded_targets[j] = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
-    }
+    clampToJointLimits(sim_model_, targets_rad, impl_->commanded_targets);
     return;
   }
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
@@ -360,7 +357,7 @@ void BulletWorld::step() {
   }
   for (size_t i = 0; i < pushes_.size(); ++i) {
     const Push& p = pushes_[i];
-    if (time_s_ + 1e-12 < p.time_s || time_s_ + 1e-12 >= p.time_s + p.duration_s) continue;
+    if (!p.activeAt(time_s_)) continue;
     const int b = push_bodies_[i];
     if (b == 0) w.body->addBaseForce(toBt(p.force_W()));
     else w.body->addLinkForce(b - 1, toBt(p.force_W()));
@@ -371,14 +368,8 @@ void BulletWorld::step() {
 }
 
 void BulletWorld::setPushes(const std::vector<Push>& pushes) {
-  std::vector<int> bodies;
-  for (const Push& p : pushes) {
-    const int b = sim_model_.bodyIndex(p.link);
-    if (b < 0) throw std::invalid_argument("setPushes: link '" + p.link + "' is not a body of the simulated robot");
-    bodies.push_back(b);
-  }
+  push_bodies_ = pushBodies(sim_model_, pushes);
   pushes_ = pushes;
-  push_bodies_ = bodies;
 }
 
 void BulletWorld::updateAnkleDeflections() {

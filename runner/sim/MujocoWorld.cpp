@@ -299,23 +299,19 @@ void MujocoWorld::reset(const Configuration& q) {
 
 void MujocoWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
   Impl& w = *impl_;
+  if (realistic()) {
+    clampToJointLimits(sim_model_, targets_rad, w.commanded_targets);
+    return;
+  }
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
     const auto& joint = sim_model_.joints[j];
-    const double target = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
-    if (realistic()) w.commanded_targets[j] = target;
-    else w.d->ctrl[w.actuator[j]] = target;
+    w.d->ctrl[w.actuator[j]] = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
   }
 }
 
 void MujocoWorld::setPushes(const std::vector<Push>& pushes) {
-  std::vector<int> bodies;
-  for (const Push& p : pushes) {
-    const int b = sim_model_.bodyIndex(p.link);
-    if (b < 0) throw std::invalid_argument("setPushes: link '" + p.link + "' is not a body of the simulated robot");
-    bodies.push_back(b);
-  }
+  push_bodies_ = pushBodies(sim_model_, pushes);
   pushes_ = pushes;
-  push_bodies_ = bodies;
 }
 
 void MujocoWorld::step() {
@@ -328,7 +324,7 @@ void MujocoWorld::step() {
   mju_zero(w.d->xfrc_applied, 6 * w.m->nbody);
   for (size_t i = 0; i < pushes_.size(); ++i) {
     const Push& p = pushes_[i];
-    if (time_s_ + 1e-12 < p.time_s || time_s_ + 1e-12 >= p.time_s + p.duration_s) continue;
+    if (!p.activeAt(time_s_)) continue;
     mjtNum* f = w.d->xfrc_applied + 6 * w.body_id[push_bodies_[i]];
     f[0] += p.force_x_n;
     f[1] += p.force_y_n;

@@ -20,6 +20,8 @@ struct Push {
   std::string link = "body";  // a body of the simulated robot (URDF link name)
 
   Eigen::Vector3d force_W() const { return {force_x_n, force_y_n, force_z_n}; }
+  // Whether a physics step starting at t_s [s] applies it (1e-12 s of round-off tolerated).
+  bool activeAt(double t_s) const { return t_s + 1e-12 >= time_s && t_s + 1e-12 < time_s + duration_s; }
 };
 
 template <class V>

@@ -93,6 +93,12 @@ class SimWorld {
   virtual Eigen::Vector3d engineCom_W() const = 0;
 };
 
+// Shared by the engines. The body index in `sim_model` of each push's link; throws
+// std::invalid_argument naming a link that is not a body.
+std::vector<int> pushBodies(const RobotModel& sim_model, const std::vector<Push>& pushes);
+// `targets_rad` clamped to the joints' limits, into `out` (sized to the joints). Allocates nothing.
+void clampToJointLimits(const RobotModel& sim_model, const Eigen::VectorXd& targets_rad, Eigen::VectorXd& out);
+
 // The world of `scene.engine` ("bullet" or "mujoco"), with the arguments of BulletWorld's
 // constructor. Throws std::invalid_argument for another engine name.
 std::unique_ptr<SimWorld> makeSimWorld(const std::string& urdf_path, const SceneConfig& scene,

@@ -22,18 +22,12 @@
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/SweepCommand.h"
 #include "stabilizer/Kinematics.h"
+#include "tests/integration/EngineScenes.h"
 
 namespace stairlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-SceneConfig flatScene(const std::string& engine) {
-  SceneConfig s;
-  s.num_steps = 0;
-  s.engine = engine;
-  return s;
-}
 
 class Engines : public testing::TestWithParam<std::string> {};
 

@@ -17,6 +17,7 @@
 #include "runner/sim/Stand.h"
 #include "stabilizer/Pendulum.h"
 #include "stabilizer/StancePosture.h"
+#include "tests/integration/EngineScenes.h"
 
 namespace stairlab {
 namespace {
@@ -27,12 +28,6 @@ SceneConfig flatScene(double physics_rate_hz = 1000.0) {
   readYaml(loadYamlFile(path), s, path, "scene");
   s.physics_rate_hz = physics_rate_hz;
   return s;
-}
-
-PlantConfig realisticPlant() {
-  PlantConfig p;
-  p.model = PlantModel::kRealistic;
-  return p;
 }
 
 PlantConfig noiselessPlant() {

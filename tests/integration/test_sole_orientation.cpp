@@ -20,24 +20,12 @@
 #include "runner/sim/SimWorld.h"
 #include "runner/sim/TraceRow.h"
 #include "stabilizer/WalkingController.h"
+#include "tests/integration/EngineScenes.h"
 
 namespace stairlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-SceneConfig flatScene(const std::string& engine) {
-  SceneConfig s;
-  s.num_steps = 0;
-  s.engine = engine;
-  return s;
-}
-
-PlantConfig realisticPlant() {
-  PlantConfig p;
-  p.model = PlantModel::kRealistic;
-  return p;
-}
 
 class SoleOrientation : public testing::TestWithParam<std::string> {
  protected:
