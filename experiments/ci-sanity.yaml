@@ -9,7 +9,7 @@ gait:
   footsteps: stairs
 stabilizer:
   ik:
-    pelvis_weight: 10    # the paper's (and the default); see paper-airbus-staircase.yaml
+    pelvis_weight: 100   # the paper's code's (and the default); see paper-airbus-staircase.yaml
 simulation:
   duration_s: 8.0        # the 7.4 s plan and 0.6 s on the landing
 sweep:

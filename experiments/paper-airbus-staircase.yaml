@@ -12,12 +12,12 @@ gait:
   single_support_s: 1.4
   double_support_s: 0.2
   swing_height_m: 0.24
+  swing_height_profile: half_swing   # the paper's code's rest-to-rest law (the default)
 stabilizer:
   ik:
-    # The paper's pelvis-upright weight (the default; the paper's code has 100). With the paper's
-    # code's swing (takeoff offset and pitch, gait.takeoff_*) it climbs 0.12-0.185 m rises; with
-    # a flat sole lifted straight up it fell on 0.15 m (base_tilt, 5 of 10 steps).
-    pelvis_weight: 10
+    # The paper's code's pelvis-upright weight (the default; the paper's text prints 10, with
+    # which the IK leans the root link back on stairs: README, "The controller").
+    pelvis_weight: 100
   dcm:
     kp: 5                    # Hz
     ki: 20                   # Hz

@@ -16,10 +16,9 @@ gait:
   swing_height_m: 0.24
 stabilizer:
   ik:
-    # The paper's pelvis-upright weight (the default; the paper's code has 100). With the paper's
-    # code's swing (takeoff offset and pitch, gait.takeoff_*) it climbs 0.12-0.185 m rises; with
-    # a flat sole lifted straight up it fell on 0.15 m (base_tilt, 5 of 10 steps).
-    pelvis_weight: 10
+    # The paper's code's pelvis-upright weight (the default; the paper's text prints 10, with
+    # which the IK leans the root link back on stairs: README, "The controller").
+    pelvis_weight: 100
   admittance:
     com_x: 20
     com_y: 10

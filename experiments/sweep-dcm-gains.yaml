@@ -8,7 +8,7 @@ gait:
   footsteps: stairs
 stabilizer:
   ik:
-    pelvis_weight: 10    # the paper's (and the default); see paper-airbus-staircase.yaml
+    pelvis_weight: 100   # the paper's code's (and the default); see paper-airbus-staircase.yaml
 sweep:
   mode: grid
   parameters:

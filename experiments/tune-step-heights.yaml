@@ -14,7 +14,7 @@ gait:
   swing_height_m: 0.24
 stabilizer:
   ik:
-    pelvis_weight: 10
+    pelvis_weight: 100   # the paper's code's (and the default)
 tune:
   objective:
     metric: dcm_error_rms_m

@@ -20,7 +20,7 @@ void AttitudeEstimator::rotateBy(const Eigen::Vector3d& angular_velocity_rad_s, 
 
 void AttitudeEstimator::reset() {
   orientation_W_.setIdentity();
-  gyro_bias_rad_s_.setZero();
+  gyro_bias_rad_s_ = calibrated_gyro_bias_rad_s_;
   initialised_ = false;
   accelerometer_used_ = false;
 }

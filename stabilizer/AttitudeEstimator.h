@@ -52,14 +52,19 @@ struct ImuSample {
 //                                               | |a| − |a_exp + g e_z| | > gate), normalized.
 // The samples of update k are taken at t_k and ω_k stands for the rate over [t_(k−1), t_k]: the
 // result is the attitude at t_k. e is orthogonal to v̂, so yaw is never corrected: only roll and
-// pitch are estimates. The first update sets the tilt from the accelerometer alone (zero yaw,
-// zero bias). Allocation-free.
+// pitch are estimates. The first update sets the tilt from the accelerometer alone (zero yaw; the
+// bias estimate starts from the calibrated bias, zero unless set). Allocation-free.
 class AttitudeEstimator {
  public:
   explicit AttitudeEstimator(const AttitudeEstimatorConfig& config = {});
 
-  // Forgets everything: the next update initialises from its accelerometer sample.
+  // Forgets everything but the calibrated bias: the next update initialises its tilt from its
+  // accelerometer sample and its bias estimate from calibratedGyroBias.
   void reset();
+  // The gyro offsets measured before the run (the robot standing still: the mean of its gyro
+  // readings), the bias estimate every reset() starts from [rad/s, IMU frame]. Zero by default.
+  void setCalibratedGyroBias(const Eigen::Vector3d& gyro_bias_rad_s) { calibrated_gyro_bias_rad_s_ = gyro_bias_rad_s; }
+  const Eigen::Vector3d& calibratedGyroBias_rad_s() const { return calibrated_gyro_bias_rad_s_; }
   // Starts from a known orientation (IMU frame in W) and bias (IMU frame) [rad/s].
   void reset(const Eigen::Quaterniond& orientation_W,
              const Eigen::Vector3d& gyro_bias_rad_s = Eigen::Vector3d::Zero());
@@ -81,6 +86,7 @@ class AttitudeEstimator {
   AttitudeEstimatorConfig config_;
   Eigen::Quaterniond orientation_W_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro_bias_rad_s_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d calibrated_gyro_bias_rad_s_ = Eigen::Vector3d::Zero();
   bool initialised_ = false;
   bool accelerometer_used_ = false;
 };

@@ -156,6 +156,8 @@ class DcmObserver {
   // Estimated configuration of the last update (base pose and encoder angles).
   const Configuration& configuration() const { return configuration_; }
   const AttitudeEstimator& attitudeEstimator() const { return attitude_; }
+  // The gyro offsets measured standing still before the run: the attitude filter's starting bias.
+  void setCalibratedGyroBias(const Eigen::Vector3d& gyro_bias_rad_s) { attitude_.setCalibratedGyroBias(gyro_bias_rad_s); }
 
  private:
   const RobotModel& model_;

@@ -34,7 +34,7 @@ struct SwingFootConfig {
   // rest-to-rest quintic from the takeoff height to the apex over the first half of the single
   // support and one down to the landing height over the second half, the ratios unused (the
   // paper's code, lipm_walking_controller SwingFoot: z independent of the takeoff phase).
-  std::string swing_height_profile = "knots";
+  std::string swing_height_profile = "half_swing";
 };
 
 template <class V>

@@ -1,6 +1,6 @@
 // Touchdown of the swing foot detected from the sensors, as the paper's code does: the sole
 // within a distance of its planned contact and the foot's sensed vertical force above a
-// threshold, once the first part of single support is over. The controller ends single support
+// threshold, in the last third of single support (the code's window). The controller ends single support
 // on it instead of waiting for the timed end, so an early contact is not pressed on as a swing.
 #pragma once
 
@@ -11,9 +11,9 @@
 namespace stairlab {
 
 struct TouchdownConfig {
-  double touchdown_distance_m = 0.03;   // controller-facts: sole within 3 cm of its target
+  double touchdown_distance_m = 0.03;   // controller-facts: sole within 3 cm of its target, per axis
   double touchdown_force_n = 50.0;      // controller-facts: F_z > 50 N
-  double touchdown_min_progress = 1.0 / 3.0;  // controller-facts: after the first third of SS
+  double touchdown_min_progress = 2.0 / 3.0;  // controller-facts: only in the last third of SS
   // Window after a touchdown over which its vertical force peak is taken (project choice: the
   // impact of a 39 kg robot's foot is over within tens of ms; 0.1 s is the paper's landing phase).
   double touchdown_force_window_s = 0.1;
@@ -23,7 +23,7 @@ struct TouchdownConfig {
 template <class V>
 void visitFields(TouchdownConfig& c, V&& v) {
   v("touchdown_distance_m", c.touchdown_distance_m,
-    FieldInfo{"m", positive(1.0), "touchdown: the sole within this distance of its planned contact"});
+    FieldInfo{"m", positive(1.0), "touchdown: the sole within this distance of its planned contact on each axis"});
   v("touchdown_force_n", c.touchdown_force_n,
     FieldInfo{"N", nonNegative(1e4), "touchdown: and the foot's sensed vertical force above this"});
   v("touchdown_min_progress", c.touchdown_min_progress,
@@ -42,7 +42,8 @@ struct TouchdownInput {
   double vertical_force_n = 0.0;                           // sensed, ground on the foot [N]
 };
 
-// True when progress >= touchdown_min_progress, ‖sole − target‖ <= touchdown_distance_m and
+// True when progress >= touchdown_min_progress, |sole − target| <= touchdown_distance_m on each
+// axis (the paper's code) and
 // F_z > touchdown_force_n.
 bool touchdownDetected(const TouchdownInput& input, const TouchdownConfig& config);
 

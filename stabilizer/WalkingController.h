@@ -130,6 +130,9 @@ class WalkingController {
 
   // Starts the plan at time 0 with the robot known to be at rest in configuration q.
   void reset(const Configuration& q);
+  // The gyro offsets the robot measured standing still before the run [rad/s, IMU frame]: the DCM
+  // observer's attitude filter starts its bias estimate from them at every reset().
+  void setCalibratedGyroBias(const Eigen::Vector3d& gyro_bias_rad_s) { observer_.setCalibratedGyroBias(gyro_bias_rad_s); }
   // One control period: returns the joint position targets (model joint order).
   const Eigen::VectorXd& step(const ControllerInput& input);
 

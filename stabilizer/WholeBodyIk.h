@@ -40,12 +40,14 @@ struct IkConfig {
   // Generalized velocities the CoM task may move: "all" (every joint), or "legs": the floating base
   // and the joints on the chains from the root to the two sole frames, as the paper's code
   // (lipm_walking_controller, com active_joints = Root + the twelve leg joints).
-  std::string com_joints = "all";
+  std::string com_joints = "legs";
   double swing_foot_weight = 500.0;
   double swing_foot_stiffness = 2000.0;
   double chest_weight = 100.0;                   // on the three angular axes
   double chest_stiffness = 10.0;
-  double pelvis_weight = 10.0;                   // on the three angular axes
+  // Every released version of the paper's code uses 100 (the paper's text prints 10, with which
+  // the base rotation is the IK's cheapest lever and the root link leans back on stairs).
+  double pelvis_weight = 100.0;                  // on the three angular axes
   double pelvis_stiffness = 10.0;
   double posture_weight = 10.0;                  // per joint
   double posture_stiffness = 1.0;

@@ -383,6 +383,11 @@ void BulletWorld::updateAnkleDeflections() {
   }
 }
 
+Eigen::Vector3d BulletWorld::calibratedGyroBias(double reading_period_s) const {
+  if (!realistic()) return Eigen::Vector3d::Zero();
+  return impl_->sensor_chain.gyroCalibration(noise_.noise_seed, reading_period_s);
+}
+
 Eigen::Vector3d BulletWorld::ankleDeflection(bool left) const {
   const Impl& w = *impl_;
   if (w.bushes.empty()) return Eigen::Vector3d::Zero();

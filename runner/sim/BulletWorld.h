@@ -46,6 +46,7 @@ class BulletWorld : public SimWorld {
   const SensorReadings& sensors() const override { return sensors_; }
   const PlantConfig& plant() const override { return plant_; }
   bool realistic() const override { return plant_.model == PlantModel::kRealistic; }
+  Eigen::Vector3d calibratedGyroBias(double reading_period_s) const override;
   // Realistic plant with ankle flexibility: deflection of a foot's bush from rest, as a rotation
   // vector in its sole axes [rad], and the torque −K θ − D θ̇ of the ankle on the foot through it
   // [N m] (zero vectors otherwise).

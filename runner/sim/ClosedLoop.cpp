@@ -56,6 +56,7 @@ struct LoopRig {
         physics_per_control(std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())))) {
     world.reset(q0);
     world.setPushes(setup.plant.pushes);
+    controller.setCalibratedGyroBias(world.calibratedGyroBias(setup.control_period_s));
     controller.reset(q0);
   }
   LoopRig(const LoopRig&) = delete;

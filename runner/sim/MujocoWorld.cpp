@@ -339,6 +339,11 @@ void MujocoWorld::step() {
 }
 
 // As BulletWorld's: the foot's rotation from its rest pose on the ankle, as a rotation vector.
+Eigen::Vector3d MujocoWorld::calibratedGyroBias(double reading_period_s) const {
+  if (!realistic()) return Eigen::Vector3d::Zero();
+  return impl_->sensor_chain.gyroCalibration(noise_.noise_seed, reading_period_s);
+}
+
 Eigen::Vector3d MujocoWorld::ankleDeflection(bool left) const {
   if (!impl_->has_bush) return Eigen::Vector3d::Zero();
   const int foot = left ? impl_->left_foot_body : impl_->right_foot_body;

@@ -38,6 +38,7 @@ class MujocoWorld : public SimWorld {
   const GroundTruth& truth() const override { return truth_; }
   const PlantConfig& plant() const override { return plant_; }
   bool realistic() const override { return plant_.model == PlantModel::kRealistic; }
+  Eigen::Vector3d calibratedGyroBias(double reading_period_s) const override;
   Eigen::Vector3d ankleDeflection(bool left) const override;
   Eigen::Vector3d ankleBushTorque(bool left) const override;
   const RobotModel& simModel() const override { return sim_model_; }

@@ -15,6 +15,17 @@ void RealisticSensorChain::start(const SensorModelConfig& config, double dt_s, c
   filters_primed_ = false;
 }
 
+Eigen::Vector3d RealisticSensorChain::gyroCalibration(std::uint64_t noise_seed, double reading_period_s) const {
+  const long readings = std::lround(config_.gyro_calibration_s / reading_period_s);
+  if (readings <= 0) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (long k = 1; k <= readings; ++k) {
+    const double t = -static_cast<double>(k) * reading_period_s;
+    for (int i = 0; i < 3; ++i) sum[i] += config_.gyro_white_noise_rad_s * gaussianAt(noise_seed, t, i);
+  }
+  return gyro_bias_ + sum / static_cast<double>(readings);
+}
+
 const SensorReadings& RealisticSensorChain::update(SensorReadings& r, double time_s, const SensorNoiseConfig& noise) {
   int channel = 0;
   auto noisy = [&](double sigma) {

@@ -23,6 +23,11 @@ class RealisticSensorChain {
   // velocity and proper acceleration (IMU frame) and orientation; it is overwritten with the noisy
   // reading. Returns the reading of sensor_latency_s ago. Allocates nothing.
   const SensorReadings& update(SensorReadings& truth, double time_s, const SensorNoiseConfig& noise);
+  // The mean gyro reading [rad/s, IMU frame] of the robot standing still (true rate 0) over the
+  // config's gyro_calibration_s before time 0, one reading per reading_period_s: the bias plus the
+  // average of the readings' white noise (drawn at negative times, so no reading of the run
+  // repeats). Zero when gyro_calibration_s is 0.
+  Eigen::Vector3d gyroCalibration(std::uint64_t noise_seed, double reading_period_s) const;
 
  private:
   SensorModelConfig config_;

@@ -28,6 +28,11 @@ struct SensorModelConfig {
   double accel_cutoff_hz = 100.0;         // the accelerometer's anti-aliasing low-pass
   double accel_white_noise_m_s2 = 0.02;
   double accel_bias_m_s2 = 0.05;
+  // Before a run the robot stands still this long while the gyro offsets are averaged, as robots
+  // calibrate their gyros at rest; the controller's attitude filter starts from that mean instead
+  // of zero (project choice, 5 s: the residual is white noise / sqrt(1000 readings at 200 Hz),
+  // about 1e-4 rad/s against the 2e-3 rad/s bias). 0: no calibration.
+  double gyro_calibration_s = 5.0;
 };
 
 template <class V>
@@ -53,6 +58,9 @@ void visitFields(SensorModelConfig& c, V&& v) {
     FieldInfo{"m/s^2", nonNegative(100.0), "standard deviation of the white noise on each accelerometer reading"});
   v("accel_bias_m_s2", c.accel_bias_m_s2,
     FieldInfo{"m/s^2", nonNegative(100.0), "standard deviation of the per-run constant accelerometer bias per axis"});
+  v("gyro_calibration_s", c.gyro_calibration_s,
+    FieldInfo{"s", nonNegative(600.0),
+              "gyro offsets averaged standing still this long before the run; the attitude filter starts from them (0: from zero)"});
 }
 
 // Weight of the new sample in a first-order low-pass of cut-off f over a step dt (exact for a

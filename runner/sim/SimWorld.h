@@ -73,6 +73,9 @@ class SimWorld {
   virtual const GroundTruth& truth() const = 0;
   virtual const PlantConfig& plant() const = 0;
   virtual bool realistic() const = 0;
+  // What a gyro calibration at rest before the run measured, one reading per reading_period_s
+  // (RealisticSensorChain::gyroCalibration); zero on the ideal plant, whose gyro has no bias.
+  virtual Eigen::Vector3d calibratedGyroBias(double reading_period_s) const = 0;
   // Realistic plant with ankle flexibility: deflection of a foot's bush from rest, as a rotation
   // vector in its sole axes [rad], and the torque of the ankle on the foot through it [N m]
   // (zero vectors otherwise).

@@ -24,6 +24,11 @@ Eigen::Matrix3d soleRotation_W(const SimWorld& world, int frame) {
   return world.bodyPose(f.body).linear() * f.X_body_frame.linear();
 }
 
+Eigen::Vector3d solePosition_W(const SimWorld& world, int frame) {
+  const RobotModel::Frame& f = world.simModel().frames[frame];
+  return world.bodyPose(f.body) * f.X_body_frame.translation();
+}
+
 }  // namespace
 
 TraceSoleFrames traceSoleFrames(const RobotModel& sim_model) {
@@ -77,6 +82,11 @@ void fillTraceRow(const ControllerDiagnostics& d, const SimWorld& world, const T
   row.root_roll = std::atan2(R(2, 1), R(2, 2));
   rollPitch(soleRotation_W(world, soles.left), row.left_sole_roll_rad, row.left_sole_pitch_rad);
   rollPitch(soleRotation_W(world, soles.right), row.right_sole_roll_rad, row.right_sole_pitch_rad);
+  const Eigen::Vector3d left_sole = solePosition_W(world, soles.left), right_sole = solePosition_W(world, soles.right);
+  row.left_sole_x_m = left_sole.x();
+  row.left_sole_z_m = left_sole.z();
+  row.right_sole_x_m = right_sole.x();
+  row.right_sole_z_m = right_sole.z();
   row.q_rad = truth_q.joints_rad;
 }
 

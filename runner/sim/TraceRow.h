@@ -33,6 +33,7 @@ struct TraceRow {
   double base_tilt_rad = 0.0, commanded_base_tilt_rad = 0.0;
   double root_x = 0.0, root_y = 0.0, root_z = 0.0, root_roll = 0.0, root_pitch = 0.0, root_yaw = 0.0;
   double left_sole_roll_rad = 0.0, left_sole_pitch_rad = 0.0, right_sole_roll_rad = 0.0, right_sole_pitch_rad = 0.0;
+  double left_sole_x_m = 0.0, left_sole_z_m = 0.0, right_sole_x_m = 0.0, right_sole_z_m = 0.0;
   Eigen::VectorXd tau_nm;  // one column per joint, model order
   Eigen::VectorXd q_rad;   // one column per joint, model order
 };
@@ -92,6 +93,10 @@ void visitFields(R& r, auto&& v) {
     FieldInfo{"rad", interval(-std::numbers::pi, std::numbers::pi), "the same for the right sole, roll"});
   v("right_sole_pitch_rad", r.right_sole_pitch_rad,
     FieldInfo{"rad", interval(-std::numbers::pi / 2, std::numbers::pi / 2), "the same for the right sole, pitch"});
+  v("left_sole_x_m", r.left_sole_x_m, FieldInfo{"m", {}, "left sole frame origin (sole centre, bottom surface), x (truth)"});
+  v("left_sole_z_m", r.left_sole_z_m, FieldInfo{"m", {}, "left sole frame origin, z (truth): on a tread, the tread's height"});
+  v("right_sole_x_m", r.right_sole_x_m, FieldInfo{"m", {}, "the same for the right sole, x"});
+  v("right_sole_z_m", r.right_sole_z_m, FieldInfo{"m", {}, "the same for the right sole, z"});
   v("tau_", r.tau_nm, FieldInfo{"N·m", {}, "motor torque of each joint over the last physics step (truth)"});
   v("q_", r.q_rad, FieldInfo{"rad", {}, "angle of each joint (truth): with the root pose, the robot's configuration for replay"});
 }

@@ -1,6 +1,8 @@
 // Acceptance of the closed loop: HRP-4 in Bullet with the paper's controller and gains climbs the
 // paper's staircase and others, walks on flat ground, and runs are deterministic.
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +45,66 @@ TEST(ClosedLoop, PaperStaircaseWithPaperGainsIsClimbed) {
   EXPECT_GT(m.zmp_error_rms_walking_m, 0.0);
   EXPECT_LE(m.zmp_error_rms_walking_m, m.zmp_error_max_m);
   EXPECT_GT(m.touchdown_force_peak_n, 0.0);
+}
+
+// Issue 18, the seed-13 failure as a regression. Noise seed 13 draws a gyro bias that, uncalibrated,
+// tilts the attitude estimate by a few hundredths of a radian: the observer's DCM is then 5-7 cm off
+// sideways, the right sole rolls onto its outer edge in a stair single support, the left foot hovers
+// 2.5 cm above its tread, touchdown is never detected and the robot falls sideways (base_tilt).
+// With the gyro calibrated at rest before the run (simulation.plant.sensors.gyro_calibration_s, as
+// robots do) it climbs every step.
+TEST(ClosedLoop, NoiseSeed13ClimbsWithTheGyroCalibrated) {
+  expectClimbed(run("paper-airbus-staircase.yaml", {"simulation.noise_seed=13"}));
+  const ClosedLoopMetrics uncalibrated =
+      run("paper-airbus-staircase.yaml", {"simulation.noise_seed=13", "simulation.plant.sensors.gyro_calibration_s=0"});
+  EXPECT_TRUE(uncalibrated.fell == 1 || uncalibrated.steps_completed < uncalibrated.steps_planned);
+}
+
+// Issue 18: with the paper's code's swing height law (half_swing) and pelvis weight 100 the root
+// link stays upright on stairs (it leaned back 0.46 rad with the text's weight 10 and the knots
+// law): on the two-step staircase the commanded and the true base tilt stay under 0.15 rad
+// (measured 0.10-0.12 rad on seeds 0-1, most of it roll in single support), and the touchdown
+// force peak under 1.5x the robot's weight (373 N; 906 N with knots).
+TEST(ClosedLoop, RootLinkStaysUprightOnTwoSteps) {
+  const std::string trace = testing::TempDir() + "upright-trace.csv";
+  const ClosedLoopMetrics m =
+      runClosedLoop([&] {
+        ClosedLoopSetup s = closedLoopSetup(loadExperiment(experiment("paper-airbus-staircase.yaml"), {"scene.num_steps=2"}));
+        s.trace_path = trace;
+        return s;
+      }());
+  expectClimbed(m);
+  EXPECT_LT(m.touchdown_force_peak_n, 1.5 * 373.0);
+  std::ifstream in(trace);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  for (std::stringstream ss(header); ss.good();) {
+    std::string name;
+    std::getline(ss, name, ',');
+    names.push_back(name);
+  }
+  const auto column = [&](const char* name) {
+    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const int tilt = column("base_tilt_rad"), commanded = column("commanded_base_tilt_rad");
+  ASSERT_LT(tilt, static_cast<int>(names.size()));
+  ASSERT_LT(commanded, static_cast<int>(names.size()));
+  double max_tilt = 0.0, max_commanded = 0.0;
+  int rows = 0;
+  for (std::string line; std::getline(in, line); ++rows) {
+    std::vector<std::string> cells;
+    for (std::stringstream ss(line); ss.good();) {
+      std::string cell;
+      std::getline(ss, cell, ',');
+      cells.push_back(cell);
+    }
+    max_tilt = std::max(max_tilt, std::stod(cells[tilt]));
+    max_commanded = std::max(max_commanded, std::stod(cells[commanded]));
+  }
+  EXPECT_GT(rows, 1000);
+  EXPECT_LT(max_tilt, 0.15);
+  EXPECT_LT(max_commanded, 0.15);
 }
 
 // Where the observer puts each landed sole (the swing sole at the end of its single support),

@@ -127,8 +127,8 @@ TEST(ExperimentConfig, DefaultsAreThePapersGains) {
     EXPECT_EQ(c->simulation.seed, 0u);
   }
   // The file writes the defaults out: every stabilizer leaf agrees, the pelvis-upright weight too
-  // (the paper's 10).
-  EXPECT_EQ(defaults.stabilizer.ik.pelvis_weight, 10.0);
+  // (the paper's code's 100; its text prints 10).
+  EXPECT_EQ(defaults.stabilizer.ik.pelvis_weight, 100.0);
   const auto a = flattenedParameters(defaults), b = flattenedParameters(file);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i)
@@ -137,14 +137,16 @@ TEST(ExperimentConfig, DefaultsAreThePapersGains) {
     }
 }
 
-// Every shipped experiment uses the paper's pelvis-upright weight (issue 9: the stair experiments
-// needed the paper's code's 100 while the swing foot was lifted flat).
-TEST(ExperimentConfig, ShippedExperimentsUseThePaperPelvisWeight) {
+// Every shipped experiment uses the paper's code's pelvis-upright weight and swing height law
+// (issue 18: with the text's 10 and the knots law the root link leaned back 0.46 rad on stairs).
+TEST(ExperimentConfig, ShippedExperimentsUseThePaperCodesPelvisWeightAndSwingLaw) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(STAIRLAB_SOURCE_DIR) + "/experiments")) {
     if (entry.path().extension() != ".yaml") continue;
     SCOPED_TRACE(entry.path().string());
-    EXPECT_EQ(loadExperiment(entry.path().string(), {}).stabilizer.ik.pelvis_weight, 10.0);
+    const auto config = loadExperiment(entry.path().string(), {});
+    EXPECT_EQ(config.stabilizer.ik.pelvis_weight, 100.0);
+    EXPECT_EQ(config.gait.swing.swing_height_profile, "half_swing");
     ++files;
   }
   EXPECT_GE(files, 7);

@@ -213,6 +213,33 @@ TEST_F(RealisticPlant, NoiseIsSeeded) {
   EXPECT_GT((a[150] - c[150]).norm(), 1e-3);
 }
 
+// The gyro calibration at rest: with no white noise it is the per-run bias, the same for every
+// reading period (the standing robot's own sway, ~0.004 rad/s here, is not part of it: the
+// calibration models a robot held still); with noise the residual shrinks as
+// sigma / sqrt(readings): 5 s of 200 Hz readings, sigma 0.003 rad/s, residual sd 9.5e-5 rad/s per
+// axis, bounded at 5 sd. Zero on the ideal plant and with 0 s.
+TEST_F(RealisticPlant, GyroCalibrationMeasuresTheBias) {
+  SensorNoiseConfig noise;
+  noise.noise_seed = 13;
+  PlantConfig quiet = realisticPlant();
+  quiet.sensors.gyro_white_noise_rad_s = 0.0;
+  BulletWorld world(defaultUrdfPath(), flatScene(), noise, {}, {}, quiet);
+  world.reset(q0);
+  const Eigen::Vector3d calibrated = world.calibratedGyroBias(0.005);
+  EXPECT_GT(calibrated.norm(), 1e-4);  // a bias of 0.002 rad/s per axis is drawn
+  EXPECT_EQ(world.calibratedGyroBias(0.001), calibrated);
+  BulletWorld noisy(defaultUrdfPath(), flatScene(), noise, {}, {}, realisticPlant());
+  EXPECT_LT((noisy.calibratedGyroBias(0.005) - calibrated).cwiseAbs().maxCoeff(), 5 * 0.003 / std::sqrt(1000.0));
+  PlantConfig uncalibrated = realisticPlant();
+  uncalibrated.sensors.gyro_calibration_s = 0.0;
+  EXPECT_EQ(BulletWorld(defaultUrdfPath(), flatScene(), noise, {}, {}, uncalibrated).calibratedGyroBias(0.005),
+            Eigen::Vector3d::Zero());
+  PlantConfig ideal;
+  ideal.model = PlantModel::kIdeal;
+  EXPECT_EQ(BulletWorld(defaultUrdfPath(), flatScene(), noise, {}, {}, ideal).calibratedGyroBias(0.005),
+            Eigen::Vector3d::Zero());
+}
+
 // A push changes the robot's momentum by F T: in the air, with the servos holding the posture,
 // the CoM drifts along x by (F / M) T (t_end − T / 2) after a push of length T from t = 0.
 TEST_F(RealisticPlant, PushMovesTheCentreOfMassByItsImpulse) {

@@ -94,7 +94,7 @@ TEST(SwingFootTrajectory, DefaultsAreTheControllerNumbers) {
   SwingFootConfig mutable_config;
   visitFields(mutable_config, [&](const char* key, auto&, const FieldInfo&) { keys.insert(key); });
   EXPECT_EQ(keys.size(), 10u);
-  EXPECT_EQ(config.swing_height_profile, "knots");
+  EXPECT_EQ(config.swing_height_profile, "half_swing");  // the paper's code's rest-to-rest law
   // controller-facts: takeoff offset −3 cm right, −2 cm left, takeoff pitch 0.6 rad right.
   EXPECT_EQ(config.takeoff_offset_right_m, -0.03);
   EXPECT_EQ(config.takeoff_offset_left_m, -0.02);
@@ -198,20 +198,24 @@ TEST(SwingFootTrajectory, ContinuousAcrossKnots) {
 }
 
 // Paper, Sec. IV-B: "the apex of swing foot trajectories for each step is set to 24 cm", here
-// above the lower contact: reached exactly at the apex knot and never exceeded.
+// above the lower contact: reached exactly at the apex (the apex knot for knots, half the single
+// support for half_swing) and never exceeded.
 TEST(SwingFootTrajectory, ApexIsSwingHeightAboveTheLowerContact) {
   const double h = GaitConfig{}.swing_height_m;
   const struct {
     double z0, z1;
   } steps[] = {{0.0, 0.185}, {0.185, 0.0}, {0.3, 0.3}, {0.555, 0.74}};
+  for (const char* profile : {"knots", "half_swing"})
   for (const auto& step : steps) {
-    SCOPED_TRACE("z0 = " + std::to_string(step.z0) + ", z1 = " + std::to_string(step.z1));
+    SCOPED_TRACE(std::string(profile) + ": z0 = " + std::to_string(step.z0) + ", z1 = " + std::to_string(step.z1));
+    SwingFootConfig config;
+    config.swing_height_profile = profile;
     const SwingFootTrajectory trajectory(pose(0, 0, step.z0), pose(0.24, 0, step.z1),
-                                         kSingleSupport, h);
+                                         kSingleSupport, h, config);
     const double apex = std::min(step.z0, step.z1) + h;
+    const double t_apex = profile == std::string("knots") ? trajectory.knotTimes_s()[2] : 0.5 * kSingleSupport;
     EXPECT_NEAR(trajectory.apexHeight_W_m(), apex, kExactTol);
-    EXPECT_NEAR(trajectory.evaluate(trajectory.knotTimes_s()[2]).pose_W.translation().z(), apex,
-                kExactTol);
+    EXPECT_NEAR(trajectory.evaluate(t_apex).pose_W.translation().z(), apex, kExactTol);
     double z_max = -1.0;
     for (double t = 0.0; t <= kSingleSupport; t += 1e-4) {
       z_max = std::max(z_max, trajectory.evaluate(t).pose_W.translation().z());
@@ -261,9 +265,10 @@ TEST(SwingFootTrajectory, VerticalTakeoffAndLanding) {
 // the staircase of StairGeometry: wherever its toe is past riser j, its bottom is above tread j.
 // While it straddles a riser, it passes at least kNosingClearance above that nosing.
 void expectClearsStairs(const StairGeometry& stairs, const GaitConfig& gait) {
-  constexpr double kNosingClearance = 0.03;  // design margin of the default ratios [m]
+  constexpr double kNosingClearance = 0.03;  // design margin of the knots profile's ratios [m]
   const FootstepPlan plan = makeStairPlan(stairs, gait);
-  const SwingFootConfig config;
+  SwingFootConfig config;
+  config.swing_height_profile = "knots";  // half_swing: ShapedAirbusSwingsClearTheNosings
   for (int i = 1; i <= plan.numSteps(); ++i) {
     SCOPED_TRACE("step " + std::to_string(i));
     const Contact& from = plan.contacts[i - 1];
@@ -351,6 +356,7 @@ TEST(SwingFootTrajectory, ShapedAirbusSwingsClearTheNosings) {
 TEST(SwingFootTrajectory, HalfSwingHeightIsTheRestToRestQuinticOfEachHalf) {
   const double z0 = 0.0, z1 = 0.185, apex = z0 + 0.24;
   SwingFootConfig knots, half;
+  knots.swing_height_profile = "knots";
   half.swing_height_profile = "half_swing";
   half.takeoff_height_ratio = 0.3;  // unused by half_swing
   const SwingFootShape shape{-0.03, 0.6, 0.0};
@@ -369,6 +375,14 @@ TEST(SwingFootTrajectory, HalfSwingHeightIsTheRestToRestQuinticOfEachHalf) {
     EXPECT_NEAR((x.pose_W.translation() - y.pose_W.translation()).head<2>().norm(), 0.0, kExactTol) << "t = " << t;
     EXPECT_LT(Eigen::AngleAxisd(x.pose_W.linear() * y.pose_W.linear().transpose()).angle(), 1e-12) << "t = " << t;
   }
+  // The foot lands and takes off at rest vertically: zero vertical velocity and acceleration at
+  // t = 0 and t = T (the default law's point: no downward speed at touchdown, no takeoff kick).
+  for (double t : {0.0, kSingleSupport}) {
+    const SwingFootState x = b.evaluate(t);
+    EXPECT_NEAR(x.velocity_W.z(), 0.0, 1e-12) << "t = " << t;
+    EXPECT_NEAR(x.acceleration_W.z(), 0.0, 1e-9) << "t = " << t;
+  }
+  EXPECT_NEAR(b.evaluate(kSingleSupport).pose_W.translation().z(), z1, kExactTol);
   // Slower lift than the knots' profile: at the end of takeoff (0.42 s) 68% of the rise, not 90%.
   EXPECT_LT(b.evaluate(half.takeoff_duration_s).pose_W.translation().z(),
             a.evaluate(knots.takeoff_duration_s).pose_W.translation().z() - 0.04);

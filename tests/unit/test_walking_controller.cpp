@@ -155,9 +155,9 @@ TEST(WalkingController, TouchdownOnARaisedTreadSwitchesPhaseEarly) {
   const RaisedTreadRun on = runOnRaisedTread(f, true);
   ASSERT_GT(on.touchdown_time_s, 0.0) << "no touchdown detected";
   // The sole meets the raised tread during the landing phase (a 2.75 cm descent in 0.1 s): tens
-  // of ms before the plan's landing, and after the first third of single support.
+  // of ms before the plan's landing, and in the last third of single support.
   EXPECT_LT(on.touchdown_time_s, on.planned_landing_s - 0.01);
-  EXPECT_GT(on.touchdown_time_s, on.planned_landing_s - 1.4 * (2.0 / 3.0));
+  EXPECT_GT(on.touchdown_time_s, on.planned_landing_s - 1.4 / 3.0);
   EXPECT_GE(on.landed_foot_target_n, StabilizerConfig{}.wrench.min_pressure_n - 1e-6);
   EXPECT_EQ(on.touchdowns, 1);
 

@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Pastes the generated key and output tables into README.md in place of the old ones.
+
+The tests ReadmeKeyTablesAreTheFieldLists and ReadmeTablesAreGeneratedFromTheLists compare them:
+run this after adding or changing a key or an output field.
+  python3 scripts/readme_tables.py [build/stairlab]
+"""
+import subprocess
+import sys
+from pathlib import Path
+
+
+def replace_block(readme: str, block: str) -> str:
+    lines = block.rstrip("\n").split("\n")
+    first, last = lines[0], lines[-1]
+    start = readme.find(first + "\n")
+    if start < 0:
+        sys.exit(f"README.md: no line {first!r} to start the generated block at")
+    # The old block ends at its own last table row: the first line after `start` that opens a
+    # different section (a heading that the new block does not contain) or non-table prose.
+    heads = {l for l in lines if l.startswith("#")}
+    pos = start
+    end = start
+    rest = readme[start:].split("\n")
+    offset = start
+    for line in rest:
+        if line.startswith("#") and line not in heads:
+            break
+        if line and not line.startswith("|") and not line.startswith("#"):
+            break
+        offset += len(line) + 1
+        if line.startswith("|"):
+            end = offset
+    return readme[:start] + block.rstrip("\n") + "\n" + readme[end:]
+
+
+def main() -> None:
+    binary = sys.argv[1] if len(sys.argv) > 1 else "build/stairlab"
+    readme_path = Path(__file__).resolve().parent.parent / "README.md"
+    readme = readme_path.read_text()
+    for command in ("keys", "outputs"):
+        block = subprocess.run([binary, command, "--markdown"], check=True, capture_output=True, text=True).stdout
+        readme = replace_block(readme, block)
+    readme_path.write_text(readme)
+
+
+if __name__ == "__main__":
+    main()
