@@ -118,7 +118,8 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   }
   Configuration truth_q(rig.model);
   const TraceSoleFrames soles = traceSoleFrames(world.simModel());
-  MetricsAccumulator metrics(rig.model, rig.plan, world, control_steps, rig.physics_per_control);
+  MetricsAccumulator metrics(rig.model, rig.plan, world, control_steps, setup.control_period_s,
+                             rig.physics_per_control);
   const FallDetector fall_detector(setup.scene);
   std::string fall_reason;
   ControllerInput input;

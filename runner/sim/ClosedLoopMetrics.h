@@ -29,6 +29,8 @@ struct ClosedLoopMetrics {
   double zmp_offset_rms_m = 0.0;
   double dcm_error_rms_walking_m = 0.0;
   double zmp_error_rms_walking_m = 0.0;
+  double dcm_error_hf_rms_m = 0.0;
+  double dcm_error_peak_hz = 0.0;
   double com_error_rms_m = 0.0;
   double foot_slip_max_m = 0.0;
   double max_knee_torque_nm = 0.0;
@@ -87,6 +89,21 @@ void visitFields(M& m, auto&& v) {
     FieldInfo{"m", nonNegative(), "RMS of ‖ξ_d − ξ_m‖ from the first swing to the last detected touchdown (0: none)"});
   v("zmp_error_rms_walking_m", m.zmp_error_rms_walking_m,
     FieldInfo{"m", nonNegative(), "RMS of ‖z_m − z_qp‖ from the first swing to the last detected touchdown (0: none)"});
+  v("dcm_error_hf_rms_m", m.dcm_error_hf_rms_m,
+    FieldInfo{"m", nonNegative(),
+              "RMS of ‖h‖ from the first swing to the last detected touchdown (dcm_error_rms_walking_m's part), "
+              "h = (ξ_d − ξ_m).xy minus its centred moving average of 2·round(0.25 s/dt)+1 samples per axis (0.505 s "
+              "at dt 5 ms, shortened at the part's ends): the DCM error above ~2 Hz (stabilizer/DcmOscillation.h). "
+              "scripts/phenomena_trace.py osc builds the same h from the first single support to the trace's end "
+              "and prints its x and y RMS: over one stretch this is their root sum of squares. 0 when the part is "
+              "shorter than 1 s"});
+  v("dcm_error_peak_hz", m.dcm_error_peak_hz,
+    FieldInfo{"Hz", nonNegative(25),
+              "frequency of the largest peak within 1–25 Hz of the power spectrum of dcm_error_hf_rms_m's h (each "
+              "axis minus its mean, Hann window, DFT every 0.05 Hz, power summed over x and y; a peak is at least "
+              "both grid neighbours): a lone tone to within 0.025 Hz, two tones closer than ~2/T (T the part's "
+              "duration) seen as one. osc's peak is of the error itself, per axis, unwindowed, every 1/T. 0 when the "
+              "part is shorter than 1 s or has no peak"});
   v("com_error_rms_m", m.com_error_rms_m, FieldInfo{"m", nonNegative(), "RMS of ‖c_d − c_m‖ in 3-D"});
   v("foot_slip_max_m", m.foot_slip_max_m,
     FieldInfo{"m", nonNegative(), "largest horizontal drift of a sole during one contact, from 0.1 s after it began (truth)"});

@@ -1,10 +1,13 @@
 #include "runner/sim/MetricsAccumulator.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <span>
 
 #include "runner/common/Statistics.h"
 #include "runner/sim/SimWorld.h"
+#include "stabilizer/DcmOscillation.h"
 #include "stabilizer/WalkingController.h"
 
 namespace stairlab {
@@ -18,8 +21,8 @@ constexpr double kSlipSettle_s = 0.1;
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world,
-                                       int control_steps, int physics_per_control)
-    : model_(model), plan_(plan), world_(world) {
+                                       int control_steps, double control_period_s, int physics_per_control)
+    : model_(model), plan_(plan), world_(world), control_period_s_(control_period_s) {
   const RobotModel& sim = world.simModel();
   sim_lsole_ = sim.requireFrame("l_sole");
   sim_rsole_ = sim.requireFrame("r_sole");
@@ -28,6 +31,7 @@ MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPl
   m_.steps_planned = plan.numSteps();
   m_.plan_duration_s = plan.duration_s();
   cycle_ms_.reserve(control_steps);
+  walking_dcm_error_.reserve(control_steps);
   physics_ms_.reserve(static_cast<size_t>(control_steps) * physics_per_control);
   slip_anchor_left_ = solePosition(sim_lsole_);
   slip_anchor_right_ = solePosition(sim_rsole_);
@@ -45,7 +49,8 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
   const GroundTruth& truth = world_.truth();
   const double t = world_.time();
 
-  const double dcm_err = (d.dcm_ref_W - d.dcm_measured_W).head<2>().norm();
+  const Eigen::Vector2d dcm_error = (d.dcm_ref_W - d.dcm_measured_W).head<2>();
+  const double dcm_err = dcm_error.norm();
   dcm_sq_ += dcm_err * dcm_err;
   m_.dcm_error_max_m = std::max(m_.dcm_error_max_m, dcm_err);
   const double offset = (d.zmp_qp_W - d.zmp_ref_W).head<2>().norm();
@@ -70,6 +75,8 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
   if (walking_) {
     walking_sums_.dcm_sq += dcm_err * dcm_err;
     ++walking_sums_.samples;
+    assert(walking_dcm_error_.size() < walking_dcm_error_.capacity());  // reserved: one per cycle
+    walking_dcm_error_.push_back(dcm_error);
     if (d.zmp_measured_valid) {
       const double zmp_err = (d.zmp_measured_W - d.zmp_qp_W).head<2>().norm();
       walking_sums_.zmp_sq += zmp_err * zmp_err;
@@ -79,6 +86,7 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
   if (d.touchdowns != touchdowns_seen_) {
     touchdowns_seen_ = d.touchdowns;
     walking_at_touchdown_ = walking_sums_;
+    walking_dcm_at_touchdown_ = walking_dcm_error_.size();
   }
   countStep(phase, t);
   const GaitPhase settled = phaseAt(plan_, std::max(0.0, t - kSlipSettle_s));
@@ -151,6 +159,10 @@ ClosedLoopMetrics MetricsAccumulator::finish(const std::string& fall_reason, con
   const Sums& w = walking_at_touchdown_;
   if (w.samples > 0) m.dcm_error_rms_walking_m = std::sqrt(w.dcm_sq / w.samples);
   if (w.zmp_samples > 0) m.zmp_error_rms_walking_m = std::sqrt(w.zmp_sq / w.zmp_samples);
+  const DcmOscillation oscillation =
+      dcmOscillation(std::span(walking_dcm_error_.data(), walking_dcm_at_touchdown_), control_period_s_);
+  m.dcm_error_hf_rms_m = oscillation.hf_rms_m;
+  m.dcm_error_peak_hz = oscillation.peak_hz;
   m.ctrl_cycle_median_ms = quantile(cycle_ms_, 0.5);
   m.ctrl_cycle_p99_ms = quantile(cycle_ms_, 0.99);
   m.physics_step_median_ms = quantile(physics_ms_, 0.5);

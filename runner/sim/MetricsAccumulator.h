@@ -19,9 +19,11 @@ struct RobotModel;
 class MetricsAccumulator {
  public:
   // `model` is the controller's (its joint order is the world's); all three must outlive this.
-  // Reserves room for `control_steps` cycles of `physics_per_control` physics steps each.
+  // Reserves room for `control_steps` cycles of `control_period_s` [s], `physics_per_control`
+  // physics steps each: the walking part's DCM error is kept sample by sample (for its
+  // oscillation, stabilizer/DcmOscillation.h), at most one per cycle.
   MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world, int control_steps,
-                     int physics_per_control);
+                     double control_period_s, int physics_per_control);
 
   // Wall times of every physics step [ms], appended by the loop that steps the world.
   std::vector<double>& physicsStepTimes() { return physics_ms_; }
@@ -57,6 +59,10 @@ class MetricsAccumulator {
   bool walking_ = false;
   int touchdowns_seen_ = 0;
   Sums walking_sums_, walking_at_touchdown_;
+  // (ξ_d − ξ_m).xy of each walking cycle [m], and how many of them the part ends with.
+  std::vector<Eigen::Vector2d> walking_dcm_error_;
+  size_t walking_dcm_at_touchdown_ = 0;
+  double control_period_s_ = 0.0;
   int last_phase_index_ = -1;
   GaitPhase previous_{};
   Eigen::Vector3d slip_anchor_left_, slip_anchor_right_;

@@ -42,6 +42,11 @@ TEST(ClosedLoop, PaperStaircaseWithPaperGainsIsClimbed) {
   EXPECT_LE(m.dcm_error_rms_walking_m, m.dcm_error_max_m);
   EXPECT_GT(m.zmp_error_rms_walking_m, 0.0);
   EXPECT_LE(m.zmp_error_rms_walking_m, m.zmp_error_max_m);
+  // Its oscillation: some error above ~2 Hz, below the whole walking part's, a peak in the band.
+  EXPECT_GT(m.dcm_error_hf_rms_m, 0.0);
+  EXPECT_LT(m.dcm_error_hf_rms_m, m.dcm_error_rms_walking_m);
+  EXPECT_GE(m.dcm_error_peak_hz, 1.0);
+  EXPECT_LE(m.dcm_error_peak_hz, 25.0);
   EXPECT_GT(m.touchdown_force_peak_n, 0.0);
 }
 
@@ -85,6 +90,8 @@ TEST(ClosedLoop, RunWithoutSwingHasNoWalkingPart) {
   EXPECT_GT(m.dcm_error_rms_m, 0.0);
   EXPECT_EQ(m.dcm_error_rms_walking_m, 0.0);
   EXPECT_EQ(m.zmp_error_rms_walking_m, 0.0);
+  EXPECT_EQ(m.dcm_error_hf_rms_m, 0.0);  // no walking part: under the 1 s the oscillation needs
+  EXPECT_EQ(m.dcm_error_peak_hz, 0.0);
   EXPECT_EQ(m.climb_time_s, 0.0);
 }
 
@@ -115,6 +122,8 @@ TEST(ClosedLoop, SameFileTwiceGivesBitIdenticalMetrics) {
   EXPECT_EQ(a.climb_time_s, b.climb_time_s);
   EXPECT_EQ(a.dcm_error_rms_m, b.dcm_error_rms_m);
   EXPECT_EQ(a.dcm_error_max_m, b.dcm_error_max_m);
+  EXPECT_EQ(a.dcm_error_hf_rms_m, b.dcm_error_hf_rms_m);
+  EXPECT_EQ(a.dcm_error_peak_hz, b.dcm_error_peak_hz);
   EXPECT_EQ(a.zmp_error_rms_m, b.zmp_error_rms_m);
   EXPECT_EQ(a.zmp_offset_rms_m, b.zmp_offset_rms_m);
   EXPECT_EQ(a.com_error_rms_m, b.com_error_rms_m);

@@ -30,6 +30,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runner/common/OutputFields.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/experiment/YamlConfig.h"
@@ -47,17 +48,22 @@ namespace fs = std::filesystem;
 const std::string kExperiment = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/paper-fig4-com-admittance.yaml";
 const char* kShortRun = "simulation.duration_s=0.5";
 
-// Metrics that measure the machine, not the simulation: excluded when comparing two sweeps.
-const std::set<std::string> kWallTimeMetrics = {"ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms",
-                                                "realtime_factor", "wall_time_s", "controller_share"};
+// Metrics that measure the machine, not the simulation (kWallClock in the field list): excluded
+// when comparing two sweeps.
+const std::set<std::string> kWallTimeMetrics = [] {
+  std::set<std::string> names;
+  forEachFieldInfo<ClosedLoopMetrics>([&](const std::string& key, const FieldInfo& info) {
+    if (info.wall_clock) names.insert(key);
+  });
+  return names;
+}();
 
-// The metric names `stairlab run --json` promises (the sweep brief's list).
-const std::vector<std::string> kMetricNames = {
-    "fell", "fall_time_s", "fall_reason", "steps_planned", "steps_completed", "climb_time_s", "feet_on_final_contacts",
-    "plan_duration_s", "dcm_error_rms_m", "dcm_error_max_m", "zmp_error_rms_m", "zmp_error_max_m", "zmp_offset_rms_m",
-    "com_error_rms_m", "foot_slip_max_m", "max_knee_torque_nm", "peak_mech_power_w", "qp_failures", "mpc_failures",
-    "ik_failures", "ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms", "realtime_factor",
-    "wall_time_s", "controller_share"};
+// The metric names `stairlab run --json` promises: the field list's.
+const std::vector<std::string> kMetricNames = [] {
+  std::vector<std::string> names;
+  forEachFieldInfo<ClosedLoopMetrics>([&](const std::string& key, const FieldInfo&) { names.push_back(key); });
+  return names;
+}();
 
 std::string stairlabBinary() {
   if (const char* env = std::getenv("STAIRLAB_BINARY"); env && *env) return env;
