@@ -13,7 +13,10 @@ Definitions used throughout:
   simulation.noise_seed are replicate axes, scene.step_height_m the height axis, every other
   axis a design axis; design axes that always move together (cop_x = cop_y) form one group;
 - a configuration is one value of every design axis at one height; its replicates are its runs;
-- "the paper's" value of a key is its default (paper-tuning.json).
+- "the paper's" value of a key is its default (paper-tuning.json);
+- the oscillation onset at one A_cop and seed is the first kp (ascending) whose dcm_error_hf_rms_m
+  exceeds ONSET_RATIO (1.5) times that of the seed's lowest kp there, or whose run failed (fell or
+  missed a step): report_analysis.oscillation_onset.
 
 Usage: render_report.py --db DB --out DIR --defaults FILE
 Exit status: 0 on success, 2 on bad input.
@@ -27,8 +30,8 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ beside the sources of the checkout
 
-from report_analysis import (ERROR_METRICS, TIMING_KEYS, com_admittance, highest_step, rank_and_front,
-                             stability_boundary)
+from report_analysis import (ERROR_METRICS, HF_METRIC, ONSET_RATIO, TIMING_KEYS, com_admittance, highest_step,
+                             rank_and_front, stability_boundary)
 from report_data import HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Run, Study, canonical, fmt, load, mm, same, short
 from report_document import Document, write_atomically
 from report_plots import (MAX_MAP_PAIRS, Plots, plot_boundary, plot_com_admittance, plot_pareto, plot_success_maps,
@@ -184,8 +187,8 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, all_experiments=(
     tracking = plot_tracking(study, plots)
     if not tracking:
         doc.p("No design axis with two or more values (others at the paper's): no curve.")
-    for name, g in tracking:
-        doc.image(name, f"DCM and ZMP error RMS against {study.group_label(g)}, per rise, other axes at the paper's values.")
+    for name, g, labels in tracking:
+        doc.image(name, f"{', '.join(labels)} against {study.group_label(g)}, per rise, other axes at the paper's values.")
 
     doc.h(2, "Where the paper's tuning ranks; the Pareto front")
     if not ranks:
@@ -242,13 +245,19 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, all_experiments=(
     elif not boundary:
         doc.p("No rise has two or more kp and A_cop values with the other gains at the paper's.")
     else:
+        doc.p(f"Oscillation onset, per A_cop and seed: the first kp (ascending) whose {HF_METRIC[0]} "
+              f"({HF_METRIC[1]}, over the walking part) exceeds {fmt(ONSET_RATIO)} times that of the lowest kp run at "
+              "the same A_cop and seed (*oscillates*), or whose run failed: fell or missed a step (*fails*).")
         for b in boundary:
             doc.p(f"Rise {fmt(b['height_m'])} m: **{b['verdict']}**.")
-            doc.table(["A_cop", "kp tested", "stood up to kp", "first fall at kp", "falls/runs", "first falls"],
+            doc.items(l["onset_text"] for l in b["lines"])
+            doc.table(["A_cop", "kp tested", "stood up to kp", "first fall at kp", "falls/runs", "first falls",
+                       f"{HF_METRIC[1]} (mm) by kp, mean over seeds"],
                       [[fmt(l["a_cop"]), ", ".join(fmt(k) for k in l["kp_tested"]),
                         fmt(l["kp_stable_up_to"]) if l["kp_stable_up_to"] is not None else "none",
                         fmt(l["kp_first_fall"]) if l["kp_first_fall"] is not None else f"none (> {fmt(l['kp_tested'][-1])})",
-                        f"{l['falls']}/{l['runs']}", ", ".join(f"run {i}" for i in l["fall_runs"]) or "-"]
+                        f"{l['falls']}/{l['runs']}", ", ".join(f"run {i}" for i in l["fall_runs"]) or "-",
+                        ", ".join(mm(v) if v is not None else "-" for v in l["hf_by_kp"])]
                        for l in b["lines"]])
         name = plot_boundary(boundary, plots)
         if name:

@@ -1,5 +1,6 @@
 """What the report computes from a study: per-configuration summaries, the paper's rank and the
-Pareto front, the Fig. 4 comparison, the kp x A_cop boundary and the highest rise climbed."""
+Pareto front, the Fig. 4 comparison, the kp x A_cop boundary with its oscillation onset and the highest
+rise climbed."""
 
 import math
 
@@ -11,11 +12,17 @@ COP_KEY = "stabilizer.admittance.cop_x"
 COM_KEYS = ("stabilizer.admittance.com_x", "stabilizer.admittance.com_y")
 TIMING_KEYS = ("gait.single_support_s", "gait.double_support_s", "gait.swing_height_m")
 ERROR_METRICS = (("dcm_error_rms_m", "DCM error RMS"), ("zmp_error_rms_m", "ZMP error RMS"))
+# The DCM error's part above ~2 Hz (ClosedLoopMetrics.h): the oscillation that high kp brings.
+HF_METRIC = ("dcm_error_hf_rms_m", "DCM error RMS above ~2 Hz")
+# The tracking metrics the report plots against each gain: the claims' two and the oscillation.
+TRACKING_METRICS = ERROR_METRICS + (HF_METRIC,)
+# The oscillation onset: a kp whose HF_METRIC exceeds this many times the lowest kp's.
+ONSET_RATIO = 1.5
 
 
 def summarize(runs):
     out = {"runs": len(runs), "falls": sum(r.fell for r in runs), "climbed": sum(r.climbed for r in runs)}
-    for name, _ in ERROR_METRICS:
+    for name, _ in TRACKING_METRICS:
         values = [r.metric(name) for r in runs if r.metric(name) is not None]
         out[name] = mean(values) if values else None
     return out
@@ -104,9 +111,72 @@ def com_admittance(study):
     return rows
 
 
+def oscillation_onset(runs_by_kp):
+    """The oscillation onset on each seed of one A_cop value, from {kp: [runs]}: the first kp
+    (ascending) where a run failed (fell or missed a step) or where HF_METRIC exceeds ONSET_RATIO
+    times its mean over that seed's runs at the seed's lowest kp. Returns the seeds grouped by
+    onset, in kp order (None, no onset, last): [{"kp_onset", "seeds", "failed_seeds",
+    "oscillating_seeds", "kp_lowest", "kp_highest"}], and whether some seed lacked the metric at
+    its lowest kp (then only failures count on it)."""
+    name = HF_METRIC[0]
+    by_seed = {}
+    for k in sorted(runs_by_kp):
+        for r in runs_by_kp[k]:
+            by_seed.setdefault(r.seed, {}).setdefault(k, []).append(r)
+    onsets, missing = {}, False
+    for seed, cells in sorted(by_seed.items()):
+        kps = sorted(cells)
+        base_values = [r.metric(name) for r in cells[kps[0]] if r.metric(name) is not None]
+        base = mean(base_values) if base_values else None
+        missing = missing or not base
+        onset = None
+        for k in kps:
+            if any(not r.climbed for r in cells[k]):
+                onset = (k, "failed")
+                break
+            if base and any(r.metric(name) is not None and r.metric(name) > ONSET_RATIO * base for r in cells[k]):
+                onset = (k, "oscillating")
+                break
+        key = onset[0] if onset else None
+        group = onsets.setdefault(key, {"kp_onset": key, "seeds": [], "failed_seeds": [], "oscillating_seeds": [],
+                                        "kp_lowest": kps[0], "kp_highest": kps[-1]})
+        group["seeds"].append(seed)
+        if onset:
+            group[onset[1] + "_seeds"].append(seed)
+        group["kp_lowest"] = min(group["kp_lowest"], kps[0])
+        group["kp_highest"] = max(group["kp_highest"], kps[-1])
+    groups = sorted(onsets.values(), key=lambda g: (g["kp_onset"] is None, g["kp_onset"] or 0.0))
+    return groups, missing
+
+
+def seeds_text(seeds):
+    return ("seed " if len(seeds) == 1 else "seeds ") + ", ".join(str(s) for s in seeds)
+
+
+def onset_text(a_cop, groups, missing):
+    """"A_cop 0.01: onset kp 20 on seeds 0, 1, 2" (seeds that agree on one kp together)."""
+    parts = []
+    for i, g in enumerate(groups):
+        if g["kp_onset"] is None:
+            text = f"no onset up to kp {fmt(g['kp_highest'])} on {seeds_text(g['seeds'])}"
+        else:
+            text = f"{'onset ' if i == 0 else ''}kp {fmt(g['kp_onset'])} on {seeds_text(g['seeds'])}"
+            why = []
+            if g["oscillating_seeds"]:
+                why.append("oscillates" if len(g["oscillating_seeds"]) == len(g["seeds"]) else
+                           f"oscillates on {seeds_text(g['oscillating_seeds'])}")
+            if g["failed_seeds"]:
+                why.append("fails" if len(g["failed_seeds"]) == len(g["seeds"]) else
+                           f"fails on {seeds_text(g['failed_seeds'])}")
+            text += f" ({', '.join(why)})"
+        parts.append(text)
+    note = f" (no positive {HF_METRIC[0]} at the lowest kp of some seed: failures only there)" if missing else ""
+    return f"A_cop {fmt(a_cop)}: " + "; ".join(parts) + note
+
+
 def stability_boundary(study):
     """Per height and A_cop value: the highest kp below which every run stood, the first kp with a
-    fall, other axes at the paper's values."""
+    fall, and the oscillation onset per seed (oscillation_onset), other axes at the paper's values."""
     kp, cop = study.group_of(KP_KEY), study.group_of(COP_KEY)
     if kp is None or cop is None or kp is cop:
         return None
@@ -126,10 +196,13 @@ def stability_boundary(study):
             first_fall = next((k for k in tested if any(r.fell for r in cells[(c, k)])), None)
             stable = [k for k in tested if first_fall is None or k < first_fall]
             fall_runs = [r.id for r in cells[(c, first_fall)] if r.fell] if first_fall is not None else []
+            onset, missing = oscillation_onset({k: cells[(c, k)] for k in tested})
             lines.append({"a_cop": c, "kp_tested": tested, "kp_stable_up_to": stable[-1] if stable else None,
                           "kp_first_fall": first_fall, "fall_runs": fall_runs,
                           "falls": sum(r.fell for k in tested for r in cells[(c, k)]),
-                          "runs": sum(len(cells[(c, k)]) for k in tested)})
+                          "runs": sum(len(cells[(c, k)]) for k in tested),
+                          "onset": onset, "onset_text": onset_text(c, onset, missing),
+                          "hf_by_kp": [summarize(cells[(c, k)])[HF_METRIC[0]] for k in tested]})
         limits = [math.inf if l["kp_first_fall"] is None else l["kp_first_fall"] for l in lines]
         if all(math.isinf(x) for x in limits):
             verdict = f"cannot say: no fall up to kp {fmt(kps[-1])} at any A_cop"

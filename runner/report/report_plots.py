@@ -6,7 +6,7 @@ import math
 import os
 import sys
 
-from report_analysis import ERROR_METRICS
+from report_analysis import ERROR_METRICS, TRACKING_METRICS
 from report_data import canonical, fmt, same, short
 from report_statistics import CONFIDENCE, mean
 
@@ -96,14 +96,16 @@ def plot_success_maps(study, plots):
 
 
 def plot_tracking(study, plots):
+    """Per design axis, one panel per tracking metric the runs stored; [(plot name, group, labels)]."""
     made = []
+    metrics = [m for m in TRACKING_METRICS if any(r.metric(m[0]) is not None for r in study.runs)]
     for g in study.groups:
         selected = [r for r in study.runs if study.others_at_paper(r, [g])]
         xs = sorted({study.value(r, g[0]) for r in selected}, key=str)
-        if len(xs) < 2 or any(isinstance(v, str) for v in xs):
+        if len(xs) < 2 or any(isinstance(v, str) for v in xs) or not metrics:
             continue
-        fig, axes = plt.subplots(1, len(ERROR_METRICS), figsize=(4.2 * len(ERROR_METRICS), 3.2), squeeze=False)
-        for ax, (name, label) in zip(axes[0], ERROR_METRICS):
+        fig, axes = plt.subplots(1, len(metrics), figsize=(4.2 * len(metrics), 3.2), squeeze=False)
+        for ax, (name, label) in zip(axes[0], metrics):
             for h in study.heights:
                 pts = []
                 for x in sorted(xs):
@@ -131,7 +133,7 @@ def plot_tracking(study, plots):
         fig.suptitle(f"tracking errors against {short(g[0])} (mean over replicates; x: a fall; dotted: the paper's)",
                      fontsize=9)
         fig.tight_layout()
-        made.append((plots.save(fig, f"tracking-{short(g[0])}"), g))
+        made.append((plots.save(fig, f"tracking-{short(g[0])}"), g, [label for _, label in metrics]))
     return made
 
 

@@ -1,8 +1,8 @@
 // `stairlab report` on small databases written through ResultsDatabase's API with synthetic metrics
 // (no simulation): every plot the report references exists and is non-empty, the HTML is one
 // self-contained file, the Fig. 4 interval on synthetic seed replicates with a known difference
-// covers it, a planted kp x A_cop boundary is found, and an empty or one-run database gives a
-// report that says so.
+// covers it, a planted kp x A_cop boundary and oscillation onset are found, and an empty or one-run
+// database gives a report that says so.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -55,6 +55,8 @@ struct SyntheticRun {
   unsigned seed = 0;
   bool fell = false;
   double dcm_error_rms_m = 0.01, zmp_error_rms_m = 0.02;
+  double dcm_error_hf_rms_m = -1.0;  // stored when >= 0
+  bool missed_step = false;          // one step short of the plan, standing
 };
 
 class SyntheticDatabase {
@@ -83,10 +85,11 @@ class SyntheticDatabase {
     JsonObject metrics;
     metrics.add("fell", r.fell ? 1 : 0)
         .add("steps_planned", 4)
-        .add("steps_completed", r.fell ? 1 : 4)
+        .add("steps_completed", r.fell ? 1 : r.missed_step ? 3 : 4)
         .add("dcm_error_rms_m", r.dcm_error_rms_m)
         .add("zmp_error_rms_m", r.zmp_error_rms_m)
         .add("fall_reason", r.fell ? "base_tilt" : "");
+    if (r.dcm_error_hf_rms_m >= 0.0) metrics.add("dcm_error_hf_rms_m", r.dcm_error_hf_rms_m);
     JsonObject result;
     result.add("status", "done").add("experiment", "synthetic").add("params", params).add("metrics", metrics);
     db_.finishRun(claim.run_id, result.str());
@@ -249,6 +252,49 @@ TEST_F(ReportOfStudy, FindsAPlantedStabilityBoundary) {
       EXPECT_DOUBLE_EQ(lines[i]["kp_stable_up_to"].as<double>(), expected_stable[i]);
     }
   }
+}
+
+// The oscillation onset of the kp x A_cop section on a kp x A_cop x 3 seeds database: the DCM
+// error above ~2 Hz rises slowly with kp (1 + 0.01 kp: at most 1.38 times kp 5's at kp 45, under
+// the 1.5 ratio) and doubles once kp * A_cop > 0.25; on seed 2, A_cop 0.01, kp 20 misses a step.
+// So: no onset up to kp 45 at A_cop 0.005; kp 30 on seeds 0, 1 and kp 20 on seed 2 at 0.01 (the
+// seeds disagree); kp 20 on every seed at 0.02 (kp 10: 0.1 only).
+TEST(ReportCommand, GivesTheOscillationOnsetPerACopAndSeed) {
+  TempDir tmp;
+  {
+    SyntheticDatabase db(tmp.file("onset.db"));
+    for (const double cop : {0.005, 0.01, 0.02})
+      for (const double kp : {5.0, 10.0, 20.0, 30.0, 45.0})
+        for (const unsigned seed : {0u, 1u, 2u}) {
+          SyntheticRun r;
+          r.kp = kp;
+          r.cop = cop;
+          r.seed = seed;
+          r.dcm_error_hf_rms_m = 0.003 * (1.0 + 0.1 * seed) * (1.0 + 0.01 * kp) * (kp * cop > 0.25 + 1e-9 ? 2.0 : 1.0);
+          r.missed_step = seed == 2 && cop == 0.01 && kp == 20.0;
+          db.add(r);
+        }
+  }
+  const std::string out = tmp.file("report");
+  ASSERT_EQ(runReportCommand({tmp.file("onset.db"), out}), 0);
+  const std::string md = readFile(out + "/report.md");
+  EXPECT_NE(md.find("- A_cop 0.005: no onset up to kp 45 on seeds 0, 1, 2\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("- A_cop 0.01: onset kp 20 on seed 2 (fails); kp 30 on seeds 0, 1 (oscillates)\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- A_cop 0.02: onset kp 20 on seeds 0, 1, 2 (oscillates)\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("exceeds 1.5 times that of the lowest kp run"), std::string::npos);
+  const YAML::Node lines = YAML::LoadFile(out + "/report.json")["boundary"][0]["lines"];
+  ASSERT_EQ(lines.size(), 3u);
+  const YAML::Node split = lines[1]["onset"];
+  ASSERT_EQ(split.size(), 2u);
+  EXPECT_DOUBLE_EQ(split[0]["kp_onset"].as<double>(), 20.0);
+  EXPECT_EQ(split[0]["failed_seeds"].size(), 1u);
+  EXPECT_DOUBLE_EQ(split[1]["kp_onset"].as<double>(), 30.0);
+  EXPECT_EQ(split[1]["oscillating_seeds"].size(), 2u);
+  EXPECT_TRUE(lines[0]["onset"][0]["kp_onset"].IsNull());
+  // The oscillation metric is among the tracking curves.
+  EXPECT_NE(md.find("DCM error RMS above ~2 Hz against kp"), std::string::npos) << md;
 }
 
 TEST(ReportCommand, MarksTheTunedOptimumOfATuningTable) {
