@@ -79,7 +79,7 @@ double largestSwingRise(const StairGeometry& stairs, const GaitConfig& gait) {
 }
 
 FootstepPlan makePlan(std::vector<Contact> contacts, const GaitConfig& gait) {
-  if (contacts.size() < 3) {
+  if (contacts.size() < 2) {
     throw std::invalid_argument("makePlan: number of contacts = " + std::to_string(contacts.size()));
   }
   for (std::size_t i = 1; i < contacts.size(); ++i) {
@@ -180,6 +180,13 @@ FootstepPlan makeFlatPlan(int num_steps, double step_length_m, const GaitConfig&
   return makePlan(std::move(contacts), gait);
 }
 
+FootstepPlan makeStandPlan(const GaitConfig& gait) {
+  const Foot first = gait.first_swing_foot;
+  return makePlan({flatContact(0.0, footY(gait, first), 0.0, first, 0),
+                   flatContact(0.0, footY(gait, otherFoot(first)), 0.0, otherFoot(first), 0)},
+                  gait);
+}
+
 GaitPhase phaseAt(const FootstepPlan& plan, double t_s) {
   GaitPhase phase;
   const int num_phases = plan.numPhases();
@@ -237,7 +244,8 @@ double pressureRatio(const FootstepPlan& plan, const GaitPhase& phase) {
       // The foot of contacts[step] carried the previous single support.
       return pressureRatioRamp(leftShare(plan.contacts[phase.step].foot), s);
     case PhaseKind::kInitialDoubleSupport:
-      // The first single support stands on contacts[1].
+      // The first single support stands on contacts[1]; without one the robot stands evenly.
+      if (plan.numSteps() == 0) return 0.5;
       return 0.5 + (leftShare(plan.contacts[1].foot) - 0.5) * s;
     case PhaseKind::kFinalDoubleSupport:
       return leftShare(plan.contacts[phase.step].foot) +

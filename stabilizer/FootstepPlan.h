@@ -97,6 +97,9 @@ double largestSwingRise(const StairGeometry& stairs, const GaitConfig& gait);
 // phase_end_s[k] is the end time [s] of phase k (k = 0: initial double support; odd k = 2i - 1:
 // single support of step i; even k = 2i, 0 < k < 2 numSteps(): double support after step i;
 // k = 2 numSteps(): final double support). Build with makePlan() so the table matches.
+// A plan without steps (two contacts, a stand) has one phase, its initial double support, which
+// is also its last: the robot stands on both feet evenly, rho = 0.5 (pressureRatio) and the ZMP
+// reference at the soles' midpoint, for as long as the run lasts.
 struct FootstepPlan {
   std::vector<Contact> contacts;
   GaitConfig gait;
@@ -107,9 +110,9 @@ struct FootstepPlan {
   double duration_s() const { return phase_end_s.empty() ? 0.0 : phase_end_s.back(); }
 };
 
-// Plan over the given contacts with the timing of `gait`. Throws std::invalid_argument if fewer
-// than 3 contacts are given, consecutive contacts do not alternate feet, or a duration is not
-// positive and finite.
+// Plan over the given contacts with the timing of `gait` (two contacts: a plan without steps, of
+// one initial double support). Throws std::invalid_argument if fewer than 2 contacts are given,
+// consecutive contacts do not alternate feet, or a duration is not positive and finite.
 FootstepPlan makePlan(std::vector<Contact> contacts, const GaitConfig& gait);
 
 // Stair plan (W as in StairGeometry), feet at y = +-foot_spacing_m / 2 (left at +y), soles flat,
@@ -124,6 +127,10 @@ FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait);
 // the last step lands beside the previous footstep, so the plan ends feet side by side. Throws
 // std::invalid_argument for num_steps < 2 or a non-finite step length.
 FootstepPlan makeFlatPlan(int num_steps, double step_length_m, const GaitConfig& gait);
+
+// Standing plan: no step, the feet side by side on z = 0 at x = 0 (the flat plan's two initial
+// contacts), one initial double support of initial_double_support_s that the run never leaves.
+FootstepPlan makeStandPlan(const GaitConfig& gait);
 
 enum class PhaseKind { kInitialDoubleSupport, kSingleSupport, kDoubleSupport, kFinalDoubleSupport };
 
@@ -158,8 +165,9 @@ double pressureRatioRamp(double rho_init, double progress);
 // Pressure ratio rho = f_left / (f_left + f_right) that cost (qp-cost-3) asks for:
 // single support: 1 on the left foot, 0 on the right; double support between steps:
 // pressureRatioRamp from the foot that supported the previous step; initial double support:
-// 0.5 (standing evenly) to the first support foot; final double support: last support foot to
-// 0.5. The 0.5 ends are this project's choice (the paper only specifies between-step ramps).
+// 0.5 (standing evenly) to the first support foot, 0.5 throughout in a plan without steps; final
+// double support: last support foot to 0.5. The 0.5 ends are this project's choice (the paper
+// only specifies between-step ramps).
 double pressureRatio(const FootstepPlan& plan, const GaitPhase& phase);
 
 }  // namespace stairlab

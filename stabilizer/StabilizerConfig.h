@@ -68,7 +68,7 @@ void visitFields(StabilizerConfig& c, V&& v) {
 
 // The walking pattern: footstep timing, swing-foot shape and CoM height profile.
 struct GaitSection {
-  std::string footsteps = "stairs";  // "stairs": from the scene's staircase; "flat": num_flat_steps of step_length_m
+  std::string footsteps = "stairs";  // "stairs": from the scene's staircase; "flat": num_flat_steps of step_length_m; "stand": none
   GaitConfig plan;
   SwingFootConfig swing;
   ComLiftConfig com_lift;
@@ -78,7 +78,9 @@ template <class V>
 void visitFields(GaitSection& c, V&& v) {
   // Flat: `gait.single_support_s`, `gait.swing_height_m`, ...
   v("footsteps", c.footsteps,
-    FieldInfo{"", oneOf("stairs|flat"), "'stairs': on the scene's staircase; 'flat': num_flat_steps of flat_step_length_m"});
+    FieldInfo{"", oneOf("stairs|flat|stand"),
+              "'stairs': on the scene's staircase; 'flat': num_flat_steps of flat_step_length_m; 'stand': no step, both "
+              "feet at x = 0 with the ZMP and DCM references at their midpoint for the whole run"});
   visitFields(c.plan, v);
   visitFields(c.swing, v);
   visitFields(c.com_lift, v);

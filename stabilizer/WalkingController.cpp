@@ -74,7 +74,9 @@ WalkingController::ZmpReference WalkingController::zmpReferenceAt(double t_s) co
       ref.support = supportPolygon(soleOf(c[phase.support_contact]));
       return ref;
     case PhaseKind::kInitialDoubleSupport:
-      ref.zmp_W = lerp(0.5 * (centre(0) + centre(1)), centre(1), phase.progress);
+      // To the first support sole; a plan without steps stays at the midpoint (a stand).
+      ref.zmp_W = 0.5 * (centre(0) + centre(1));
+      if (plan_.numSteps() > 0) ref.zmp_W = lerp(ref.zmp_W, centre(1), phase.progress);
       break;
     case PhaseKind::kDoubleSupport:
       ref.zmp_W = lerp(centre(phase.step), centre(phase.step + 1), phase.progress);

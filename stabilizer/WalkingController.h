@@ -4,6 +4,9 @@
 // control, CoM admittance) and whole-body IK, in that order, every control period. The plan's
 // timing is fixed: a touchdown detected before the end of a single support switches the rest of
 // it to double-support control (as the paper's code does); the MPC and the phases do not shift.
+// A plan without steps (makeStandPlan) is a stand: the MPC is fed the soles' midpoint as a constant
+// ZMP reference and, from rest with the CoM above that midpoint (the closed loop's start), its
+// pattern stays there, so z_d and xi_d are constant.
 // With walking.reanchor_landings, a landed contact takes the horizontal sole position the
 // observer measured at its touchdown (relative to the stance sole), so the observer, the wrench
 // distribution and the next swing target see where the foot is, not where the plan put it, and a

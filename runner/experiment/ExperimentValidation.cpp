@@ -87,7 +87,7 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
 
   // The stair plan needs a staircase.
   if (stairs && scene.num_steps < 1)
-    fail(sources, "gait.footsteps", "expected 'flat' on a scene without stairs (scene.num_steps = 0), got stairs");
+    fail(sources, "gait.footsteps", "expected 'flat' or 'stand' on a scene without stairs (scene.num_steps = 0), got stairs");
 
   // The swing apex clears the largest rise of a swing (two rises per swing with one foot per tread):
   // name the rise when it was set more specifically than the apex, else the apex.

@@ -41,11 +41,13 @@ class FileHashes {
 };
 
 // The simulated time of a run: its duration, or a bound of the plan's (both feet on every tread
-// and the landing, plus the start and end double supports) + the 2 s a run stands at the end.
+// and the landing, plus the start and end double supports; no swing for a stand) + the 2 s a run
+// stands at the end.
 double simulatedTimeBound(const ExperimentConfig& c) {
   if (c.simulation.duration_s > 0.0) return c.simulation.duration_s;
   const GaitConfig& g = c.gait.plan;
-  const int swings = c.gait.footsteps == "flat" ? g.num_flat_steps + 2 : 2 * c.scene.num_steps + 4;
+  const std::string& footsteps = c.gait.footsteps;
+  const int swings = footsteps == "flat" ? g.num_flat_steps + 2 : footsteps == "stand" ? 0 : 2 * c.scene.num_steps + 4;
   return g.initial_double_support_s + g.final_double_support_s + swings * (g.single_support_s + g.double_support_s) + 2.0;
 }
 

@@ -1,11 +1,15 @@
 // Acceptance of the closed loop: HRP-4 in Bullet with the paper's controller and gains climbs the
-// paper's staircase and others, walks on flat ground, and runs are deterministic.
+// paper's staircase and others, walks on flat ground, stands and returns from a push, and runs are
+// deterministic.
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "runner/sim/ClosedLoop.h"
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/replay/TraceTable.h"
 
 namespace stairlab {
 namespace {
@@ -121,6 +125,74 @@ TEST(ClosedLoop, SameFileTwiceGivesBitIdenticalMetrics) {
   EXPECT_EQ(a.foot_slip_max_m, b.foot_slip_max_m);
   EXPECT_EQ(a.max_knee_torque_nm, b.max_knee_torque_nm);
   EXPECT_EQ(a.peak_mech_power_w, b.peak_mech_power_w);
+}
+
+// The standing-push experiment (gait.footsteps: stand) on the realistic plant, shortened; with its
+// trace's sagittal DCM error e_x = xi_m - xi_d (observer minus pattern), one value per cycle.
+struct StandRun {
+  ClosedLoopMetrics metrics;
+  std::vector<double> time_s, error_x_m;
+};
+
+StandRun stand(const std::vector<std::string>& overrides) {
+  ClosedLoopSetup setup = closedLoopSetup(loadExperiment(experiment("phenomena-standing-push.yaml"), overrides));
+  EXPECT_EQ(setup.plant.model, PlantModel::kRealistic);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stairlab-closed-loop-stand";
+  std::filesystem::create_directories(dir);
+  setup.trace_path = (dir / "trace.csv").string();
+  StandRun run{runClosedLoop(setup), {}, {}};
+  const TraceTable trace = readTraceTable(setup.trace_path);
+  run.time_s = trace.column("time_s");
+  const std::vector<double>& measured = trace.column("dcm_x");
+  const std::vector<double>& ref = trace.column("dcm_ref_x");
+  for (int i = 0; i < trace.rows(); ++i) run.error_x_m.push_back(measured[i] - ref[i]);
+  return run;
+}
+
+// Standing without a push, 3 s: no step planned (so none missed, the stand "climbs" its zero
+// steps), no fall, the feet where they started, and the DCM error of the realistic plant's drift
+// (sensor biases, ankle bushes) only: measured 9.4 mm at most (its start, the observer settling),
+// 5 mm RMS.
+TEST(ClosedLoop, StandWithoutPushStaysUpWithSmallDcmError) {
+  const ClosedLoopMetrics m = stand({"simulation.duration_s=3", "simulation.plant.pushes.0.force_x_n=0"}).metrics;
+  EXPECT_EQ(m.fell, 0) << m.fall_reason << " at " << m.fall_time_s << " s";
+  EXPECT_EQ(m.steps_planned, 0);
+  EXPECT_EQ(m.steps_completed, 0);
+  EXPECT_EQ(m.feet_on_final_contacts, 1);
+  EXPECT_LT(m.foot_slip_max_m, 0.001);
+  EXPECT_LT(m.dcm_error_max_m, 0.02);
+  EXPECT_LT(m.dcm_error_rms_m, 0.01);
+  EXPECT_EQ(m.dcm_error_rms_walking_m, 0.0);  // no swing, no walking part
+  EXPECT_EQ(m.qp_failures, 0);
+  EXPECT_EQ(m.mpc_failures, 0);
+  EXPECT_TRUE(std::isfinite(m.zmp_error_rms_m) && std::isfinite(m.com_error_rms_m));
+}
+
+// Pushed forward at the torso (60 N for 0.1 s at t = 1 s), 3 s: e_x, less its pre-push mean,
+// peaks forward within 0.5 s of the push (measured 5 cm, five times the unpushed error) and has
+// decayed to a quarter of that peak over the run's last 0.5 s (measured under a tenth); no fall.
+TEST(ClosedLoop, PushedStandReturns) {
+  constexpr double kPushTime_s = 1.0;
+  const StandRun run = stand({"simulation.duration_s=3", "simulation.plant.pushes.0.time_s=1"});
+  EXPECT_EQ(run.metrics.fell, 0) << run.metrics.fall_reason << " at " << run.metrics.fall_time_s << " s";
+  double before = 0.0, peak = 0.0, last = 0.0;
+  int n_before = 0;
+  for (size_t i = 0; i < run.time_s.size(); ++i) {
+    if (run.time_s[i] >= kPushTime_s) break;
+    before += run.error_x_m[i];
+    ++n_before;
+  }
+  ASSERT_GT(n_before, 0);
+  before /= n_before;
+  const double end_s = run.time_s.back();
+  for (size_t i = 0; i < run.time_s.size(); ++i) {
+    const double e = run.error_x_m[i] - before, t = run.time_s[i];
+    if (t >= kPushTime_s && t < kPushTime_s + 0.5) peak = std::max(peak, e);
+    if (t > end_s - 0.5) last = std::max(last, std::abs(e));
+  }
+  EXPECT_GT(end_s, 2.9);
+  EXPECT_GT(peak, 0.02);
+  EXPECT_LT(last, 0.25 * peak) << "peak " << peak << " m";
 }
 
 // Feedforward only (every stabilizer gain zero) on the paper's staircase: measured to fall; the

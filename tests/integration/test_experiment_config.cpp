@@ -15,6 +15,7 @@
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
+#include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
 namespace {
@@ -104,6 +105,19 @@ TEST(ExperimentConfig, FlatWalkIsTenFlatSteps) {
   EXPECT_EQ(c.gait.footsteps, "flat");
   EXPECT_EQ(c.gait.plan.num_flat_steps, 10);
   EXPECT_EQ(c.gait.plan.step_length_m, 0.2);
+}
+
+// A stand loads on a scene without stairs (the standing push) and on the staircase, where it
+// plans no step either.
+TEST(ExperimentConfig, StandIsAPlanWithoutSteps) {
+  const ExperimentConfig push =
+      loadExperiment(std::string(STAIRLAB_SOURCE_DIR) + "/experiments/phenomena-standing-push.yaml", {});
+  EXPECT_EQ(push.gait.footsteps, "stand");
+  EXPECT_EQ(push.scene.num_steps, 0);
+  EXPECT_EQ(makeWalkingPlan(push.scene, push.gait).numSteps(), 0);
+  const ExperimentConfig stairs = loadExperiment(kAirbus, {"gait.footsteps=stand"});
+  EXPECT_EQ(stairs.scene.num_steps, 5);
+  EXPECT_EQ(makeWalkingPlan(stairs.scene, stairs.gait).numSteps(), 0);
 }
 
 // Paper, Sec. III and IV: kp 5 Hz, ki 20 Hz, kz 2 Hz, T_i 20 s; A_cop 0.01, A_dfz 1e-4,
@@ -273,7 +287,7 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
       {{"simulation.servo_position_gain=2"},
        "command line: key 'simulation.servo_position_gain': expected a number in (0, 1], got 2"},
       {{"simulation.force_noise_n=-1"}, "command line: key 'simulation.force_noise_n': expected a number in [0, 1000] N, got -1"},
-      {{"gait.footsteps=spiral"}, "command line: key 'gait.footsteps': expected 'stairs' or 'flat', got spiral"},
+      {{"gait.footsteps=spiral"}, "command line: key 'gait.footsteps': expected 'stairs', 'flat' or 'stand', got spiral"},
       // Names against the model.
       {{"stabilizer.ik.ik_chest_frame=chest"},
        "command line: key 'stabilizer.ik.ik_chest_frame': expected a frame (link) of " + urdf + ", got 'chest'"},
@@ -322,7 +336,8 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
        "command line: key 'stabilizer.dcm.kp' given twice ('stabilizer.dcm.kp=8', 'stabilizer.dcm.kp=9'): expected "
        "each key once"},
       {{"gait.footsteps=stairs", "scene.file=assets/scenes/flat.yaml"},
-       "command line: key 'gait.footsteps': expected 'flat' on a scene without stairs (scene.num_steps = 0), got stairs"},
+       "command line: key 'gait.footsteps': expected 'flat' or 'stand' on a scene without stairs (scene.num_steps = 0), "
+       "got stairs"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.overrides.front());
@@ -345,11 +360,11 @@ TEST(ExperimentConfig, BadValuesInFilesNameTheFile) {
                                       "swing (0.3 m), got 0.24")
       << "the experiment's (default) apex is more specific than the scene file's rise";
   const std::string stairs_on_flat = writeFile(dir, "f.yaml", "scene: assets/scenes/flat.yaml\n");
-  EXPECT_EQ(loadError(stairs_on_flat), stairs_on_flat + ": key 'gait.footsteps': expected 'flat' on a scene without "
-                                                        "stairs (scene.num_steps = 0), got stairs");
+  EXPECT_EQ(loadError(stairs_on_flat), stairs_on_flat + ": key 'gait.footsteps': expected 'flat' or 'stand' on a "
+                                                        "scene without stairs (scene.num_steps = 0), got stairs");
   EXPECT_EQ(loadError(kFlat, {"gait.footsteps=stairs"}),
-            "command line: key 'gait.footsteps': expected 'flat' on a scene without stairs (scene.num_steps = 0), got "
-            "stairs");
+            "command line: key 'gait.footsteps': expected 'flat' or 'stand' on a scene without stairs (scene.num_steps = "
+            "0), got stairs");
 }
 
 // yaml-cpp keeps the first of two equal keys: both the experiment and its scene file refuse them.

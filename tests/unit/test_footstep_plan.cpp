@@ -233,6 +233,34 @@ TEST(FootstepPlan, FlatPlanGeometry) {
   EXPECT_EQ(thrownMessage([&] { makeFlatPlan(1, length, gait); }), "makeFlatPlan: num_steps = 1");
 }
 
+// A stand: the flat plan's two initial contacts and no step; one initial double support that
+// every time maps to, both feet in contact, the weight split evenly (rho = 0.5) throughout.
+TEST(FootstepPlan, StandPlanHasNoStepAndAnEvenSplitAtAllTimes) {
+  GaitConfig gait;
+  gait.first_swing_foot = Foot::kLeft;
+  const FootstepPlan plan = makeStandPlan(gait);
+  const FootstepPlan flat = makeFlatPlan(2, 0.2, gait);
+  ASSERT_EQ(plan.contacts.size(), 2u);
+  EXPECT_EQ(plan.numSteps(), 0);
+  ASSERT_EQ(plan.numPhases(), 1);
+  EXPECT_EQ(plan.duration_s(), gait.initial_double_support_s);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(plan.contacts[i].foot, flat.contacts[i].foot);
+    EXPECT_TRUE(plan.contacts[i].pose_W.isApprox(flat.contacts[i].pose_W, kGeometryTol)) << "contact " << i;
+  }
+  for (double t : {-1.0, 0.0, 0.3, gait.initial_double_support_s, 5.0, 100.0}) {
+    const GaitPhase phase = phaseAt(plan, t);
+    EXPECT_EQ(phase.kind, PhaseKind::kInitialDoubleSupport) << "t = " << t;
+    EXPECT_EQ(phase.index, 0);
+    EXPECT_EQ(phase.step, 0);
+    ASSERT_TRUE(phase.left_contact >= 0 && phase.right_contact >= 0) << "t = " << t;
+    EXPECT_EQ(plan.contacts[phase.left_contact].foot, Foot::kLeft);
+    EXPECT_EQ(plan.contacts[phase.right_contact].foot, Foot::kRight);
+    EXPECT_EQ(phase.support_contact, -1);
+    EXPECT_EQ(pressureRatio(plan, phase), 0.5) << "t = " << t;
+  }
+}
+
 TEST(FootstepPlan, PhaseLookupAtBoundaries) {
   const GaitConfig gait;
   const FootstepPlan plan = makeStairPlan(StairGeometry{}, gait);
@@ -378,6 +406,7 @@ TEST(FootstepPlan, BadInputIsRejectedWithItsValue) {
   contacts[3].foot = contacts[2].foot;
   EXPECT_EQ(thrownMessage([&] { makePlan(contacts, GaitConfig{}); }),
             "makePlan: contacts do not alternate feet at index 3");
+  EXPECT_EQ(thrownMessage([&] { makePlan({plan.contacts[0]}, GaitConfig{}); }), "makePlan: number of contacts = 1");
   StairGeometry stairs;
   stairs.num_steps = 0;
   EXPECT_EQ(thrownMessage([&] { makeStairPlan(stairs, GaitConfig{}); }),

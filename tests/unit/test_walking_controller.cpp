@@ -1,6 +1,9 @@
 // The controller step as a whole, on HRP-4 without a simulator: fed with the sensor readings a
 // robot standing at the commanded posture would give, it must allocate nothing per cycle (the
-// paper's 5 ms loop), keep its targets inside the joint limits, and be deterministic.
+// paper's 5 ms loop), keep its targets inside the joint limits, be deterministic, and hold a stand's
+// pattern at the soles' midpoint.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "stabilizer/StancePosture.h"
@@ -16,11 +19,12 @@ const std::string kUrdf = std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.
 
 struct Fixture {
   RobotModel model = loadRobotModel(kUrdf);
-  FootstepPlan plan = makeStairPlan(StairGeometry{}, GaitConfig{});
+  FootstepPlan plan;
   Eigen::VectorXd half_sitting = test_support::readHalfSitting(model);
   Configuration q0{model};
 
-  Fixture() {
+  // Half-sitting on the plan's first two contacts, CoM over their midpoint (as the closed loop starts).
+  explicit Fixture(FootstepPlan p = makeStairPlan(StairGeometry{}, GaitConfig{})) : plan(std::move(p)) {
     q0.joints_rad = half_sitting;
     q0.base_position_W = Eigen::Vector3d(-0.04, 0.0, 0.75);
     const Contact& a = plan.contacts[0];
@@ -86,6 +90,32 @@ TEST(WalkingController, TargetsStayInsideJointLimitsAndAreDeterministic) {
   EXPECT_EQ(a.diagnostics().mpc_failures, 0);
   EXPECT_EQ(a.diagnostics().ik_failures, 0);
   EXPECT_EQ(a.diagnostics().phase, PhaseKind::kSingleSupport);  // 4 s in: the second step
+}
+
+// A stand (makeStandPlan): the pattern's ZMP z_d and DCM xi_d stay at the soles' midpoint, the
+// pressure ratio at 0.5, over 4 s (40 MPC solves), whatever the measured state does. The MPC starts
+// at rest with the CoM above that midpoint (solveStance, to 1e-9 m) and is fed the midpoint as a
+// constant reference: its optimum is zero jerk, so the pattern stays put to the stance's and the
+// QP's round-off (measured 7e-12 m; kStandTol_m is the stance's convergence bound).
+TEST(WalkingController, StandKeepsZmpAndDcmReferencesAtTheSolesMidpoint) {
+  constexpr double kStandTol_m = 1e-9;
+  Fixture f(makeStandPlan(GaitConfig{}));
+  const Eigen::Vector2d mid = 0.5 * (f.plan.contacts[0].pose_W.translation() + f.plan.contacts[1].pose_W.translation()).head<2>();
+  WalkingController controller(f.model, f.plan, f.half_sitting, GaitSection{}, StabilizerConfig{}, 0.005);
+  controller.reset(f.q0);
+  ControllerInput in = f.input(f.q0.joints_rad);
+  double zmp_worst = 0.0, dcm_worst = 0.0;
+  for (int k = 0; k < 800; ++k) {
+    in.joint_positions_rad = controller.step(in);
+    const ControllerDiagnostics& d = controller.diagnostics();
+    ASSERT_EQ(d.phase, PhaseKind::kInitialDoubleSupport) << "cycle " << k;
+    ASSERT_EQ(d.pressure_ratio, 0.5) << "cycle " << k;
+    zmp_worst = std::max(zmp_worst, (d.zmp_ref_W.head<2>() - mid).norm());
+    dcm_worst = std::max(dcm_worst, (d.dcm_ref_W.head<2>() - mid).norm());
+  }
+  EXPECT_LT(zmp_worst, kStandTol_m);
+  EXPECT_LT(dcm_worst, kStandTol_m);
+  EXPECT_EQ(controller.diagnostics().mpc_failures, 0);
 }
 
 // A tread 2 cm higher than planned under the first swing: the readings are those of a robot that
