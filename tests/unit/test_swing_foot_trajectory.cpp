@@ -378,6 +378,34 @@ TEST(SwingFootTrajectory, HalfSwingHeightIsTheRestToRestQuinticOfEachHalf) {
             "SwingFootTrajectory: swing_height_profile = fast (expected knots or half_swing)");
 }
 
+// half_swing touches down at rest (the paper's code: zero vertical velocity and acceleration at
+// touchdown), whatever the shape and the rise: the returned vertical velocity and acceleration
+// vanish at T (and at the apex, T/2), and, independently of the returned derivatives, the height
+// itself meets the landing height to third order: |z(T - h) - z1| <= 10 |z_apex - z1| (h / (T/2))³,
+// the rest-to-rest quintic's leading term, on h from 1 ms to 100 ms.
+TEST(SwingFootTrajectory, HalfSwingTouchesDownAtRest) {
+  constexpr double kEndRateTol = 1e-9;  // as EndpointsAreExactAndAtRest
+  SwingFootConfig config;
+  config.swing_height_profile = "half_swing";
+  const double T2 = 0.5 * kSingleSupport;
+  for (const SwingFootShape& shape : kShapes)
+  for (const Case& c : randomCases(50)) {
+    const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m, config, shape);
+    const double z1 = c.landing.translation().z();
+    const double descent = std::abs(trajectory.apexHeight_W_m() - z1);
+    for (const double t : {T2, kSingleSupport}) {
+      SCOPED_TRACE("t = " + std::to_string(t));
+      const SwingFootState s = trajectory.evaluate(t);
+      EXPECT_LT(std::abs(s.velocity_W.z()), kEndRateTol);
+      EXPECT_LT(std::abs(s.acceleration_W.z()), kEndRateTol);
+    }
+    for (double h = 1e-3; h <= 0.1 + 1e-12; h *= 1.5) {
+      const double dz = trajectory.evaluate(kSingleSupport - h).pose_W.translation().z() - z1;
+      EXPECT_GE(dz, -kExactTol) << "h = " << h;  // above the landing height
+      EXPECT_LE(dz, 10.0 * descent * std::pow(h / T2, 3) + kExactTol) << "h = " << h;
+    }
+  }
+}
 // Takeoff offset and pitch: at the end of the takeoff phase the sole has moved by the offset
 // along the takeoff sole's x axis and is pitched by the takeoff pitch about its y axis; it is
 // flat again at the apex, pitched by the landing pitch at the start of landing, and lands exactly.
