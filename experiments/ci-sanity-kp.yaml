@@ -1,7 +1,9 @@
-# CI phenomenon check (issue 9 §3, the paper's code's tuning guide: "larger DCM tracking gains ...
-# yielding oscillations for high values"): on the realistic plant, kp = 45 tracks the DCM and the
-# ZMP worse than the paper's kp = 5 on the two-step 18.5 cm staircase, for every noise seed
-# (6 short runs). .ci/run checks it by SQL. On the ideal plant the DCM error falls with kp instead.
+# CI phenomenon check (issue 18 §3, the paper's code's tuning guide: "larger DCM tracking gains ...
+# yielding oscillations for high values", reached at a lower kp when the CoP admittance A_cop is
+# larger): on the realistic plant, the two-step 18.5 cm staircase, kp x A_cop (cop_x = cop_y) in
+# zip mode, run for noise seeds 0, 1 and 2 (.ci/run: 45 short runs). The onset kp of an A_cop is
+# the first kp whose dcm_error_hf_rms_m exceeds 1.5 x that of kp 5 (or that fails); .ci/run checks
+# by SQL that on every seed it does not rise with A_cop and is lower at 0.02 than at 0.005.
 name: ci-sanity-kp
 scene:
   file: assets/scenes/airbus-staircase.yaml
@@ -17,7 +19,8 @@ simulation:
   plant:
     model: realistic
 sweep:
-  mode: grid
+  mode: zip
   parameters:
-    stabilizer.dcm.kp: [5, 45]
-    simulation.noise_seed: [0, 1, 2]
+    stabilizer.dcm.kp:            [5, 5, 5, 10, 10, 10, 20, 20, 20, 30, 30, 30, 45, 45, 45]
+    stabilizer.admittance.cop_x:  [0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02]
+    stabilizer.admittance.cop_y:  [0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02, 0.005, 0.01, 0.02]

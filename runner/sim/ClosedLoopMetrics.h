@@ -33,6 +33,7 @@ struct ClosedLoopMetrics {
   double dcm_error_peak_hz = 0.0;
   double com_error_rms_m = 0.0;
   double foot_slip_max_m = 0.0;
+  double base_tilt_max_rad = 0.0;
   double max_knee_torque_nm = 0.0;
   double peak_mech_power_w = 0.0;
   int qp_failures = 0;
@@ -107,6 +108,10 @@ void visitFields(M& m, auto&& v) {
   v("com_error_rms_m", m.com_error_rms_m, FieldInfo{"m", nonNegative(), "RMS of ‖c_d − c_m‖ in 3-D"});
   v("foot_slip_max_m", m.foot_slip_max_m,
     FieldInfo{"m", nonNegative(), "largest horizontal drift of a sole during one contact, from 0.1 s after it began (truth)"});
+  v("base_tilt_max_rad", m.base_tilt_max_rad,
+    FieldInfo{"rad", interval(0, 3.1416),
+              "largest tilt of the root link from vertical (truth, roll and pitch together): the lean; the fall detector "
+              "stops a run at 0.5"});
   v("max_knee_torque_nm", m.max_knee_torque_nm, FieldInfo{"N·m", nonNegative(), "largest absolute knee motor torque"});
   v("peak_mech_power_w", m.peak_mech_power_w, FieldInfo{"W", nonNegative(), "max over time of Σ_j max(τ_j q̇_j, 0)"});
   v("qp_failures", m.qp_failures, FieldInfo{"1", nonNegative(), "wrench distribution QP failures (each falls back)"});

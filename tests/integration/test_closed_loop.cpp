@@ -114,6 +114,7 @@ TEST(ClosedLoop, RootLinkStaysUprightOnTwoSteps) {
   EXPECT_GT(rows, 1000);
   EXPECT_LT(max_tilt, 0.15);
   EXPECT_LT(max_commanded, 0.15);
+  EXPECT_NEAR(m.base_tilt_max_rad, max_tilt, 1e-4);  // the stored lean is the trace's maximum (printed to 1e-5)
 }
 
 // Where the observer puts each landed sole (the swing sole at the end of its single support),
