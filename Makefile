@@ -1,8 +1,10 @@
-# The two set-up commands of the README: `make run` (main job) and `make test` (all tests).
+# The two set-up commands of the README: `make run` (main job) and `make test` (all tests);
+# `make findings` reruns the sweeps behind the README's verdicts and writes docs/findings/.
 BUILD ?= build
 JOBS ?= $(shell nproc)
+FINDINGS_ARGS ?=
 
-.PHONY: deps build run test bench clean
+.PHONY: deps build run test bench clean findings
 deps:
 	bash scripts/install-deps.sh
 
@@ -20,6 +22,13 @@ run: build
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# Every verdict of the README from one command (scripts/findings.py; FINDINGS_ARGS="--only noise",
+# "--smoke", "--write-only", "--fresh"). Builds only the stairlab binary.
+findings: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS) --target stairlab
+	/usr/bin/python3 scripts/findings.py --jobs $(JOBS) --stairlab $(BUILD)/stairlab $(FINDINGS_ARGS)
 
 bench: build
 	$(BUILD)/stairlab bench

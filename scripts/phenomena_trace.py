@@ -15,6 +15,8 @@ Reads `stairlab run --trace` CSV files and prints one line per file:
                  from its truth pitch (<side>_sole_pitch_rad, > 0 toe down): its largest heel-down
                  pitch (max of -pitch, the toe lifting), in rad, and the time it spends more than
                  0.01 rad heel-down, in s.
+osc_measures, push_measures and tilt_measures return the same figures as dicts (SI units) for
+scripts/findings.py, which reads them from the traces of `stairlab rerun`.
 """
 import argparse
 import cmath
@@ -74,8 +76,8 @@ def rms(x):
     return math.sqrt(sum(v * v for v in x) / len(x)) if x else float("nan")
 
 
-def osc(path):
-    c = load(path)
+def osc_measures(c):
+    """The `osc` measures of one loaded trace, as a dict (SI units; see the module's header)."""
     t = c["time_s"]
     start = next(i for i, p in enumerate(c["phase"]) if p == "single_support")
     dt = t[1] - t[0]
@@ -87,13 +89,22 @@ def osc(path):
     duration = t[-1] - t[start]
     fx, ax = spectrum_peak(ex, dt)
     fy, ay = spectrum_peak(ey, dt)
-    print(f"{path}: walk {duration:.2f} s  dcm_rms {rms([math.hypot(a, b) for a, b in zip(ex, ey)]):.4f} m  "
-          f"hf_rms x {rms(hx):.4f} y {rms(hy):.4f} m  hf_sign_changes_x {sign_changes(hx) / duration:.1f}/s  "
-          f"peak x {fx:.2f} Hz {ax:.4f} m  y {fy:.2f} Hz {ay:.4f} m")
+    return {"walk_s": duration, "dcm_rms_m": rms([math.hypot(a, b) for a, b in zip(ex, ey)]),
+            "hf_rms_x_m": rms(hx), "hf_rms_y_m": rms(hy), "hf_rms_m": rms([math.hypot(a, b) for a, b in zip(hx, hy)]),
+            "hf_sign_changes_x_per_s": sign_changes(hx) / duration,
+            "peak_x_hz": fx, "peak_x_m": ax, "peak_y_hz": fy, "peak_y_m": ay,
+            "peak_hz": fx if ax >= ay else fy}
 
 
-def push(path, push_time_s, push_duration_s):
-    c = load(path)
+def osc(path):
+    m = osc_measures(load(path))
+    print(f"{path}: walk {m['walk_s']:.2f} s  dcm_rms {m['dcm_rms_m']:.4f} m  "
+          f"hf_rms x {m['hf_rms_x_m']:.4f} y {m['hf_rms_y_m']:.4f} m  hf_sign_changes_x {m['hf_sign_changes_x_per_s']:.1f}/s  "
+          f"peak x {m['peak_x_hz']:.2f} Hz {m['peak_x_m']:.4f} m  y {m['peak_y_hz']:.2f} Hz {m['peak_y_m']:.4f} m")
+
+
+def push_measures(c, push_time_s, push_duration_s):
+    """The `push` measures of one loaded trace, as a dict; settle_s is None when e_x never stays in its band."""
     t = c["time_s"]
     e = [m - r for r, m in zip(c["dcm_ref_x"], c["dcm_x"])]
     i0 = next(i for i, v in enumerate(t) if v >= push_time_s)
@@ -105,34 +116,48 @@ def push(path, push_time_s, push_duration_s):
     overshoot = max((-math.copysign(1.0, peak) * v for v in e[ipk:]), default=0.0)
     band = max(0.1 * abs(peak), 0.002)
     last_out = max((i for i in range(ipk, len(e)) if abs(e[i]) > band), default=ipk)
-    settle = t[last_out] - (push_time_s + push_duration_s)
-    tail = "never within the run" if last_out == len(e) - 1 else f"{settle:.3f} s"
-    print(f"{path}: pre-push mean {base:.4f} m  peak {peak:.4f} m at {t[ipk]:.3f} s  "
-          f"overshoot {overshoot:.4f} m ({100 * overshoot / abs(peak):.0f} %)  "
-          f"sign changes after peak {sign_changes(e[ipk:])}  settling (10 %, >= 2 mm) {tail}")
+    settle = None if last_out == len(e) - 1 else t[last_out] - (push_time_s + push_duration_s)
+    return {"pre_push_mean_m": base, "peak_m": peak, "peak_time_s": t[ipk], "overshoot_m": overshoot,
+            "overshoot_ratio": overshoot / abs(peak), "sign_changes": sign_changes(e[ipk:]), "settle_s": settle,
+            "after_push_s": t[-1] - (push_time_s + push_duration_s)}
+
+
+def push(path, push_time_s, push_duration_s):
+    m = push_measures(load(path), push_time_s, push_duration_s)
+    tail = "never within the run" if m["settle_s"] is None else f"{m['settle_s']:.3f} s"
+    print(f"{path}: pre-push mean {m['pre_push_mean_m']:.4f} m  peak {m['peak_m']:.4f} m at {m['peak_time_s']:.3f} s  "
+          f"overshoot {m['overshoot_m']:.4f} m ({100 * m['overshoot_ratio']:.0f} %)  "
+          f"sign changes after peak {m['sign_changes']}  settling (10 %, >= 2 mm) {tail}")
 
 
 HEEL_TILT_RAD = 0.01
 
 
-def tilt(path):
-    c = load(path)
-    out = []
+def tilt_measures(c):
+    """The `tilt` measures of one loaded trace: one dict per single support, in step order."""
     spans = {}
     for i, (p, s) in enumerate(zip(c["phase"], c["step"])):
         if p == "single_support":
             spans.setdefault(int(s), []).append(i)
+    out = []
     for s, idx in sorted(spans.items()):
-        tilt_max = max(c["base_tilt_rad"][i] for i in idx)
-        heel = min(c["zmp_x"][i] - c["zmp_ref_x"][i] for i in idx if c["zmp_valid"][i] > 0.5)
-        excess = max(c["base_tilt_rad"][i] - c["commanded_base_tilt_rad"][i] for i in idx)
         left = sum(c["left_fz_target_n"][i] - c["right_fz_target_n"][i] for i in idx) > 0
         pitch = c["left_sole_pitch_rad" if left else "right_sole_pitch_rad"]
-        heel_down = max(-pitch[i] for i in idx)
-        tilted_s = sum(1 for i in idx if -pitch[i] > HEEL_TILT_RAD) * (c["time_s"][1] - c["time_s"][0])
-        out.append(f"SS{s}: tilt_max {tilt_max:.4f} rad (over commanded {excess:.4f}), "
-                   f"min(zmp_x - zmp_ref_x) {heel:.4f} m, {'L' if left else 'R'} sole heel-down max "
-                   f"{heel_down:.4f} rad, {tilted_s:.3f} s beyond {HEEL_TILT_RAD} rad")
+        out.append({
+            "step": s, "side": "L" if left else "R",
+            "tilt_max_rad": max(c["base_tilt_rad"][i] for i in idx),
+            "tilt_excess_rad": max(c["base_tilt_rad"][i] - c["commanded_base_tilt_rad"][i] for i in idx),
+            "heel_zmp_m": min(c["zmp_x"][i] - c["zmp_ref_x"][i] for i in idx if c["zmp_valid"][i] > 0.5),
+            "heel_down_max_rad": max(-pitch[i] for i in idx),
+            "heel_down_s": sum(1 for i in idx if -pitch[i] > HEEL_TILT_RAD) * (c["time_s"][1] - c["time_s"][0])})
+    return out
+
+
+def tilt(path):
+    out = [f"SS{m['step']}: tilt_max {m['tilt_max_rad']:.4f} rad (over commanded {m['tilt_excess_rad']:.4f}), "
+           f"min(zmp_x - zmp_ref_x) {m['heel_zmp_m']:.4f} m, {m['side']} sole heel-down max "
+           f"{m['heel_down_max_rad']:.4f} rad, {m['heel_down_s']:.3f} s beyond {HEEL_TILT_RAD} rad"
+           for m in tilt_measures(load(path))]
     print(f"{path}: " + "; ".join(out))
 
 
