@@ -47,13 +47,14 @@ sys.dont_write_bytecode = True
 import findings_common as fc  # noqa: E402
 import findings_claims  # noqa: E402
 import findings_convergence  # noqa: E402
+import findings_defaults  # noqa: E402
 import findings_engines  # noqa: E402
 import findings_noise  # noqa: E402
 import findings_phenomena  # noqa: E402
 
 PROG = "findings.py"
 SECTIONS = [findings_phenomena.SECTION, findings_claims.SECTION, findings_convergence.SECTION,
-            findings_engines.SECTION, findings_noise.SECTION]
+            findings_engines.SECTION, findings_noise.SECTION, findings_defaults.SECTION]
 BEGIN = "<!-- findings:summary:begin -->"
 END = "<!-- findings:summary:end -->"
 
