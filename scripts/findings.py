@@ -88,7 +88,12 @@ class Pool:
                 self.children.discard(child)
         task.wall_s = time.monotonic() - start
         if task.rc in task.ok and task.after:
-            task.after(task.rc)
+            try:
+                task.after(task.rc)
+            except (OSError, ValueError) as e:
+                with open(task.log, "a", encoding="utf-8") as log:
+                    log.write(f"{PROG}: after the command: {e}\n")
+                task.rc = -1
         return task
 
     def run(self, tasks, say):

@@ -3,6 +3,7 @@
 and the realistic plant; the tables are the reports' figures (report.json), side by side."""
 
 import os
+import shutil
 
 import findings_common as fc
 from findings_common import Document
@@ -36,8 +37,16 @@ def key_figure(text, limit=170):
     """The part of a report's figure at the paper's rise when it lists several, shortened."""
     parts = str(text).split("; ")
     at_rise = [x for x in parts if x.startswith(f"{fc.fmt_value(PAPER_RISE_M)} m")]
-    text = at_rise[0] if len(parts) > 1 and at_rise else str(text)
+    text = at_rise[0].split(": ", 1)[-1] if len(parts) > 1 and at_rise else str(text)
     return text if len(text) <= limit else text[:limit].rsplit(" ", 1)[0] + " …"
+
+
+def verdict_at_rise(report, claim, verdict):
+    """A Fig. 4 line's verdict at the paper's rise (the headline joins those of every rise)."""
+    for r in report.get("com_admittance", []):
+        if fc.same(r["height_m"], PAPER_RISE_M) and r["label"] in claim:
+            return r["verdict"].split(":")[0] + f" at {fc.fmt_value(PAPER_RISE_M)} m"
+    return verdict
 
 
 def in_summary(claim, agrees):
@@ -81,6 +90,12 @@ def write(ctx):
                          (f"{1000 * ci['mean_difference']:+.2f} [{1000 * ci['ci_low']:+.2f}, {1000 * ci['ci_high']:+.2f}] "
                           f"({ci['method']})") if ci else "not enough replicates", r["verdict"]])
     doc.table(["plant", "rise (m)", "metric", "off (mm)", "on (mm)", "falls off / on", "off − on [mm], interval", "verdict"], rows)
+    for p in PLANTS:
+        plot = os.path.join(report_dir(ctx, p), "plots", "com-admittance.png")
+        if os.path.exists(plot):
+            name = f"paper-claims-com-admittance-{p}.png"
+            shutil.copyfile(plot, os.path.join(ctx.out, name))
+            doc.p(f"![Fig. 4 claim on the {p} plant: A_com off minus on, mean and 95 % interval per rise]({name})")
     doc.h(2, "The conclusion: CoP admittance against the kp limit")
     rows = []
     for p in PLANTS:
@@ -115,7 +130,7 @@ def write(ctx):
         for p in PLANTS:
             h = lookup[p].get(c)
             if h:
-                row[p] = fc.verdict_cell(h[2], key_figure(h[1]))
+                row[p] = fc.verdict_cell(verdict_at_rise(reports[p], c, h[2]), key_figure(h[1]))
         summary.append(row)
     return doc, summary
 

@@ -110,7 +110,8 @@ def write(ctx):
         fc.header(doc, a["selected"], [argv for _, argv in commands(ctx, engine, plant, known)])
         refused = {r: msg for r, msg in (known.get(f"{engine}-{plant}") or {}).items() if msg}
         if refused:
-            doc.p("Refused by the validation: " + "; ".join(f"{r} Hz (`{msg}`)" for r, msg in sorted(refused.items(), key=lambda x: float(x[0]))))
+            doc.p("Refused by the validation: " + "; ".join(f"{r} Hz (`{msg.replace(fc.ROOT + '/', '')}`)"
+                                                            for r, msg in sorted(refused.items(), key=lambda x: float(x[0]))))
         sel = a["selected"]
         if not sel:
             continue
@@ -135,6 +136,12 @@ def write(ctx):
                 text += "; below: " + ", ".join(f"{fc.fmt_value(r.get(fc.RATE_KEY))} Hz {r.outcome()}" for r in below)
             verdict = "converged"
         doc.p(f"**{text}**.")
+        fallen = [r for r in sel if r.fell and c is not None and float(r.get(fc.RATE_KEY)) < float(c.get(fc.RATE_KEY))]
+        if fallen and plant == "realistic" and engine == "bullet":
+            doc.p("The rates below that fall (" + ", ".join(f"{fc.fmt_value(r.get(fc.RATE_KEY))} Hz at "
+                                                           f"{fmt(r.metric('fall_time_s'), 2)} s" for r in fallen)
+                  + ") are those where Bullet does not resolve the explicit ankle-bush torques on the light ankle link "
+                  "between the ankle servo and the bush (runner/sim/README.md); the servo itself is integrated implicitly.")
         cells[(engine, plant)] = fc.verdict_cell(verdict, text)
     rows = []
     for engine in ("bullet", "mujoco"):

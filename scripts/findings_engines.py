@@ -1,7 +1,10 @@
 """docs/findings/engines.md: Bullet against MuJoCo (`scene.engine`). The paper staircase on the
-ideal and realistic plants (noise seed 0, default physics rate), the metrics side by side; and the
-phenomena rows of phenomena.md rerun in MuJoCo on the realistic plant against Bullet's (read from
-the phenomena section's databases). The step-size tables of MuJoCo are in convergence.md."""
+ideal and realistic plants (noise seed 0, default physics rate), the metrics side by side;
+`stairlab stand` in both engines; and the phenomena rows of phenomena.md rerun in MuJoCo on the
+realistic plant against Bullet's (read from the phenomena section's databases). The step-size
+tables of MuJoCo are in convergence.md."""
+
+import os
 
 import findings_common as fc
 import findings_phenomena as ph
@@ -16,6 +19,8 @@ METRICS = ["fell", "steps_completed", "climb_time_s", "dcm_error_rms_m", "dcm_er
            "com_error_rms_m", "foot_slip_max_m", "max_knee_torque_nm", "peak_mech_power_w", "touchdown_force_peak_n",
            "physics_step_median_ms", "wall_time_s"]
 TRACKING = ["dcm_error_rms_m", "zmp_error_rms_m", "com_error_rms_m"]
+STAND_FIELDS = ["duration_s", "force_ratio", "truth_force_ratio", "sensor_force_error_max_n", "sensor_cop_error_max_m",
+                "base_drift_m", "base_tilt_rad", "foot_slip_max_m", "non_foot_contact", "physics_step_median_us"]
 DIGITS = {"fell": 0, "steps_completed": 0, "climb_time_s": 3, "max_knee_torque_nm": 1, "peak_mech_power_w": 1,
           "touchdown_force_peak_n": 1, "physics_step_median_ms": 3, "wall_time_s": 2}
 
@@ -32,13 +37,49 @@ def commands(ctx, plants=PLANTS):
     return [ctx.sweep(CLIMB_FILE, words(ctx, e, p), db(ctx)) for p in plants for e in ENGINES]
 
 
+def stand_path(ctx, engine):
+    return ctx.path(f"engines-stand-{engine}.json")
+
+
+def stand_command(ctx, engine):
+    return [ctx.stairlab, "stand", "--engine", engine, "--out", fc.rel(stand_path(ctx, engine))] + (
+        ["--duration", "2"] if ctx.smoke else [])
+
+
+def stand_tasks(ctx):
+    return [fc.Task(f"stand {e}", stand_command(ctx, e), ctx.path("logs", f"engines-stand-{e}.log"),
+                    skip=lambda e=e: os.path.exists(stand_path(ctx, e))) for e in ENGINES]
+
+
+def stand_value(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return "(" + ", ".join(stand_value(x) for x in v) + ")"
+    return str(v) if v not in ("", None) else "none"
+
+
+def write_stand(doc, ctx):
+    results = {e: fc.load_json(stand_path(ctx, e)) for e in ENGINES}
+    doc.h(2, "Standing (`stairlab stand`)")
+    doc.p("Commands:")
+    doc.code("\n".join(fc.command_text(stand_command(ctx, e)) for e in ENGINES))
+    if not all(results.values()):
+        doc.p("*Not run yet.*")
+        return
+    doc.p("Half-sitting held by the joint servos on `stairlab stand`'s default scene, from rest; the fields of "
+          "\"Stand results\" in the README's outputs, from each engine's JSON.")
+    doc.table(["field", "Bullet", "MuJoCo"], [[f, stand_value(results["bullet"].get(f)), stand_value(results["mujoco"].get(f))]
+                                               for f in STAND_FIELDS if f in results["bullet"] or f in results["mujoco"]])
+
+
 def mujoco_plan(ctx):
     return ph.Plan(ctx, "mujoco", PHENOMENA_PLANT)
 
 
 def stages(ctx):
     return [lambda c: [fc.Task(f"climb {i + 1}/4", argv, c.path("logs", f"engines-climb-{i}.log"))
-                       for i, argv in enumerate(commands(c))] + mujoco_plan(c).sweep_tasks(),
+                       for i, argv in enumerate(commands(c))] + mujoco_plan(c).sweep_tasks() + stand_tasks(c),
             lambda c: mujoco_plan(c).trace_tasks()]
 
 
@@ -56,7 +97,7 @@ def write(ctx):
           "Bullet's. Physics-rate convergence of each engine: `convergence.md`.")
     rows = []
     doc.h(2, "The paper staircase")
-    cells = {}
+    cells, gaps, slip = {}, {}, {}
     for plant in PLANTS:
         by = {e: fc.select(runs, words(ctx, e, plant)) for e in ENGINES}
         doc.h(3, f"{plant} plant")
@@ -77,7 +118,24 @@ def write(ctx):
                f"(DCM {fmt(b.metric('dcm_error_rms_m'))} vs {fmt(m.metric('dcm_error_rms_m'))} m)")
         doc.p(f"**{verdict}**: {key}.")
         cells[plant] = fc.verdict_cell(verdict, key)
+        gaps[plant] = worst
+        slip[plant] = (b.metric("foot_slip_max_m") or 0.0, m.metric("foot_slip_max_m") or 0.0)
     rows.append({"row": "engines", "finding": "Bullet and MuJoCo agree on the climb", **cells})
+    if len(gaps) == len(PLANTS):
+        text = []
+        if gaps["ideal"] > gaps["realistic"]:
+            text.append(f"The ideal plant's gap ({100 * gaps['ideal']:.0f} % on the worst tracking rms) against the "
+                        f"realistic plant's ({100 * gaps['realistic']:.0f} %) is the servos': Bullet's ideal servo is a "
+                        "velocity source, MuJoCo's a spring (`scene.mujoco_servo_stiffness` × effort), while the "
+                        "realistic plant runs the same torque-level PD law in both.")
+        slips = [p for p in PLANTS if slip[p][1] > slip[p][0]]
+        if slips:
+            text.append("The soles slip more in MuJoCo (`foot_slip_max_m`, " + "; ".join(
+                f"{p}: {fmt(slip[p][0])} vs {fmt(slip[p][1])} m" for p in slips) + "): its soft friction lets a "
+                "stance sole creep where Bullet's friction anchors hold it.")
+        if text:
+            doc.items(text)
+    write_stand(doc, ctx)
 
     doc.h(2, f"The phenomena on the {PHENOMENA_PLANT} plant")
     doc.p("The rows of `phenomena.md` with the same definitions and verdict rules; the Bullet column reads the phenomena "
@@ -108,7 +166,8 @@ def write(ctx):
 
 def outputs(ctx):
     p = mujoco_plan(ctx)
-    return [x for d in (db(ctx), p.kp_db, p.fig4_db, p.push_db, p.climb_db) for x in (d, d + "-wal", d + "-shm")]
+    return ([x for d in (db(ctx), p.kp_db, p.fig4_db, p.push_db, p.climb_db) for x in (d, d + "-wal", d + "-shm")]
+            + [stand_path(ctx, e) for e in ENGINES])
 
 
 SECTION = fc.Section("engines", "engines.md", stages, write, outputs)

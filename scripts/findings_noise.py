@@ -76,6 +76,11 @@ def write(ctx):
     ])
     doc.p(f"The interval is the exact binomial (Clopper–Pearson) {int(100 * CONFIDENCE)} % interval of the fall "
           f"probability from {k} falls in {n} seeds.")
+    drift, miss = span(m("landing_drift_max_m")), span(m("landing_error_max_m"))
+    doc.p(f"Steps are counted relative to the stance sole: the worst landing misses its footstep by {miss} m there, "
+          f"while in the world the soles drift from the open-loop plan by {drift} m by the top "
+          "(`landing_drift_max_m`), a drift the robot's encoders and IMU cannot see and the paper's controller, "
+          "which follows its plan open loop too, does not correct.")
     if a["failed"]:
         doc.h(2, "Failing seeds")
         doc.table(["noise seed", "outcome", "fall_reason", "fall_time_s", "dcm_error_rms_m", "run (stairlab rerun)"],

@@ -6,8 +6,8 @@ the ideal, realistic and rigid plants, each computed from its databases:
    lowest kp's, or that fails (fell, or steps_completed < steps_planned). The rms is the results
    view's `dcm_error_hf_rms_m` when every run has it, else scripts/phenomena_trace.py's `osc`
    measure of the run's trace (DCM error over the walk minus its 0.5 s centred moving average,
-   rms of its norm); the spectrum peak likewise (`dcm_error_peak_hz`, or the larger of the x and y
-   peaks of `osc`).
+   rms of its norm); the spectrum peak likewise (`dcm_error_peak_hz`, or `osc`'s peak of the
+   sagittal (x) DCM error in 1-25 Hz, where the README's kp oscillation showed).
 2. A_cop 0.01 -> 0.02 at kp 5, from the same sweep: DCM error, ZMP error (z_m - z_qp) and ZMP
    offset (z_qp - z_d) rms per seed.
 3. Fig. 4 (experiments/paper-fig4-com-admittance.yaml): A_com (0, 0) against (20, 10), both
@@ -146,7 +146,7 @@ def kp_analysis(ctx, plan):
         if column:
             return r.metric(HF_COLUMN), r.metric(PEAK_COLUMN)
         m = fc.measures(ctx, r, "osc")
-        return (m["hf_rms_m"], m["peak_hz"]) if m else (None, None)
+        return (m["hf_rms_m"], m["peak_x_hz"]) if m else (None, None)
 
     cells = {}
     for r in sel:
@@ -426,6 +426,18 @@ def rising(a):
     return out, len([s for s in k["seeds"] if (HRP4_A_COP, s) in k["cells"]])
 
 
+def growth_pct(a):
+    """Mean over the seeds of the DCM and ZMP rms change from the lowest to the highest kp (A_cop 0.01), in %."""
+    k, dcm, zmp = a["kp"], [], []
+    for s in k["seeds"]:
+        by = k["cells"].get((HRP4_A_COP, s), {}).get("by_kp")
+        if by and len(by) >= 2:
+            lo, hi = by[min(by)][0], by[max(by)][0]
+            dcm.append(100.0 * (hi.metric("dcm_error_rms_m") / lo.metric("dcm_error_rms_m") - 1.0))
+            zmp.append(100.0 * (hi.metric("zmp_error_rms_m") / lo.metric("zmp_error_rms_m") - 1.0))
+    return (sum(dcm) / len(dcm), sum(zmp) / len(zmp)) if dcm else None
+
+
 def write_row2(doc, plan, a):
     r = a["rows"][2]
     doc.h(3, f"{plan.plant} plant")
@@ -519,13 +531,42 @@ def diagnosis(results):
                        + f" (A_cop {fc.fmt_value(HRP4_A_COP)}).")
     if trends:
         out.append("DCM and ZMP rms at the lowest and the highest kp: " + "; ".join(trends) + ".")
-    if "realistic" in results and "rigid" in results:
-        ur, nr = rising(results["realistic"])
-        ug, ng = rising(results["rigid"])
-        if nr and ng and len(ur) > len(ug):
-            out.append("Without the ankle bushes (rigid) fewer seeds degrade with kp "
-                       f"({len(ug)} of {ng} against {len(ur)} of {nr}): the bushes are what makes the gains matter, "
-                       "as the paper's \"elephant in the room\" says.")
+    for p in PLANT_ORDER:
+        k = results.get(p, {}).get("kp")
+        if not k or not k["cells"] or len(k["kps"]) < 2:
+            continue
+        lo, hi = min(k["kps"]), max(k["kps"])
+        peaks = {kp: [c["by_kp"][kp][2] for c in k["cells"].values() if kp in c["by_kp"]] for kp in (lo, hi)}
+        failing = sorted((r for r in k["selected"] if r.failed), key=lambda r: (key_of(r, fc.NOISE_SEED_KEY), key_of(r, KP)))
+        text = (f"{p}: the sagittal DCM error's spectrum peak (1–25 Hz) is at {span(peaks[hi], 2)} Hz at kp {fc.fmt_value(hi)} "
+                f"against {span(peaks[lo], 2)} Hz at kp {fc.fmt_value(lo)}; ")
+        if failing:
+            seeds = sorted({key_of(r, fc.NOISE_SEED_KEY) for r in failing})
+            text += (f"{len(failing)} of {len(k['selected'])} runs fail, on {fc.seeds_text(seeds)} ("
+                     + ", ".join(f"kp {fc.fmt_value(key_of(r, KP))} A_cop {fc.fmt_value(key_of(r, COP_X))} seed "
+                                 f"{fc.fmt_value(key_of(r, fc.NOISE_SEED_KEY))}" for r in failing[:12])
+                     + (", …" if len(failing) > 12 else "") + ").")
+        else:
+            text += f"none of the {len(k['selected'])} runs fails."
+        out.append(text[0].upper() + text[1:])
+    for p in PLANT_ORDER:
+        rows = results.get(p, {}).get("rows", {})
+        missing = [str(i) for i in SHORT if rows.get(i) and rows[i]["verdict"] == "no"]
+        partly = [str(i) for i in SHORT if rows.get(i) and rows[i]["verdict"] == "partly"]
+        if missing or partly:
+            out.append(f"On the {p} plant " + "; ".join(
+                x for x in ((f"not reproduced: row{'s' if len(missing) > 1 else ''} {', '.join(missing)}" if missing else ""),
+                            (f"partly: row{'s' if len(partly) > 1 else ''} {', '.join(partly)}" if partly else "")) if x) + ".")
+    growth = {p: growth_pct(results[p]) for p in PLANT_ORDER if p in results}
+    if all(growth.get(p) for p in PLANT_ORDER):
+        k = results["realistic"]["kp"]
+        text = (f"From kp {fc.fmt_value(min(k['kps']))} to {fc.fmt_value(max(k['kps']))} (A_cop {fc.fmt_value(HRP4_A_COP)}, "
+                "mean over the seeds) the DCM and ZMP errors change by " + ", ".join(
+                    f"{growth[p][0]:+.0f} % and {growth[p][1]:+.0f} % on the {p} plant" for p in PLANT_ORDER))
+        if growth["realistic"][0] > 2 * max(growth["rigid"][0], 0.0):
+            text += (": without the ankle bushes (rigid) the gains matter much less, so the bushes are what makes them "
+                     "matter, as the paper's \"elephant in the room\" says")
+        out.append(text + ".")
     f = results.get("realistic", {}).get("rows", {}).get(3)
     if f:
         pairs = results["realistic"]["fig4"]["pairs"]
@@ -574,8 +615,8 @@ def write(ctx):
     doc.p(f"Per A_cop and noise seed, the onset kp is the first kp whose high-frequency DCM error rms exceeds {HF_RATIO} × "
           "that of the lowest kp, or that fails. High-frequency DCM error: the results view's `dcm_error_hf_rms_m` when "
           "every run of the database has it, else `scripts/phenomena_trace.py osc` on the run's trace (the DCM error "
-          "from the first single support on, minus its 0.5 s centred moving average: rms of its norm; peak: the larger "
-          "of the x and y spectrum peaks in 1–25 Hz).")
+          "from the first single support on, minus its 0.5 s centred moving average: rms of its norm; peak: the "
+          "spectrum peak of the sagittal (x) DCM error in 1–25 Hz).")
     for p in PLANT_ORDER:
         write_kp(doc, ctx, plan_of[p], results[p])
     doc.h(2, f"2. A_cop {ROW2_A_COP[0]} → {ROW2_A_COP[1]} at kp {fc.fmt_value(ROW2_KP)}")
