@@ -78,8 +78,8 @@ endforeach()
 # The sweep expansion benchmark reads experiment files: it needs the runner.
 target_link_libraries(bench_sweep_spec PRIVATE runner)
 
-# scripts/findings.py (`make findings`): its pieces and a tiny run of it. Debian's Python (stdlib
-# and sqlite3 only).
+# scripts/findings.py (`make findings`): its pieces, a tiny run of it, and the README's summary
+# block against docs/findings/summary.md. Debian's Python (stdlib and sqlite3 only).
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT DEBIAN_PYTHON3)
   find_program(DEBIAN_PYTHON3 python3 REQUIRED)
@@ -87,5 +87,6 @@ endif()
 add_test(NAME findings.units COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_findings.py units)
 add_test(NAME findings.smoke COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_findings.py smoke
   $<TARGET_FILE:stairlab> ${CMAKE_BINARY_DIR}/findings-test)
-set_tests_properties(findings.units findings.smoke PROPERTIES LABELS integration)
+add_test(NAME findings.readme_summary COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/findings.py --check-readme)
+set_tests_properties(findings.units findings.smoke findings.readme_summary PROPERTIES LABELS integration)
 set_tests_properties(findings.smoke PROPERTIES TIMEOUT 300)
