@@ -390,3 +390,17 @@ def verdict_cell(verdict, key):
 def seeds_text(seeds):
     seeds = list(seeds)
     return ("seed " if len(seeds) == 1 else "seeds ") + value_list(seeds) if seeds else "no seed"
+
+
+def trace_note(ctx, runs, kind):
+    """How many of `runs` have their trace measured, and whether the reruns reproduced the stored metrics."""
+    entries = [load_json(measure_path(ctx, r, kind)) for r in runs]
+    measured = [e for e in entries if e and e.get("measures") is not None]
+    differ = [e for e in measured if e.get("rerun_exit") not in (0, None)]
+    failed = [e for e in entries if e and e.get("measures") is None]
+    text = (f"traces (`{kind}`): {len(measured)} of {len(runs)} runs measured, "
+            + ("every rerun bit-identical to its stored metrics" if not differ else
+               f"{len(differ)} reruns whose metrics differ from the stored ones (`stairlab rerun` exit 1)"))
+    if failed:
+        text += f"; {len(failed)} traces the measure refused ({failed[0].get('error')})"
+    return text

@@ -369,8 +369,8 @@ def write_kp(doc, ctx, plan, a):
     doc.h(3, f"{plan.plant} plant")
     fc.header(doc, k["selected"], [c for c, _ in plan.commands()["kp"]] +
               ([] if k["source"] == "column" else [fc.rerun_command(plan.kp_db, "osc")]),
-              note="high-frequency DCM error from " + ("the results view's `dcm_error_hf_rms_m` and `dcm_error_peak_hz`"
-                                                        if k["source"] == "column" else "the runs' traces (`osc`)"))
+              note=("high-frequency DCM error from the results view's `dcm_error_hf_rms_m` and `dcm_error_peak_hz`"
+                    if k["source"] == "column" else fc.trace_note(ctx, k["selected"], "osc")))
     if not k["cells"]:
         return
     doc.table(["A_cop", "onset kp (seeds)", "why, per seed"],
@@ -453,7 +453,8 @@ def write_row2(doc, plan, a):
 def write_fig4(doc, plan, a):
     f = a["fig4"]
     doc.h(3, f"{plan.plant} plant")
-    fc.header(doc, f["selected"], [c for c, _ in plan.commands()["fig4"]] + [fc.rerun_command(plan.fig4_db, "tilt")])
+    fc.header(doc, f["selected"], [c for c, _ in plan.commands()["fig4"]] + [fc.rerun_command(plan.fig4_db, "tilt")],
+              note=fc.trace_note(plan.ctx, f["selected"], "tilt"))
     if not f["pairs"]:
         return
     rows = []
@@ -479,7 +480,8 @@ def write_fig4(doc, plan, a):
 def write_push(doc, plan, a):
     p = a["push"]
     doc.h(3, f"{plan.plant} plant")
-    fc.header(doc, p["selected"], [c for c, _ in plan.commands()["push"]] + [fc.rerun_command(plan.push_db, "push")])
+    fc.header(doc, p["selected"], [c for c, _ in plan.commands()["push"]] + [fc.rerun_command(plan.push_db, "push")],
+              note=fc.trace_note(plan.ctx, [r for r in p["selected"] if is_pushed(r)], "push"))
     rows = []
     for g in PUSH_GAINS:
         e = p["gains"][g]
@@ -574,9 +576,13 @@ def diagnosis(results):
         beyond = [(q, s) for q in right for s in q["tilt_off"] if s["heel_down_max_rad"] > results["realistic"]["fig4"]["heel_rad"]]
         if beyond:
             sides = sorted({s["side"] for _, s in beyond})
+            with_com = [next((t["heel_down_max_rad"] for t in q["tilt_on"] or [] if t["step"] == s["step"]), None)
+                        for q, s in beyond]
             out.append(f"On the realistic plant, without A_com, the stance sole tilts heel-down beyond "
                        f"{fc.fmt_value(results['realistic']['fig4']['heel_rad'])} rad in {len(beyond)} single supports of "
-                       f"{len(right)} runs, stance side {', '.join(sides)}.")
+                       f"{len(right)} runs (stance side {', '.join(sides)}, SS" + ", SS".join(str(s["step"]) for _, s in beyond)
+                       + f": {span([s['heel_down_max_rad'] for _, s in beyond])} rad); with A_com the same supports peak at "
+                       f"{span(with_com)} rad.")
         else:
             out.append("On the realistic plant no single support tilts heel-down beyond "
                        f"{fc.fmt_value(results['realistic']['fig4']['heel_rad'])} rad without A_com.")
