@@ -64,7 +64,6 @@ class AttitudeEstimator {
   // The gyro offsets measured before the run (the robot standing still: the mean of its gyro
   // readings), the bias estimate every reset() starts from [rad/s, IMU frame]. Zero by default.
   void setCalibratedGyroBias(const Eigen::Vector3d& gyro_bias_rad_s) { calibrated_gyro_bias_rad_s_ = gyro_bias_rad_s; }
-  const Eigen::Vector3d& calibratedGyroBias_rad_s() const { return calibrated_gyro_bias_rad_s_; }
   // Starts from a known orientation (IMU frame in W) and bias (IMU frame) [rad/s].
   void reset(const Eigen::Quaterniond& orientation_W,
              const Eigen::Vector3d& gyro_bias_rad_s = Eigen::Vector3d::Zero());

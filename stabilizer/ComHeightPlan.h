@@ -6,11 +6,9 @@
 // leave the stance knee so bent that HRP-4's shank hits the next nosing of the Airbus staircase.
 // The same contact sets the highest rise: the leg just landed on the upper tread bends its knee
 // forward under the still low CoM of that double support, and its shank meets the nosing of the
-// riser 0.12 m ahead of its sole centre, swing or no swing (measured on the five-step staircase,
-// half_swing, pelvis weight 100: the highest rise 0.21 m on seed 0, 0.20 m on seed 1). An earlier
-// lift (1.0 s before, 0.8 s after) raises the CoM there until the trailing knee is straight and
-// climbs 0.22 m on seeds 0-3, at about 0.05 rad more root roll (peak tilt 0.15-0.19 rad against
-// 0.10-0.13); none of the ten windows tried (0.45-1.2 s before, 0.3-0.8 s after) climbed 0.23 m.
+// riser 0.12 m ahead of its sole centre, swing or no swing. An earlier lift raises the CoM there
+// until the trailing knee is straight; docs/findings/defaults.md ("The highest rise", make
+// findings) gives the highest rise with the default and an earlier window.
 #pragma once
 
 #include <vector>

@@ -12,8 +12,7 @@ std::string FallDetector::fallReason(const GroundTruth& truth, const Eigen::Vect
   if (!truth.base_position_W.allFinite() || !joint_targets_rad.allFinite()) return "nan";
   const double surface = surfaceHeightAt(scene_, truth.base_position_W.x());
   if (truth.base_position_W.z() - surface < kFallBaseHeight_m) return "base_low";
-  const Eigen::Vector3d z_axis = truth.base_orientation_W * Eigen::Vector3d::UnitZ();
-  if (std::acos(std::clamp(z_axis.z(), -1.0, 1.0)) > kFallBaseTilt_rad) return "base_tilt";
+  if (tiltFromVertical(truth.base_orientation_W) > kFallBaseTilt_rad) return "base_tilt";
   if (!truth.non_foot_contact.empty()) {
     char where[96];
     const Eigen::Vector3d& p = truth.non_foot_contact_point_W;

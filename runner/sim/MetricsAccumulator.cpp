@@ -68,8 +68,7 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
   for (int j = 0; j < model_.numJoints(); ++j)
     power += std::max(0.0, truth.joint_torques_nm[j] * s.joint_velocities_rad_s[j]);
   m_.peak_mech_power_w = std::max(m_.peak_mech_power_w, power);
-  const double tilt = std::acos(std::clamp((truth.base_orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
-  m_.base_tilt_max_rad = std::max(m_.base_tilt_max_rad, tilt);
+  m_.base_tilt_max_rad = std::max(m_.base_tilt_max_rad, tiltFromVertical(truth.base_orientation_W));
   for (int j : knees_) m_.max_knee_torque_nm = std::max(m_.max_knee_torque_nm, std::abs(truth.joint_torques_nm[j]));
 
   const GaitPhase phase = phaseAt(plan_, std::min(t, plan_.duration_s() - 1e-9));

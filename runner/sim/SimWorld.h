@@ -4,6 +4,8 @@
 // only for metrics. Each engine's implementation is the only file that includes that engine.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -34,6 +36,12 @@ struct SensorReadings {
   Vector6d left_ankle_wrench = Vector6d::Zero();
   Vector6d right_ankle_wrench = Vector6d::Zero();
 };
+
+// Angle between a frame's z axis and the vertical [rad]: the tilt (roll and pitch together) that
+// the fall detector, the lean metric and the trace read off the base orientation.
+inline double tiltFromVertical(const Eigen::Quaterniond& orientation_W) {
+  return std::acos(std::clamp((orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
 
 // Ground truth, for metrics only: never given to the controller.
 struct GroundTruth {

@@ -9,10 +9,6 @@
 namespace stairlab {
 namespace {
 
-double tiltFromVertical(const Eigen::Quaterniond& orientation_W) {
-  return std::acos(std::clamp((orientation_W * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
-}
-
 // Roll and pitch of R = Rz(yaw) Ry(pitch) Rx(roll).
 void rollPitch(const Eigen::Matrix3d& R, double& roll, double& pitch) {
   pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -75,45 +73,18 @@ TEST(ClosedLoop, NoiseSeed13ClimbsWithTheGyroCalibrated) {
 // (measured 0.10-0.12 rad on seeds 0-1, most of it roll in single support), and the touchdown
 // force peak under 1.5x the robot's weight (373 N; 906 N with knots).
 TEST(ClosedLoop, RootLinkStaysUprightOnTwoSteps) {
-  const std::string trace = testing::TempDir() + "upright-trace.csv";
-  const ClosedLoopMetrics m =
-      runClosedLoop([&] {
-        ClosedLoopSetup s = closedLoopSetup(loadExperiment(experiment("paper-airbus-staircase.yaml"), {"scene.num_steps=2"}));
-        s.trace_path = trace;
-        return s;
-      }());
+  ClosedLoopSetup setup = closedLoopSetup(loadExperiment(experiment("paper-airbus-staircase.yaml"), {"scene.num_steps=2"}));
+  setup.trace_path = testing::TempDir() + "upright-trace.csv";
+  const ClosedLoopMetrics m = runClosedLoop(setup);
   expectClimbed(m);
   EXPECT_LT(m.touchdown_force_peak_n, 1.5 * 373.0);
-  std::ifstream in(trace);
-  std::string header;
-  std::getline(in, header);
-  std::vector<std::string> names;
-  for (std::stringstream ss(header); ss.good();) {
-    std::string name;
-    std::getline(ss, name, ',');
-    names.push_back(name);
-  }
-  const auto column = [&](const char* name) {
-    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-  };
-  const int tilt = column("base_tilt_rad"), commanded = column("commanded_base_tilt_rad");
-  ASSERT_LT(tilt, static_cast<int>(names.size()));
-  ASSERT_LT(commanded, static_cast<int>(names.size()));
-  double max_tilt = 0.0, max_commanded = 0.0;
-  int rows = 0;
-  for (std::string line; std::getline(in, line); ++rows) {
-    std::vector<std::string> cells;
-    for (std::stringstream ss(line); ss.good();) {
-      std::string cell;
-      std::getline(ss, cell, ',');
-      cells.push_back(cell);
-    }
-    max_tilt = std::max(max_tilt, std::stod(cells[tilt]));
-    max_commanded = std::max(max_commanded, std::stod(cells[commanded]));
-  }
-  EXPECT_GT(rows, 1000);
+  const TraceTable trace = readTraceTable(setup.trace_path);
+  EXPECT_GT(trace.rows(), 1000);
+  const std::vector<double>& tilt = trace.column("base_tilt_rad");
+  const std::vector<double>& commanded = trace.column("commanded_base_tilt_rad");
+  const double max_tilt = *std::max_element(tilt.begin(), tilt.end());
   EXPECT_LT(max_tilt, 0.15);
-  EXPECT_LT(max_commanded, 0.15);
+  EXPECT_LT(*std::max_element(commanded.begin(), commanded.end()), 0.15);
   EXPECT_NEAR(m.base_tilt_max_rad, max_tilt, 1e-4);  // the stored lean is the trace's maximum (printed to 1e-5)
 }
 
