@@ -74,6 +74,23 @@ def stages(ctx):
     return [tasks]
 
 
+def pick(runs, words, seeds_, calibrated=True, rise=0.185, lift=0.3):
+    """The done runs of `words` on `seeds_`: each key VARIANTS change at its override or default,
+    the gyro calibrated or not, the given rise and CoM lift start; sorted by noise seed."""
+    given = dict(w.split("=", 1) for w in words)
+    expected = {k: given.get(k, v) for k, v in DEFAULTS.items()}
+    expected["scene.step_height_m"] = rise
+    expected["gait.com_lift_before_s"] = given.get("gait.com_lift_before_s", lift)
+    sel = [r for r in fc.select(runs, words + [seed_word(seeds_)])
+           if all(fc.same(r.get(k), v) for k, v in expected.items())
+           and fc.same(r.get(CAL_KEY), 0) != calibrated]
+    return sorted(sel, key=lambda r: float(r.get(fc.NOISE_SEED_KEY)))
+
+
+def per_seed(sel, text):
+    return " / ".join(text(r) for r in sel) or "–"
+
+
 def write(ctx):
     runs = fc.read_runs(db(ctx))
     if not runs:
@@ -86,88 +103,51 @@ def write(ctx):
           "the columns give the three noise seeds' values in seed order. `base_tilt_max_rad` is the root link's "
           "largest tilt from vertical (the lean), `touchdown_force_peak_n` the largest sensed vertical force within "
           "0.1 s of a touchdown (the robot weighs 373 N).")
-    all_cmds = variant_commands(ctx)
-    default_cfg = None
-    rows = []
-    text_runs = None
-    for (label, words), cmd in zip(VARIANTS, all_cmds):
-        # A run belongs to a variant when its stored config has the variant's overrides and the
-        # default of every other key the variants change.
-        given = dict(w.split("=", 1) for w in words)
-        expected = {k: given.get(k, v) for k, v in DEFAULTS.items()}
-        sel = fc.select(runs, base(ctx) + [seed_word(seeds(ctx))])
-        sel = [r for r in sel if all(fc.same(r.get(k), v) for k, v in expected.items())]
-        sel = [r for r in sel if r.get(CAL_KEY) is None or not fc.same(r.get(CAL_KEY), 0)]
-        sel = [r for r in sel if fc.same(r.get("scene.step_height_m"), 0.185)]
-        sel = [r for r in sel if fc.same(r.get("gait.com_lift_before_s"), 0.3)]
-        if not words:
-            default_cfg = sel
-        sel.sort(key=lambda r: float(r.get(fc.NOISE_SEED_KEY)))
-        if len(words) == 4:
-            text_runs = sel
-        cells = [label, " / ".join(r.outcome() for r in sel) or "–"]
-        for name, digits in COLUMNS:
-            cells.append(" / ".join(fmt(r.metric(name), digits) for r in sel) or "–")
-        rows.append(cells)
-    fc.header(doc, [r for r in runs if fc.same(r.get("gait.com_lift_before_s"), 0.3)
-                    and (r.get(CAL_KEY) is None or not fc.same(r.get(CAL_KEY), 0))
-                    and fc.same(r.get("scene.step_height_m"), 0.185)], all_cmds)
-    doc.table(["configuration", "outcome"] + [n for n, _ in COLUMNS], rows)
+    variant_runs = [pick(runs, base(ctx) + words, seeds(ctx)) for _, words in VARIANTS]
+    fc.header(doc, [r for sel in variant_runs for r in sel], variant_commands(ctx))
+    doc.table(["configuration", "outcome"] + [n for n, _ in COLUMNS],
+              [[label, per_seed(sel, lambda r: r.outcome())]
+               + [per_seed(sel, lambda r, n=name, d=digits: fmt(r.metric(n), d)) for name, digits in COLUMNS]
+               for (label, _), sel in zip(VARIANTS, variant_runs)])
+    code_runs, text_runs = variant_runs[0], variant_runs[-1]  # the default; all four departures undone
     verdict_key = ""
-    if default_cfg and text_runs:
-        lean_d = max(r.metric("base_tilt_max_rad") for r in default_cfg)
-        lean_t = max(r.metric("base_tilt_max_rad") for r in text_runs)
-        td_d = max(r.metric("touchdown_force_peak_n") for r in default_cfg)
-        td_t = max(r.metric("touchdown_force_peak_n") for r in text_runs)
-        verdict_key = (f"lean {fmt(lean_t, 3)} → {fmt(lean_d, 3)} rad, touchdown peak {fmt(td_t, 0)} → {fmt(td_d, 0)} N "
+    if code_runs and text_runs:
+        def worst(sel, name):
+            return max(r.metric(name) for r in sel)
+        lean_c, lean_t = worst(code_runs, "base_tilt_max_rad"), worst(text_runs, "base_tilt_max_rad")
+        td_c, td_t = worst(code_runs, "touchdown_force_peak_n"), worst(text_runs, "touchdown_force_peak_n")
+        verdict_key = (f"lean {fmt(lean_t, 3)} → {fmt(lean_c, 3)} rad, touchdown peak {fmt(td_t, 0)} → {fmt(td_c, 0)} N "
                        f"(text/former values → code's, worst of {fc.seeds_text(seeds(ctx))})")
         doc.p(f"With the text's pelvis weight and the former defaults the root link leans up to {fmt(lean_t, 3)} rad and "
-              f"touchdowns peak at {fmt(td_t, 0)} N; with the code's values, {fmt(lean_d, 3)} rad and {fmt(td_d, 0)} N.")
+              f"touchdowns peak at {fmt(td_t, 0)} N; with the code's values, {fmt(lean_c, 3)} rad and {fmt(td_c, 0)} N.")
 
     doc.h(2, "Gyro calibration at rest")
-    cal_cmds = calibration_commands(ctx)
-    uncal = [r for r in fc.select(runs, base(ctx) + [f"{CAL_KEY}=0"])]
-    uncal = [r for r in uncal if fc.same(r.get("scene.step_height_m"), 0.185) and fc.same(r.get("gait.com_lift_before_s"), 0.3)]
-    uncal.sort(key=lambda r: float(r.get(fc.NOISE_SEED_KEY)))
-    fc.header(doc, uncal, cal_cmds)
-    failed = [r for r in uncal if r.failed]
-    n = len(uncal)
-    if n:
-        lo, hi = fc.clopper_pearson(sum(1 for r in uncal if r.fell), n)
-        doc.p(f"Without the calibration (`{CAL_KEY}=0`: the attitude filter starts from zero bias) {n - len(failed)} of {n} "
-              f"seeds climb every step; {sum(1 for r in uncal if r.fell)} fall (95 % Clopper–Pearson "
-              f"{100 * lo:.1f}–{100 * hi:.1f} %). With it (the default), `noise.md`.")
+    uncal = pick(runs, base(ctx), CAL_SEEDS[:2] if ctx.smoke else CAL_SEEDS, calibrated=False)
+    fc.header(doc, uncal, calibration_commands(ctx))
+    if uncal:
+        failed = [r for r in uncal if r.failed]
+        falls = sum(1 for r in uncal if r.fell)
+        lo, hi = fc.clopper_pearson(falls, len(uncal))
+        doc.p(f"Without the calibration (`{CAL_KEY}=0`: the attitude filter starts from zero bias) "
+              f"{len(uncal) - len(failed)} of {len(uncal)} seeds climb every step; {falls} fall (95 % Clopper–Pearson "
+              f"{100 * lo:.1f}–{100 * hi:.1f} %). With it (the default): `noise.md`.")
         if failed:
             doc.table(["noise seed", "outcome", "fall_reason", "fall_time_s", "steps_completed"],
                       [[fc.fmt_value(r.get(fc.NOISE_SEED_KEY)), r.outcome(), r.m.get("fall_reason") or "–",
                         fmt(r.metric("fall_time_s"), 3), fc.fmt_int(r.metric("steps_completed"))] for r in failed])
 
     doc.h(2, "The highest rise")
-    r_cmds = rise_commands(ctx)
     doc.p("The paper's tuning and timing on five rises of each height (24 cm runs), with the default CoM lift window and "
           "an earlier one: outcome per noise seed.")
-    rise_rows = []
+    rise_seeds = RISE_SEEDS[:1] if ctx.smoke else RISE_SEEDS
+    at = {(label, rise): pick(runs, base(ctx) + words, rise_seeds, rise=rise) for label, words in LIFTS for rise in RISES}
+    fc.header(doc, [r for sel in at.values() for r in sel], rise_commands(ctx))
+    doc.table(["CoM lift", "step_height_m", "outcome per noise seed"],
+              [[label, fmt(rise, 2), per_seed(sel, lambda r: r.outcome())] for (label, rise), sel in at.items() if sel])
     highest = {}
-    rise_runs = []
-    for label, words in LIFTS:
-        sel = [r for r in fc.select(runs, base(ctx) + words + [seed_word(RISE_SEEDS)])
-               if r.get(CAL_KEY) is None or not fc.same(r.get(CAL_KEY), 0)]
-        if not words:
-            sel = [r for r in sel if fc.same(r.get("gait.com_lift_before_s"), 0.3)]
-        rise_runs += sel
-        for rise in RISES:
-            at = sorted([r for r in sel if fc.same(r.get("scene.step_height_m"), rise)],
-                        key=lambda r: float(r.get(fc.NOISE_SEED_KEY)))
-            if not at:
-                continue
-            ok = all(not r.failed for r in at)
-            if ok:
-                highest[label] = max(highest.get(label, 0.0), rise)
-            rise_rows.append([label, fmt(rise, 2),
-                              " / ".join(r.outcome() + (f" ({r.m.get('fall_reason')} at {fmt(r.metric('fall_time_s'), 3)} s)"
-                                                        if r.fell else "") for r in at)])
-    fc.header(doc, rise_runs, r_cmds)
-    doc.table(["CoM lift", "step_height_m", "outcome per noise seed"], rise_rows)
+    for (label, rise), sel in at.items():
+        if sel and not any(r.failed for r in sel):
+            highest[label] = max(highest.get(label, 0.0), rise)
     for label, h in highest.items():
         doc.p(f"Highest rise climbed on every seed with the {label}: {fmt(h, 2)} m.")
     rows_out = [{"row": "defaults", "finding": "the paper's code's pelvis weight and swing law keep the robot upright",

@@ -625,25 +625,26 @@ def write(ctx):
           "spectrum peak of the sagittal (x) DCM error in 1–25 Hz).")
     for p in PLANT_ORDER:
         write_kp(doc, ctx, plan_of[p], results[p])
-    doc.h(2, f"2. A_cop {ROW2_A_COP[0]} → {ROW2_A_COP[1]} at kp {fc.fmt_value(ROW2_KP)}")
-    doc.p("The same sweeps as row 1 (headers above).")
-    for p in PLANT_ORDER:
-        write_row2(doc, plan_of[p], results[p])
-    doc.h(2, "3. Fig. 4: CoM admittance off (0, 0) against on (20, 10)")
-    doc.p("Heel tilt from `scripts/phenomena_trace.py tilt`: per single support, the stance sole's largest heel-down "
-          "pitch (−`left_sole_pitch_rad` or −`right_sole_pitch_rad`, truth, the toe lifting) and the time beyond the "
-          "threshold; the stance side is the foot the wrench QP loads.")
-    for p in PLANT_ORDER:
-        write_fig4(doc, plan_of[p], results[p])
-    doc.h(2, "4. Standing push")
-    doc.p("`scripts/phenomena_trace.py push` on the pushed runs' traces, the push's time and duration read from the "
-          "run's config: DCM error e_x minus its pre-push mean; overshoot = largest opposite-sign excursion after the "
-          "peak; settling = until |e_x| stays within 10 % of the peak (at least 2 mm).")
-    for p in PLANT_ORDER:
-        write_push(doc, plan_of[p], results[p])
-    doc.h(2, "5. The climb")
-    for p in PLANT_ORDER:
-        write_climb(doc, plan_of[p], results[p])
+    # Rows 2-5: a heading, what the numbers are, then one block per plant.
+    later_rows = [
+        (f"2. A_cop {ROW2_A_COP[0]} → {ROW2_A_COP[1]} at kp {fc.fmt_value(ROW2_KP)}", "The same sweeps as row 1 (headers above).",
+         write_row2),
+        ("3. Fig. 4: CoM admittance off (0, 0) against on (20, 10)",
+         "Heel tilt from `scripts/phenomena_trace.py tilt`: per single support, the stance sole's largest heel-down "
+         "pitch (−`left_sole_pitch_rad` or −`right_sole_pitch_rad`, truth, the toe lifting) and the time beyond the "
+         "threshold; the stance side is the foot the wrench QP loads.", write_fig4),
+        ("4. Standing push",
+         "`scripts/phenomena_trace.py push` on the pushed runs' traces, the push's time and duration read from the "
+         "run's config: DCM error e_x minus its pre-push mean; overshoot = largest opposite-sign excursion after the "
+         "peak; settling = until |e_x| stays within 10 % of the peak (at least 2 mm).", write_push),
+        ("5. The climb", None, write_climb),
+    ]
+    for heading, text, writer in later_rows:
+        doc.h(2, heading)
+        if text:
+            doc.p(text)
+        for p in PLANT_ORDER:
+            writer(doc, plan_of[p], results[p])
     rows = [{"row": str(i), "finding": SHORT[i], **{p: cell(results[p]["rows"][i]) for p in PLANT_ORDER}}
             for i in SHORT]
     return doc, rows

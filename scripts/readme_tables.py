@@ -11,22 +11,16 @@ from pathlib import Path
 
 
 def replace_block(readme: str, block: str) -> str:
+    """`block` in place of the old one: from the line that opens `block` through the last table
+    row before a heading `block` does not have, or before prose."""
     lines = block.rstrip("\n").split("\n")
-    first, last = lines[0], lines[-1]
-    start = readme.find(first + "\n")
+    start = readme.find(lines[0] + "\n")
     if start < 0:
-        sys.exit(f"README.md: no line {first!r} to start the generated block at")
-    # The old block ends at its own last table row: the first line after `start` that opens a
-    # different section (a heading that the new block does not contain) or non-table prose.
+        sys.exit(f"README.md: no line {lines[0]!r} to start the generated block at")
     heads = {l for l in lines if l.startswith("#")}
-    pos = start
-    end = start
-    rest = readme[start:].split("\n")
-    offset = start
-    for line in rest:
-        if line.startswith("#") and line not in heads:
-            break
-        if line and not line.startswith("|") and not line.startswith("#"):
+    end = offset = start
+    for line in readme[start:].split("\n"):
+        if (line.startswith("#") and line not in heads) or (line and line[0] not in "|#"):
             break
         offset += len(line) + 1
         if line.startswith("|"):
