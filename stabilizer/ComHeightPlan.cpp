@@ -30,6 +30,7 @@ ComHeightPlan makeComHeightPlan(const FootstepPlan& plan, double com_height_m, c
 ComHeightReference comHeightAt(const ComHeightPlan& plan, double t_s) {
   ComHeightReference ref;
   ref.height_W_m = plan.initial_surface_z_m + plan.com_height_m;
+  // Each lift adds its own smoothstep, so overlapping windows superpose (windows are in time order).
   for (const ComLiftWindow& lift : plan.lifts) {
     if (t_s >= lift.end_s) {
       ref.height_W_m += lift.delta_z_m;
@@ -41,9 +42,8 @@ ComHeightReference comHeightAt(const ComHeightPlan& plan, double t_s) {
     const double T = lift.end_s - lift.start_s;
     const double u = (t_s - lift.start_s) / T;
     ref.height_W_m += lift.delta_z_m * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-    ref.velocity_mps = lift.delta_z_m * 30.0 * u * u * (1.0 - u) * (1.0 - u) / T;
-    ref.acceleration_mps2 = lift.delta_z_m * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T);
-    break;
+    ref.velocity_mps += lift.delta_z_m * 30.0 * u * u * (1.0 - u) * (1.0 - u) / T;
+    ref.acceleration_mps2 += lift.delta_z_m * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T);
   }
   return ref;
 }

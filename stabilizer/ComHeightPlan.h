@@ -8,7 +8,8 @@
 // forward under the still low CoM of that double support, and its shank meets the nosing of the
 // riser 0.12 m ahead of its sole centre, swing or no swing. An earlier lift raises the CoM there
 // until the trailing knee is straight; docs/findings/defaults.md ("The highest rise", make
-// findings) gives the highest rise with the default and an earlier window.
+// findings) gives the highest rise with the default and an earlier window. Windows may overlap
+// (one foot per tread): their lifts add.
 #pragma once
 
 #include <vector>
@@ -20,6 +21,8 @@
 namespace stairlab {
 
 struct ComLiftConfig {
+  // Delayed into the next single support, as the paper's mitigation says. An earlier window (1.0 s
+  // before, 0.8 s after) climbs a higher rise but lifts before the step ends (defaults.md).
   double com_lift_before_s = 0.3;  // lift starts this long before the weight-moving double support [s]
   double com_lift_after_s = 0.6;   // and ends this long after it [s]
 };

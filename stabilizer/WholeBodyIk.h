@@ -40,7 +40,10 @@ struct IkConfig {
   // Generalized velocities the CoM task may move: "all" (every joint), or "legs": the floating base
   // and the joints on the chains from the root to the two sole frames, as the paper's code
   // (lipm_walking_controller, com active_joints = Root + the twelve leg joints).
-  std::string com_joints = "legs";
+  // Default "all", against the paper's code's "legs": measured in stairlab (docs/findings/defaults.md)
+  // "legs" leans the root link more, tracks the DCM slightly worse and stops the climb a rise lower
+  // (the shank meets the next nosing at 0.21 m).
+  std::string com_joints = "all";
   double swing_foot_weight = 500.0;
   double swing_foot_stiffness = 2000.0;
   double chest_weight = 100.0;                   // on the three angular axes

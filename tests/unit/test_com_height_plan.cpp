@@ -72,6 +72,37 @@ TEST(ComHeightPlan, DerivativesMatchFiniteDifferencesAndVanishAtTheEdges) {
     }
 }
 
+// One foot per tread with the earlier window (1.0 s before, 0.8 s after): a lift every 1.6 s, each
+// window 2.0 s long, so consecutive windows overlap;
+// the lifts add: the height is the sum of each window's smoothstep and its derivative the sum of
+// theirs (a finite difference of the height within 1e-6 m/s), ending one rise per tread higher.
+TEST(ComHeightPlan, OverlappingLiftsAdd) {
+  GaitConfig gait;
+  gait.stair_mode = StairMode::kOneFootPerTread;
+  StairGeometry stairs;
+  stairs.step_height_m = 0.10;
+  const FootstepPlan plan = makeStairPlan(stairs, gait);
+  ComLiftConfig earlier;
+  earlier.com_lift_before_s = 1.0;
+  earlier.com_lift_after_s = 0.8;
+  const ComHeightPlan h = makeComHeightPlan(plan, kHeight_m, earlier);
+  ASSERT_GE(h.lifts.size(), 2u);
+  ASSERT_LT(h.lifts[1].start_s, h.lifts[0].end_s);  // they overlap
+  const double t = 0.5 * (h.lifts[1].start_s + h.lifts[0].end_s);
+  double expected = h.initial_surface_z_m + kHeight_m;
+  for (int k = 0; k < 2; ++k) {
+    const double u = (t - h.lifts[k].start_s) / (h.lifts[k].end_s - h.lifts[k].start_s);
+    expected += h.lifts[k].delta_z_m * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+  }
+  EXPECT_NEAR(comHeightAt(h, t).height_W_m, expected, 1e-12);
+  const double dt = 1e-6;
+  EXPECT_NEAR(comHeightAt(h, t).velocity_mps, (comHeightAt(h, t + dt).height_W_m - comHeightAt(h, t - dt).height_W_m) / (2 * dt),
+              1e-6);
+  double total = 0.0;
+  for (const auto& lift : h.lifts) total += lift.delta_z_m;
+  EXPECT_NEAR(comHeightAt(h, plan.duration_s()).height_W_m, h.initial_surface_z_m + kHeight_m + total, 1e-12);
+}
+
 TEST(ComHeightPlan, FlatPlanKeepsTheHeight) {
   const FootstepPlan plan = makeFlatPlan(6, 0.2, GaitConfig{});
   const ComHeightPlan h = makeComHeightPlan(plan, kHeight_m, ComLiftConfig{});
