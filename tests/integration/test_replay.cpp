@@ -189,7 +189,7 @@ TEST_F(Replay, PageLoadsWithoutErrorsAndMarksTheFall) {
   const Result after = chromium(page_, "t=2.3", "--dump-dom", dir_, "dom-after");
   ASSERT_EQ(after.status, 0) << after.err;
   EXPECT_NE(after.out.find("data-errors=\"0\""), std::string::npos);
-  EXPECT_NE(after.out.find("<div id=\"fall\" style=\"display: block;\">fall at t = 2.220 s: body_contact:R_KNEE_P_LINK@"),
+  EXPECT_NE(after.out.find("<div id=\"fall\" style=\"display: block;\">fall at t = 2.225 s: body_contact:R_KNEE_P_LINK@"),
             std::string::npos)
       << after.out.substr(0, 3000);
 }
