@@ -16,8 +16,6 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)  # defines BT_USE_DOUBLE_PRECISION
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(PNG REQUIRED)  # filmstrip images, replay screenshots in tests
@@ -45,6 +43,13 @@ target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_D
 add_executable(stairlab runner/cli/main.cpp)
 target_link_libraries(stairlab PRIVATE runner CLI11::CLI11)
 
+# Tests and benchmarks need GoogleTest, Google Benchmark and ALGLIB; `make run` builds without them.
+option(STAIRLAB_TESTS "Build the tests and benchmarks" ON)
+if(NOT STAIRLAB_TESTS)
+  return()
+endif()
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
 enable_testing()
 include(GoogleTest)
 # One GoogleTest executable per test file: tests/unit (no simulator) and tests/integration (HRP-4).

@@ -4,15 +4,21 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 FINDINGS_ARGS ?=
 
-.PHONY: deps build run test bench clean findings
+.PHONY: deps run-deps build run test bench clean findings
 deps:
 	bash scripts/install-deps.sh
 
+run-deps:
+	bash scripts/install-deps.sh run
+
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=ON
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# The main job builds only the stairlab binary (the tests are built by `make test`).
+run: run-deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=OFF
+	cmake --build $(BUILD) -j $(JOBS) --target stairlab
 	mkdir -p results
 	$(BUILD)/stairlab run experiments/paper-airbus-staircase.yaml --out results/paper-airbus-staircase.json \
 	  --trace results/paper-airbus-staircase-trace.csv
@@ -25,8 +31,8 @@ test: build
 
 # Every verdict of the README from one command (scripts/findings.py; FINDINGS_ARGS="--only noise",
 # "--smoke", "--write-only", "--fresh"). Builds only the stairlab binary.
-findings: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+findings: run-deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=OFF
 	cmake --build $(BUILD) -j $(JOBS) --target stairlab
 	/usr/bin/python3 scripts/findings.py --jobs $(JOBS) --stairlab $(BUILD)/stairlab $(FINDINGS_ARGS)
 

@@ -154,12 +154,59 @@ def write(ctx):
             highest[label] = max(highest.get(label, 0.0), rise)
     for label, h in highest.items():
         doc.p(f"Highest rise climbed on every seed with the {label}: {fmt(h, 2)} m.")
+    default_label = LIFTS[0][0]
+    above = [r for (label, rise), sel in at.items() if label == default_label and rise > highest.get(default_label, 0.0)
+             for r in sel if r.fell]
+    if above:
+        first = min(above, key=lambda r: r.get("scene.step_height_m", 0.0))
+        doc.p("The first failure above it, where it happens in the plan: " + failure_site(first) + ". "
+              "The swing path plays no part (that foot landed at the end of the previous single support); only the CoM "
+              "height during the weight transfer does: the earlier lift, which raises the CoM before the double support, "
+              "climbs the next rise (table above), while the paper's code lifts later still (its "
+              "CoM height reference moves to the upper contact when the single support on it starts).")
     rows_out = [{"row": "defaults", "finding": "the defaults (the paper's code's pelvis weight and swing law) keep the robot upright",
                  PLANT: fc.verdict_cell("yes" if verdict_key else "not run", verdict_key)}]
     if highest:
         rows_out.append({"row": "rise", "finding": "the highest rise climbed at the paper's timing",
                          PLANT: fc.verdict_cell(", ".join(f"{fmt(h, 2)} m ({l.split(' (')[0]})" for l, h in highest.items()), "")})
     return doc, rows_out
+
+
+def phase_at(run, t_s):
+    """(phase name, swing index, seconds into the phase) of the footstep plan at t_s, from the run's
+    timing keys (stairs, both feet per tread)."""
+    init, ss, ds = (float(run.get(k)) for k in ("gait.initial_double_support_s", "gait.single_support_s",
+                                                  "gait.double_support_s"))
+    if t_s < init:
+        return "initial double support", -1, t_s
+    k, into = divmod(t_s - init, ss + ds)
+    return ("single support", int(k), into) if into < ss else ("double support", int(k), into - ss)
+
+
+def failure_site(run):
+    """One sentence: the link, the nosing it touched (tread index from the contact point), the phase
+    of the plan and the foot under load at the fall."""
+    reason = run.m.get("fall_reason") or ""
+    rise, run_m, riser0 = (float(run.get(k)) for k in ("scene.step_height_m", "scene.step_length_m",
+                                                         "scene.first_riser_x_m"))
+    t = run.metric("fall_time_s") or 0.0
+    phase, swing, into = phase_at(run, t)
+    first = str(run.get("gait.first_swing_foot", "right"))
+    other = "left" if first == "right" else "right"
+    text = f"at {fmt(rise, 2)} m (noise seed {fc.fmt_value(run.get(fc.NOISE_SEED_KEY))}) `{reason}` at {fmt(t, 3)} s, "
+    text += f"{fmt(into, 3)} s into {phase} {swing + 1}"
+    if "@(" in reason:
+        x, _, z = (float(v) for v in reason.split("@(")[1].rstrip(")").split(","))
+        riser = round((x - riser0) / run_m) + 1
+        text += (f"; the point is riser {riser}'s nosing (x {fmt(x, 3)} m = first riser + {riser - 1} runs, "
+                 f"z {fmt(z, 3)} m, {fmt(riser * rise - z, 3)} m below its tread)")
+    if phase == "single support" and swing >= 1:
+        stance = other if swing % 2 == 0 else first
+        text += f", with the weight on the {stance} foot that swing {swing} put on tread {(swing - 1) // 2 + 1}"
+    elif phase == "double support":
+        stance = first if swing % 2 == 0 else other
+        text += f", while the weight moves onto the {stance} foot that swing {swing + 1} put on tread {swing // 2 + 1}"
+    return text
 
 
 def outputs(ctx):

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs stairlab's build and test dependencies from Debian 12 packages. Idempotent.
+# Installs stairlab's dependencies from Debian 12 packages. Idempotent. `install-deps.sh run`:
+# only what building and running the stairlab binary needs (`make run`); no argument: the tests'
+# and benchmarks' too (`make test`).
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config git
@@ -11,15 +13,19 @@ packages=(
   libsqlite3-dev sqlite3               # results database
   libyaml-cpp-dev                      # experiment and scene files
   libcli11-dev                         # command line
-  libgtest-dev                         # tests
-  libbenchmark-dev                     # benchmarks
-  libalglib-dev                        # second QP solver, tests only
   python3-matplotlib                   # stairlab plot, stairlab report
-  slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
   libpng-dev                           # stairlab filmstrip (PNG)
   libjs-three                          # stairlab replay (three.js inlined in the page)
-  chromium                             # replay page tests (headless)
 )
+if [ "${1:-all}" != run ]; then
+  packages+=(
+    libgtest-dev                         # tests
+    libbenchmark-dev                     # benchmarks
+    libalglib-dev                        # second QP solver, tests only
+    slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
+    chromium                             # replay page tests (headless)
+  )
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
