@@ -68,7 +68,7 @@ def write_stand(doc, ctx):
         doc.p("*Not run yet.*")
         return
     doc.p("Half-sitting held by the joint servos on `stairlab stand`'s default scene, from rest; the fields of "
-          "\"Stand results\" in the README's outputs, from each engine's JSON.")
+          "\"Stand results\" in docs/outputs.md, from each engine's JSON.")
     doc.table(["field", "Bullet", "MuJoCo"], [[f, stand_value(results["bullet"].get(f)), stand_value(results["mujoco"].get(f))]
                                                for f in STAND_FIELDS if f in results["bullet"] or f in results["mujoco"]])
 

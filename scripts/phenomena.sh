@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs the phenomena of issue 9 §3 (README "Does the simulation behave like HRP-4?") on one plant
+# Runs the phenomena of issue 9 §3 (docs/findings.md, "Does the simulation behave like HRP-4?") on one plant
 # and leaves databases, traces and the trace measures under results/phenomena/PLANT/.
 #   scripts/phenomena.sh ideal|realistic|rigid      (rigid: realistic without the ankle bushes)
 #   ENGINE=mujoco scripts/phenomena.sh PLANT        (the same in MuJoCo: results/phenomena-mujoco/PLANT/)

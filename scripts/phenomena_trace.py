@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Trace measures for the phenomena of issue 9 §3 (README "Does the simulation behave like HRP-4?").
+"""Trace measures for the phenomena of issue 9 §3 (docs/findings.md, "Does the simulation behave like HRP-4?").
 
 Reads `stairlab run --trace` CSV files and prints one line per file:
   osc  TRACE...  DCM error over the walking part (first single support to the last cycle):

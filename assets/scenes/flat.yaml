@@ -1,4 +1,4 @@
-# Flat ground, the contact model of ../../shared/reference/bullet-notes.md (SI units).
+# Flat ground, with the Bullet contact model that works for this robot (SI units).
 num_steps: 0
 friction: 0.7
 contact_stiffness: 3.0e5   # N/m per contact point

@@ -1,9 +1,12 @@
 #include "runner/cli/KeysCommand.h"
 
+#include <fnmatch.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "runner/common/ExitCode.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
 
@@ -39,10 +42,23 @@ std::string cell(const std::string& text) {
   return out;
 }
 
+bool keyMatches(const std::string& key, const std::string& pattern) {
+  if (pattern.find_first_of("*?[") == std::string::npos) return key.find(pattern) != std::string::npos;
+  return fnmatch(pattern.c_str(), key.c_str(), 0) == 0;
+}
+
 }  // namespace
 
-int runKeysCommand(bool markdown) {
-  const std::vector<KeyRow> rows = keyRows();
+int runKeysCommand(bool markdown, const std::string& pattern) {
+  std::vector<KeyRow> rows = keyRows();
+  if (!pattern.empty()) {
+    std::erase_if(rows, [&](const KeyRow& r) { return !keyMatches(r.key, pattern); });
+    if (rows.empty()) {
+      std::fprintf(stderr, "stairlab: keys: no key matches '%s' (a text the key contains, or a glob such as 'gait.*_s')\n",
+                   pattern.c_str());
+      return kExitBadInput;
+    }
+  }
   if (!markdown) {
     for (const auto& r : rows)
       std::printf("%-48s %-7s %-12s %-28s %-14s %s\n", r.key.c_str(), r.type.c_str(), r.unit.c_str(),
@@ -53,7 +69,7 @@ int runKeysCommand(bool markdown) {
   for (const auto& r : rows) {
     if (section(r.key) != current) {
       current = section(r.key);
-      std::printf("%s#### `%s.*`\n\n| key | type | unit | domain | default | meaning |\n|---|---|---|---|---|---|\n",
+      std::printf("%s## `%s.*`\n\n| key | type | unit | domain | default | meaning |\n|---|---|---|---|---|---|\n",
                   r.key == rows.front().key ? "" : "\n", current.c_str());
     }
     std::printf("| `%s` | %s | %s | %s | `%s` | %s |\n", r.key.substr(current.size() + 1).c_str(), r.type.c_str(),

@@ -13,7 +13,7 @@ namespace {
 
 template <class R>
 std::string section(const char* title, bool markdown) {
-  if (markdown) return std::string("#### ") + title + "\n\n" + fieldsMarkdown<R>();
+  if (markdown) return std::string("## ") + title + "\n\n" + fieldsMarkdown<R>();
   return std::string(title) + "\n" + fieldsInfoText<R>();
 }
 

@@ -28,6 +28,7 @@
 #include "runner/store/CompareCommand.h"
 #include "runner/store/MergeCommand.h"
 #include "runner/store/QueryCommands.h"
+#include "runner/store/ResultsDatabase.h"
 #include "runner/store/RerunCommand.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/tune/TuneCommand.h"
@@ -203,6 +204,15 @@ std::string parseErrorMessage(const CLI::App& app, int argc, char** argv, const 
   return subcommand + ": " + e.what();
 }
 
+// "stairlab 0.1.0 (commit 0123456789ab, modified)": the project version and its checkout's commit.
+std::string versionText() {
+  const Provenance p = currentProvenance();
+  std::string text = std::string("stairlab ") + p.stairlab_version + " (commit " +
+                     (p.git_commit == "unknown" ? std::string("unknown") : p.git_commit.substr(0, 12));
+  if (p.git_dirty == 1) text += ", modified";
+  return text + ")";
+}
+
 }  // namespace
 }  // namespace stairlab
 
@@ -210,6 +220,7 @@ int main(int argc, char** argv) {
   using namespace stairlab;
   CLI::App app{"stairlab: Bullet experiments on the HRP-4 stair-climbing stabilizer of Caron et al. (ICRA 2019)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] { return versionText(); }, "print the version and the commit, then exit");
   std::string urdf = defaultUrdfPath();
   std::string half_sitting = defaultHalfSittingPath();
 
@@ -310,7 +321,10 @@ int main(int argc, char** argv) {
 
   CLI::App* keys = app.add_subcommand("keys", "Print every experiment key: type, unit, domain, default, meaning");
   bool keys_markdown = false;
-  keys->add_flag("--markdown", keys_markdown, "print Markdown tables (the README's)");
+  keys->add_flag("--markdown", keys_markdown, "print Markdown tables (docs/keys.md's)");
+  std::string keys_pattern;
+  keys->add_option("pattern", keys_pattern,
+                   "only the keys that contain this text, or match it as a glob (* and ?), e.g. admittance or 'gait.*_s'");
 
   CLI::App* merge = app.add_subcommand("merge", "Merge shard databases of one sweep into one (idempotent; conflicts and running runs reported)");
   MergeOptions merge_options;
@@ -374,12 +388,14 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "stairlab: %s\n", parseErrorMessage(app, argc, argv, e).c_str());
     return kExitBadInput;
   }
   try {
-    if (keys->parsed()) return runKeysCommand(keys_markdown);
+    if (keys->parsed()) return runKeysCommand(keys_markdown, keys_pattern);
     if (model->parsed()) return commandModel(urdf, half_sitting, model_json, engine);
     if (stand->parsed()) return commandStand(urdf, half_sitting, scene, duration_s, stand_json, out_path, engine);
     if (sweep->parsed()) {

@@ -1,4 +1,4 @@
-// The exit status of every `stairlab` command (README, "Exit status"), one list for the CLI and
+// The exit status of every `stairlab` command (docs/commands.md, "Exit status"), one list for the CLI and
 // the sweep so that scripts and Slurm can tell a bad input from a full disk.
 #pragma once
 

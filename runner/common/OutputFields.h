@@ -1,5 +1,5 @@
 // Output records (metrics, stand results) written from their field lists, so the JSON, the text
-// printout and the README tables name the same fields in the same order with the same units.
+// printout and the tables of docs/outputs.md name the same fields in the same order with the same units.
 // A record type R has `visitFields(R& r, v)` (also callable on const R) calling
 // `v("key", r.field, FieldInfo{...})` once per field; fields are int, double, std::string or a
 // fixed-size Eigen vector.

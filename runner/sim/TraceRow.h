@@ -1,5 +1,5 @@
 // One row of the closed loop's trace (`stairlab run --trace`, one per control cycle) and its field
-// list: the single description of the CSV's header, its rows and the README's trace table.
+// list: the single description of the CSV's header, its rows and docs/outputs.md's trace table.
 // Precision in the CSV follows the unit: m 6 decimals, rad 5, s, N and N·m 3.
 #pragma once
 

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +100,36 @@ TEST(Cli, HelpExitsZero) {
   const Result r = runStairlab({"--help"}, dir);
   EXPECT_EQ(r.status, kExitDone);
   EXPECT_NE(r.out.find("outputs"), std::string::npos);
+}
+
+// --version names the project version and the checkout's commit (12 hex digits, or "unknown").
+TEST(Cli, VersionNamesTheCommit) {
+  const fs::path dir = scratchDir();
+  const Result r = runStairlab({"--version"}, dir);
+  EXPECT_EQ(r.status, kExitDone);
+  EXPECT_EQ(r.out.rfind("stairlab " STAIRLAB_VERSION " (commit ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find(")"), std::string::npos);
+}
+
+// `keys PATTERN` keeps the keys containing the text, or matching a glob; no match is bad input.
+TEST(Cli, KeysFilterByPattern) {
+  const fs::path dir = scratchDir();
+  Result r = runStairlab({"keys", "admittance.cop_"}, dir);
+  EXPECT_EQ(r.status, kExitDone);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2) << r.out;  // cop_x, cop_y
+  r = runStairlab({"keys", "gait.*_s"}, dir);
+  EXPECT_EQ(r.status, kExitDone);
+  std::istringstream lines(r.out);
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    const std::string key = line.substr(0, line.find(' '));
+    EXPECT_EQ(key.rfind("gait.", 0), 0u) << key;
+    EXPECT_EQ(key.substr(key.size() - 2), "_s") << key;
+  }
+  EXPECT_GE(n, 5);
+  r = runStairlab({"keys", "no_such_key"}, dir);
+  EXPECT_EQ(r.status, kExitBadInput);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 // A result that cannot be written after the run is a storage failure (3), not bad input, and

@@ -147,7 +147,7 @@ TEST(ClosedLoop, OtherStaircasesAreClimbedWithTheSameGains) {
 // The flat walk with the paper's laws: every step on the ideal plant; on the realistic plant
 // (the default) no fall, and at most one landing beyond 3 cm of its footstep (measured on seeds
 // 0-3: 9, 10, 10, 9 of 10, the two misses 3.3 and 4.0 cm short; the ankle bushes tilt the robot
-// about the stance sole, see README "Simulation set-up").
+// about the stance sole, see docs/simulation.md).
 TEST(ClosedLoop, FlatWalkDoesNotFall) {
   const ClosedLoopMetrics ideal = run("flat-walk.yaml", {"simulation.plant.model=ideal"});
   EXPECT_EQ(ideal.fell, 0) << ideal.fall_reason;

@@ -492,14 +492,14 @@ TEST(ExperimentConfig, FlattenedParametersAreValidOverrides) {
   EXPECT_EQ(keys.size(), flattenedParameters(original).size() + 1);  // + scene.file
 }
 
-// The README's key tables are `stairlab keys --markdown`: one row per key, none written by hand.
-TEST(ExperimentConfig, ReadmeKeyTablesAreTheFieldLists) {
+// docs/keys.md's tables are `stairlab keys --markdown`: one row per key, none written by hand.
+TEST(ExperimentConfig, DocKeyTablesAreTheFieldLists) {
   testing::internal::CaptureStdout();
   ASSERT_EQ(runKeysCommand(true), 0);
   const std::string tables = testing::internal::GetCapturedStdout();
-  std::ifstream in(kRoot + "/README.md");
-  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(readme.find(tables), std::string::npos) << "regenerate with: build/stairlab keys --markdown";
+  std::ifstream in(kRoot + "/docs/keys.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(doc.find(tables), std::string::npos) << "docs/keys.md: regenerate with scripts/doc_tables.py";
   size_t rows = 0;
   for (size_t at = tables.find("\n| `"); at != std::string::npos; at = tables.find("\n| `", at + 1)) ++rows;
   EXPECT_EQ(rows + 1, experimentKeys().size());  // + scene.file

@@ -200,12 +200,12 @@ TEST(OutputFields, FailedAtomicWriteLeavesNoTemporaryFile) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "{}\n");
 }
 
-// The README's output tables are `stairlab outputs --markdown`, verbatim.
-TEST(OutputFields, ReadmeTablesAreGeneratedFromTheLists) {
-  std::ifstream in(std::string(STAIRLAB_SOURCE_DIR) + "/README.md");
-  const std::string readme((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_NE(readme.find(outputsMarkdown()), std::string::npos)
-      << "README.md: paste the output of `stairlab outputs --markdown` in place of its output tables";
+// docs/outputs.md's tables are `stairlab outputs --markdown`, verbatim.
+TEST(OutputFields, DocTablesAreGeneratedFromTheLists) {
+  std::ifstream in(std::string(STAIRLAB_SOURCE_DIR) + "/docs/outputs.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(doc.find(outputsMarkdown()), std::string::npos)
+      << "docs/outputs.md: regenerate with scripts/doc_tables.py";
 }
 
 TEST(OutputFields, DomainsReadAsIntervals) {

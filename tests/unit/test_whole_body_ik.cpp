@@ -112,7 +112,7 @@ TEST(WholeBodyIk, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.swing_foot_weight, 500.0);
   EXPECT_EQ(c.chest_weight, 100.0);
   EXPECT_EQ(c.pelvis_weight, 100.0);  // the paper's code (every release); its text prints 10
-  EXPECT_EQ(c.com_joints, "all");     // not the paper's code's "legs": measured worse here (README)
+  EXPECT_EQ(c.com_joints, "all");     // not the paper's code's "legs": measured worse here (docs/controller.md)
   EXPECT_EQ(c.posture_weight, 10.0);
   // Contact gains (K = 1 Hz^2, B = 300 Hz) and the single-support translation stiffness 1000 Hz^2.
   EXPECT_EQ(c.foot_contact_stiffness, 1.0);
