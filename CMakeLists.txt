@@ -37,11 +37,41 @@ add_library(runner STATIC ${RUNNER_SOURCES})
 target_include_directories(runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt PNG::PNG ${MUJOCO_LIBRARY})
 target_include_directories(runner PRIVATE ${MUJOCO_INCLUDE_DIR})
+# The commit at configure time: the installed binary's provenance (runner/common/DataRoot.h).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD OUTPUT_VARIABLE STAIRLAB_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR STAIRLAB_GIT_COMMIT STREQUAL "")
+  set(STAIRLAB_GIT_COMMIT unknown)
+endif()
 target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STAIRLAB_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/runner/common/DataRoot.cpp PROPERTIES
+  COMPILE_DEFINITIONS STAIRLAB_GIT_COMMIT="${STAIRLAB_GIT_COMMIT}")
 
 add_executable(stairlab runner/cli/main.cpp)
 target_link_libraries(stairlab PRIVATE runner CLI11::CLI11)
+
+# `cmake --install build --prefix P`: P/bin/stairlab and its data under P/share/stairlab (the
+# binary finds them there, runner/common/DataRoot.h); `make deb` packs the same with CPack.
+include(GNUInstallDirs)
+install(TARGETS stairlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(STAIRLAB_SHARE ${CMAKE_INSTALL_DATADIR}/stairlab)
+install(DIRECTORY assets experiments DESTINATION ${STAIRLAB_SHARE})
+install(FILES runner/plot/plot_traces.py DESTINATION ${STAIRLAB_SHARE}/runner/plot)
+install(FILES runner/replay/replay.html DESTINATION ${STAIRLAB_SHARE}/runner/replay)
+file(GLOB REPORT_SCRIPTS ${PROJECT_SOURCE_DIR}/runner/report/*.py)
+install(FILES ${REPORT_SCRIPTS} DESTINATION ${STAIRLAB_SHARE}/runner/report)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME stairlab)
+set(CPACK_PACKAGE_CONTACT "stairlab maintainers <stairlab@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "offline experiment runner for humanoid stair-climbing stabilizers (HRP-4, Bullet, MuJoCo)")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the shared libraries' packages, from dpkg-shlibdeps
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-matplotlib, libjs-three")  # plot/report, replay
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
 
 # Tests and benchmarks need GoogleTest, Google Benchmark and ALGLIB; `make run` builds without them.
 option(STAIRLAB_TESTS "Build the tests and benchmarks" ON)
@@ -93,5 +123,7 @@ add_test(NAME findings.units COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tes
 add_test(NAME findings.smoke COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_findings.py smoke
   $<TARGET_FILE:stairlab> ${CMAKE_BINARY_DIR}/findings-test)
 add_test(NAME findings.readme_summary COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/findings.py --check-readme)
-set_tests_properties(findings.units findings.smoke findings.readme_summary PROPERTIES LABELS integration)
+# The installed binary without its source tree (tests/install/run.sh; the Debian package: .ci/run).
+add_test(NAME install.prefix COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(findings.units findings.smoke findings.readme_summary install.prefix PROPERTIES LABELS integration)
 set_tests_properties(findings.smoke PROPERTIES TIMEOUT 300)

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 FINDINGS_ARGS ?=
 
-.PHONY: deps run-deps build run test bench clean findings
+.PHONY: deps run-deps build run deb test bench clean findings
 deps:
 	bash scripts/install-deps.sh
 
@@ -35,6 +35,12 @@ findings: run-deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=OFF
 	cmake --build $(BUILD) -j $(JOBS) --target stairlab
 	/usr/bin/python3 scripts/findings.py --jobs $(JOBS) --stairlab $(BUILD)/stairlab $(FINDINGS_ARGS)
+
+# A Debian package of the binary and its data (CPack): build/stairlab_VERSION_ARCH.deb.
+deb: run-deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=OFF
+	cmake --build $(BUILD) -j $(JOBS) --target stairlab
+	cd $(BUILD) && cpack -G DEB
 
 bench: build
 	$(BUILD)/stairlab bench

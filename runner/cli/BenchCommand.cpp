@@ -1,4 +1,5 @@
 #include "runner/cli/BenchCommand.h"
+#include "runner/common/DataRoot.h"
 #include "runner/common/Statistics.h"
 
 #include <algorithm>
@@ -58,7 +59,7 @@ struct Row {
 }  // namespace
 
 int runBenchCommand(bool json, double seconds) {
-  const std::string scene_path = std::string(STAIRLAB_SOURCE_DIR) + "/assets/scenes/airbus-staircase.yaml";
+  const std::string scene_path = dataPath("assets/scenes/airbus-staircase.yaml");
   ClosedLoopSetup setup;
   setup.urdf_path = defaultUrdfPath();
   setup.half_sitting_path = defaultHalfSittingPath();

@@ -1,4 +1,5 @@
 #include "runner/cli/KeysCommand.h"
+#include "runner/common/DataRoot.h"
 
 #include <fnmatch.h>
 
@@ -25,8 +26,8 @@ std::vector<KeyRow> keyRows() {
     std::string domain = describeDomain(info.domain);
     if constexpr (NamedEnum<T>) domain = yaml_detail::expectedForm<T>().substr(std::string("one of ").size());
     std::string shown = fieldText(value);
-    // Paths default to this checkout's assets: show them relative to it.
-    if (const std::string root = std::string(STAIRLAB_SOURCE_DIR) + "/"; shown.rfind(root, 0) == 0)
+    // Paths default to stairlab's own assets: show them relative to the data root.
+    if (const std::string root = dataRoot() + "/"; shown.rfind(root, 0) == 0)
       shown = shown.substr(root.size());
     rows.push_back({key, fieldTypeName<T>(), info.unit, domain, shown, info.doc});
   });

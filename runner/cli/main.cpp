@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "runner/cli/BenchCommand.h"
+#include "runner/common/DataRoot.h"
 #include "runner/common/ExitCode.h"
 #include "runner/cli/OutputsCommand.h"
 #include "runner/common/OutputFields.h"
@@ -171,6 +172,10 @@ int commandRun(const std::string& experiment_path, const std::vector<std::string
   if (json) {
     std::cout << result.str() << "\n";
   } else {
+    // Which files ran: an asset beside the experiment wins over stairlab's own (ExperimentConfig.h).
+    std::printf("loaded %s (robot %s, scene %s)\n", resolved.empty() ? experiment_path.c_str() : resolved.c_str(),
+                experiment.robot.urdf.c_str(),
+                experiment.scene_file.empty() ? "inline" : experiment.scene_file.c_str());
     std::printf("%s: %s\n%s", experiment.name.c_str(), m.fell ? "fell" : "completed", fieldsText(m).c_str());
   }
   if (!out_path.empty()) writeFileAtomically(out_path, result.str() + "\n");
@@ -234,7 +239,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"bullet", "mujoco"}));
 
   CLI::App* stand = app.add_subcommand("stand", "Hold half-sitting on a scene with the position servos; report drift, forces, CoPs, speed");
-  std::string scene = std::string(STAIRLAB_SOURCE_DIR) + "/assets/scenes/flat.yaml";
+  std::string scene = dataPath("assets/scenes/flat.yaml");
   double duration_s = 10.0;
   bool stand_json = false;
   std::string out_path;

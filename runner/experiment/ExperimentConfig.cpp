@@ -1,4 +1,5 @@
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/common/DataRoot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -155,8 +156,11 @@ std::string resolvePath(const std::string& path, const fs::path& base) {
   if (path.empty()) return path;
   const fs::path p(path);
   if (p.is_absolute()) return p.lexically_normal().string();
-  if (path.rfind("assets/", 0) == 0) return (fs::path(STAIRLAB_SOURCE_DIR) / p).lexically_normal().string();
-  return (base / p).lexically_normal().string();
+  // Beside the experiment (or the working directory, for the command line) first: a user's edited
+  // copy of an asset wins; then stairlab's own assets.
+  const fs::path beside = (base / p).lexically_normal();
+  if (path.rfind("assets/", 0) == 0 && !fs::exists(beside)) return (fs::path(dataRoot()) / p).lexically_normal().string();
+  return beside.string();
 }
 
 }  // namespace

@@ -14,9 +14,10 @@
 //   tune:       opaque here; read by `stairlab tune` (runner/tune/TuneSpec.h)
 // Scene keys apply in this order: defaults, the scene file, the inline keys, `scene.*` overrides
 // (`scene.file=...` on the command line replaces the file before its keys are read).
-// Relative paths (robot.urdf, robot.half_sitting, scene file) starting with "assets/" resolve
-// against the repository root (STAIRLAB_SOURCE_DIR); others against the experiment file's
-// directory, or the current directory when given on the command line. Stored paths are absolute.
+// Relative paths (robot.urdf, robot.half_sitting, scene file) resolve against the experiment
+// file's directory, or the current directory when given on the command line; one starting with
+// "assets/" that is not there resolves against stairlab's data root (runner/common/DataRoot.h:
+// the checkout or the installed share folder). Stored paths are absolute.
 #pragma once
 
 #include <functional>

@@ -1,4 +1,5 @@
 #include "runner/experiment/HalfSitting.h"
+#include "runner/common/DataRoot.h"
 
 #include <cmath>
 #include <filesystem>
@@ -58,7 +59,7 @@ std::vector<std::pair<std::string, double>> halfSittingAngles(const std::vector<
   return angles;
 }
 
-std::string defaultUrdfPath() { return std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf"; }
-std::string defaultHalfSittingPath() { return std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/half_sitting.yaml"; }
+std::string defaultUrdfPath() { return dataPath("assets/hrp4/hrp4.urdf"); }
+std::string defaultHalfSittingPath() { return dataPath("assets/hrp4/half_sitting.yaml"); }
 
 }  // namespace stairlab

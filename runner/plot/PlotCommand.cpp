@@ -1,4 +1,5 @@
 #include "runner/plot/PlotCommand.h"
+#include "runner/common/DataRoot.h"
 
 #include <unistd.h>
 
@@ -13,7 +14,7 @@
 namespace stairlab {
 namespace {
 
-const std::string kScript = std::string(STAIRLAB_SOURCE_DIR) + "/runner/plot/plot_traces.py";
+const std::string kScript = dataPath("runner/plot/plot_traces.py");
 
 }  // namespace
 

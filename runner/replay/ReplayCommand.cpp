@@ -1,4 +1,5 @@
 #include "runner/replay/ReplayCommand.h"
+#include "runner/common/DataRoot.h"
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +15,7 @@
 namespace stairlab {
 namespace {
 
-const std::string kTemplatePath = std::string(STAIRLAB_SOURCE_DIR) + "/runner/replay/replay.html";
+const std::string kTemplatePath = dataPath("runner/replay/replay.html");
 
 std::string readText(const std::string& path, const char* what) {
   std::optional<std::string> text = readFileBytes(path);

@@ -1,4 +1,5 @@
 #include "runner/report/ReportCommand.h"
+#include "runner/common/DataRoot.h"
 
 #include <unistd.h>
 
@@ -14,7 +15,7 @@
 namespace stairlab {
 namespace {
 
-const std::string kScript = std::string(STAIRLAB_SOURCE_DIR) + "/runner/report/render_report.py";
+const std::string kScript = dataPath("runner/report/render_report.py");
 
 }  // namespace
 

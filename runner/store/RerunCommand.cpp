@@ -1,4 +1,5 @@
 #include "runner/store/RerunCommand.h"
+#include "runner/common/DataRoot.h"
 
 #include <cmath>
 #include <cstdio>
@@ -30,7 +31,7 @@ namespace {
 // A stored path as the run read it: the database strips the repository root.
 std::string rooted(const std::string& path) {
   if (path.empty() || path[0] == '/') return path;
-  return std::string(STAIRLAB_SOURCE_DIR) + "/" + path;
+  return dataPath(path);
 }
 
 // The stored config_json with the repository root put back into its file-path leaves, as
@@ -49,7 +50,7 @@ std::string rootedConfigJson(const std::string& stored) {
     if (at == std::string::npos) continue;
     const size_t value = at + pattern.size();
     if (value < json.size() && json[value] != '/' && json[value] != '"')
-      json.insert(value, std::string(STAIRLAB_SOURCE_DIR) + "/");
+      json.insert(value, dataRoot() + "/");
   }
   return json;
 }

@@ -1,4 +1,5 @@
 #include "runner/store/ResultsDatabase.h"
+#include "runner/common/DataRoot.h"
 
 #include <array>
 #include <cerrno>
@@ -346,15 +347,14 @@ Provenance currentProvenance(const std::string& executable) {
 #else
   p.compiler = "unknown";
 #endif
-#ifdef STAIRLAB_SOURCE_DIR
-  const std::string git = "git -C " + shellQuote(STAIRLAB_SOURCE_DIR) + " ";
+  const std::string git = "git -C " + shellQuote(dataRoot()) + " ";
   std::string output;
   if (runCommand(git + "rev-parse HEAD 2>/dev/null", output)) {
     while (!output.empty() && std::isspace(static_cast<unsigned char>(output.back()))) output.pop_back();
     if (!output.empty()) p.git_commit = output;
     if (runCommand(git + "status --porcelain 2>/dev/null", output)) p.git_dirty = output.empty() ? 0 : 1;
   }
-#endif
+  if (p.git_commit == "unknown") p.git_commit = builtCommit();  // installed: no checkout to ask
   return p;
 }
 
@@ -366,8 +366,7 @@ std::string ResultsDatabase::runHash(const std::string& config_json,
 }
 
 std::string ResultsDatabase::configHash(const std::string& config_json) {
-#ifdef STAIRLAB_SOURCE_DIR
-  const std::string root = std::string(STAIRLAB_SOURCE_DIR) + "/";
+  const std::string root = dataRoot() + "/";
   std::string relative;
   relative.reserve(config_json.size());
   for (size_t i = 0; i < config_json.size();) {
@@ -378,9 +377,6 @@ std::string ResultsDatabase::configHash(const std::string& config_json) {
     }
   }
   return sha256Hex(relative);
-#else
-  return sha256Hex(config_json);
-#endif
 }
 
 ResultsDatabase ResultsDatabase::open(const std::string& path) { return openChecked(path, false, false); }

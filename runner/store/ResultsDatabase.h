@@ -81,7 +81,7 @@ struct ExperimentInfo {
 // Where and with what the results were produced; recorded with each new experiment row and,
 // with the binary's hash, with every claimed run.
 struct Provenance {
-  std::string git_commit = "unknown";  // `git rev-parse HEAD` in STAIRLAB_SOURCE_DIR
+  std::string git_commit = "unknown";  // `git rev-parse HEAD` in dataRoot(), else builtCommit()
   int git_dirty = -1;                  // 1 dirty, 0 clean, -1 unknown (stored as NULL)
   std::string host;
   std::string stairlab_version;
@@ -204,8 +204,8 @@ class ResultsDatabase {
   // (> 0) is stopped ("query stopped after S s").
   QueryResult query(const std::string& sql, QueryScope scope = QueryScope::kInternal, double timeout_s = 0.0);
 
-  // SHA-256 (hex) of the config JSON with every "STAIRLAB_SOURCE_DIR/" prefix removed, so the same
-  // config hashes alike in any checkout.
+  // SHA-256 (hex) of the config JSON with every "<dataRoot()>/" prefix removed, so the same
+  // config hashes alike in any checkout or installation.
   static std::string configHash(const std::string& config_json);
   // configHash of config_json followed by one "KEY sha256=HEX" line per model file (see above).
   static std::string runHash(const std::string& config_json,

@@ -1,4 +1,5 @@
 #include "runner/sweep/RunPlan.h"
+#include "runner/common/DataRoot.h"
 
 #include <algorithm>
 #include <map>
@@ -15,10 +16,11 @@
 namespace stairlab {
 namespace {
 
-// The resolved config holds absolute paths under the repository; storing them relative to it
-// makes a database's hashes independent of where the repository is checked out.
+// The resolved config holds absolute paths under the data root (the checkout, or the installed
+// share folder); storing them relative to it makes a database's hashes independent of where
+// stairlab is checked out or installed.
 std::string stripSourceDir(std::string text) {
-  const std::string root = std::string(STAIRLAB_SOURCE_DIR) + "/";
+  const std::string root = dataRoot() + "/";
   for (size_t at = text.find(root); at != std::string::npos; at = text.find(root, at)) text.erase(at, root.size());
   return text;
 }

@@ -159,6 +159,9 @@ TEST(Cli, RunPrintoutAndJsonNameTheFieldList) {
   std::istringstream lines(text.out);
   std::string line;
   std::getline(lines, line);
+  EXPECT_EQ(line.rfind("loaded " + kFlat + " (robot " + std::string(STAIRLAB_SOURCE_DIR) + "/assets/hrp4/hrp4.urdf, scene ", 0), 0u)
+      << line;
+  std::getline(lines, line);
   EXPECT_EQ(line, "flat-walk: completed");
   std::vector<std::string> printed;
   while (std::getline(lines, line)) {
