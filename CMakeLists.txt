@@ -30,26 +30,68 @@ add_library(stabilizer STATIC ${STABILIZER_SOURCES})
 target_include_directories(stabilizer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stabilizer PUBLIC Eigen3::Eigen PkgConfig::URDFDOM)
 
-# The simulator, scene and CLI edges.
-file(GLOB RUNNER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/*/*.cpp)
-list(FILTER RUNNER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-add_library(runner STATIC ${RUNNER_SOURCES})
-target_include_directories(runner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(runner PUBLIC stabilizer PkgConfig::BULLET yaml-cpp SQLite::SQLite3 NLopt::nlopt PNG::PNG ${MUJOCO_LIBRARY})
-target_include_directories(runner PRIVATE ${MUJOCO_INCLUDE_DIR})
+# The rooms of runner/: one static library each, linked only to the rooms its layering allows
+# (ROOMS), so a room that reaches past them fails to link, and tests/rooms/check_includes.py
+# (target `rooms`, built with the binary) refuses any #include across a boundary not listed here.
+set_property(GLOBAL PROPERTY STAIRLAB_ROOM_LINES "")
+function(stairlab_room room)
+  cmake_parse_arguments(R "" "" "ROOMS;LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/${room}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX ".*/main\\.cpp$")
+  add_library(runner_${room} STATIC ${srcs})
+  target_include_directories(runner_${room} PUBLIC ${PROJECT_SOURCE_DIR})
+  set(deps stabilizer)
+  foreach(d IN LISTS R_ROOMS)
+    list(APPEND deps runner_${d})
+  endforeach()
+  target_link_libraries(runner_${room} PUBLIC ${deps} ${R_LIBS})
+  list(JOIN R_ROOMS " " below)
+  set_property(GLOBAL APPEND PROPERTY STAIRLAB_ROOM_LINES "${room}: ${below}")
+endfunction()
+
+stairlab_room(common)                                           # files, JSON, exit codes, field-list printing
+stairlab_room(config ROOMS common)                              # plant, scene and metric field lists
+stairlab_room(experiment ROOMS config common LIBS yaml-cpp)     # experiment files, overrides, validation
+stairlab_room(sim ROOMS experiment config common LIBS PkgConfig::BULLET ${MUJOCO_LIBRARY})
+stairlab_room(store ROOMS config common LIBS SQLite::SQLite3 yaml-cpp)  # SQLite, and only here
+stairlab_room(plot ROOMS sim common)
+stairlab_room(replay ROOMS experiment common LIBS PNG::PNG)
+stairlab_room(sweep ROOMS store experiment common)
+stairlab_room(report ROOMS store experiment common)
+stairlab_room(cluster ROOMS sweep store common)
+stairlab_room(tune ROOMS sweep store experiment config common LIBS NLopt::nlopt)
+stairlab_room(cli ROOMS tune cluster report sweep replay plot store sim experiment config common)
+target_include_directories(runner_sim PRIVATE ${MUJOCO_INCLUDE_DIR})
 # The commit at configure time: the installed binary's provenance (runner/common/DataRoot.h).
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD OUTPUT_VARIABLE STAIRLAB_GIT_COMMIT
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
 if(NOT git_result EQUAL 0 OR STAIRLAB_GIT_COMMIT STREQUAL "")
   set(STAIRLAB_GIT_COMMIT unknown)
 endif()
-target_compile_definitions(runner PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+target_compile_definitions(runner_common PUBLIC STAIRLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STAIRLAB_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(${PROJECT_SOURCE_DIR}/runner/common/DataRoot.cpp PROPERTIES
   COMPILE_DEFINITIONS STAIRLAB_GIT_COMMIT="${STAIRLAB_GIT_COMMIT}")
+target_compile_definitions(runner_store PRIVATE STAIRLAB_BULLET_VERSION="${BULLET_VERSION}")
+# Every room, for the tests and benchmarks that drive the whole runner.
+add_library(runner INTERFACE)
+target_link_libraries(runner INTERFACE runner_cli)
+
+find_program(ROOMS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+get_property(room_lines GLOBAL PROPERTY STAIRLAB_ROOM_LINES)
+list(JOIN room_lines "\n" room_text)
+file(WRITE ${CMAKE_BINARY_DIR}/rooms.txt "${room_text}\n")
+file(GLOB_RECURSE ROOM_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runner/*.h ${PROJECT_SOURCE_DIR}/runner/*.cpp)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/rooms.ok
+  COMMAND ${ROOMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/rooms/check_includes.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/rooms.txt
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/rooms.ok
+  DEPENDS ${ROOM_FILES} ${CMAKE_BINARY_DIR}/rooms.txt ${PROJECT_SOURCE_DIR}/tests/rooms/check_includes.py
+  COMMENT "Checking the includes of runner/ against its rooms")
+add_custom_target(rooms ALL DEPENDS ${CMAKE_BINARY_DIR}/rooms.ok)
 
 add_executable(stairlab runner/cli/main.cpp)
-target_link_libraries(stairlab PRIVATE runner CLI11::CLI11)
+target_link_libraries(stairlab PRIVATE runner_cli CLI11::CLI11)
+add_dependencies(stairlab rooms)
 
 # `cmake --install build --prefix P`: P/bin/stairlab and its data under P/share/stairlab (the
 # binary finds them there, runner/common/DataRoot.h); `make deb` packs the same with CPack.

@@ -2,7 +2,7 @@
 // over a stretch of a run sampled every control period: its high-frequency part (e minus its
 // 0.5 s centred moving average), that part's RMS, and the frequency of the largest peak of its
 // spectrum within 1–25 Hz. These define the run metrics dcm_error_hf_rms_m and
-// dcm_error_peak_hz (runner/sim/ClosedLoopMetrics.h); scripts/phenomena_trace.py `osc` builds the
+// dcm_error_peak_hz (runner/config/ClosedLoopMetrics.h); scripts/phenomena_trace.py `osc` builds the
 // same high-frequency part from a trace.
 //
 // Why a 0.5 s moving average: it follows the gait (a step every 1.6 s, the lateral sway over two)

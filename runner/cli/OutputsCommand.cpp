@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "runner/common/OutputFields.h"
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/sim/Stand.h"
 #include "runner/sim/TraceRow.h"
 #include "stabilizer/WalkingController.h"

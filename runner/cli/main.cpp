@@ -30,7 +30,7 @@
 #include "runner/store/MergeCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/store/ResultsDatabase.h"
-#include "runner/store/RerunCommand.h"
+#include "runner/cli/RerunCommand.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/tune/TuneCommand.h"
 #include "runner/sim/Stand.h"

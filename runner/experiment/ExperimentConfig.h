@@ -27,9 +27,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "runner/sim/PlantConfig.h"
+#include "runner/config/PlantConfig.h"
 #include "runner/experiment/HalfSitting.h"
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/SceneConfig.h"
 #include "stabilizer/StabilizerConfig.h"
 
 namespace stairlab {

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/SceneConfig.h"
 #include "stabilizer/Kinematics.h"
 
 namespace stairlab {

@@ -1,4 +1,4 @@
-// Bullet side of the ankle flexibility (runner/sim/AnkleFlexibility.h): the spring-damper torque
+// Bullet side of the ankle flexibility (runner/config/AnkleFlexibility.h): the spring-damper torque
 // τ = −K θ − D θ̇ per sole axis (roll, pitch, yaw) on the spherical joint between an ankle link and
 // its foot, added as a joint torque before every physics step, so that Bullet's articulated-body
 // step integrates it exactly and the static law holds to round-off.
@@ -11,7 +11,7 @@
 
 #include <Eigen/Dense>
 
-#include "runner/sim/AnkleFlexibility.h"
+#include "runner/config/AnkleFlexibility.h"
 
 class btMultiBody;
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "runner/sim/SimWorld.h"
-#include "runner/sim/ClosedLoopMetrics.h"
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/ClosedLoopMetrics.h"
+#include "runner/config/SceneConfig.h"
 #include "stabilizer/StabilizerConfig.h"
 #include "stabilizer/WalkingController.h"
 

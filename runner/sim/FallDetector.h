@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/SceneConfig.h"
 
 namespace stairlab {
 

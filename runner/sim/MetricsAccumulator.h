@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "stabilizer/FootstepPlan.h"
 
 namespace stairlab {

@@ -11,7 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "runner/sim/SensorModel.h"
+#include "runner/config/SensorModel.h"
 #include "stabilizer/Pendulum.h"
 
 namespace stairlab {
@@ -521,7 +521,7 @@ void MujocoWorld::refreshIdealSensors() {
 }
 
 // The realistic plant's sensors, with BulletWorld's pipeline and the shared models of
-// runner/sim/SensorModel.h: F/T and accelerometer low-passes (lowPassWeight), per-run offsets,
+// runner/config/SensorModel.h: F/T and accelerometer low-passes (lowPassWeight), per-run offsets,
 // white noise drawn per reading time (gaussianAt), then sensor_latency_s in a ring of physics steps.
 void MujocoWorld::refreshRealisticSensors() {
   Impl& w = *impl_;

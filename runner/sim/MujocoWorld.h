@@ -4,7 +4,7 @@
 // a free root joint, the ground and stairs as boxes, one position servo per joint bounded by the
 // URDF effort, force/torque sites at the ankle sensor frames, an IMU site; for the realistic plant
 // the ankle bushes as three passive hinges per foot, the command latency and BulletWorld's sensor
-// pipeline on the shared models (runner/sim/SensorModel.h). The only code that includes MuJoCo.
+// pipeline on the shared models (runner/config/SensorModel.h). The only code that includes MuJoCo.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// Bullet side of the torque-level PD servo (runner/sim/ServoModel.h): a joint motor whose row is
+// Bullet side of the torque-level PD servo (runner/config/ServoModel.h): a joint motor whose row is
 // the implicit PD's soft velocity constraint (ImplicitPdRow) instead of Bullet's hard velocity
 // target, so that the servo has a finite stiffness K and damping D while the solver handles it
 // with the contacts in the same step, stable at any physics rate. Impulse bounded by effort × dt.
@@ -6,7 +6,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 
-#include "runner/sim/ServoModel.h"
+#include "runner/config/ServoModel.h"
 
 namespace stairlab {
 

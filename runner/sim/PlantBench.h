@@ -2,7 +2,7 @@
 // same HRP-4 held at half-sitting by its servos on the same scene, timed step by step.
 #pragma once
 
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/SceneConfig.h"
 
 namespace stairlab {
 

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "runner/sim/DelayLine.h"
-#include "runner/sim/PlantConfig.h"
-#include "runner/sim/SensorModel.h"
+#include "runner/config/PlantConfig.h"
+#include "runner/config/SensorModel.h"
 #include "runner/sim/SimWorld.h"
 
 namespace stairlab {

@@ -13,9 +13,9 @@
 
 #include <Eigen/Dense>
 
-#include "runner/sim/PlantConfig.h"
-#include "runner/sim/Push.h"
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/PlantConfig.h"
+#include "runner/config/Push.h"
+#include "runner/config/SceneConfig.h"
 #include "stabilizer/Kinematics.h"
 #include "stabilizer/RobotModel.h"
 

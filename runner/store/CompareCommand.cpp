@@ -10,7 +10,7 @@
 
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/store/ResultsDatabase.h"
 
 namespace stairlab {

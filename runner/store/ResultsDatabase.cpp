@@ -19,7 +19,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <LinearMath/btScalar.h>
 #include <sqlite3.h>
 #include <yaml-cpp/yaml.h>
 
@@ -339,7 +338,7 @@ Provenance currentProvenance(const std::string& executable) {
   }
   p.host = hostName();
   p.stairlab_version = STAIRLAB_VERSION;
-  p.bullet_version = std::to_string(BT_BULLET_VERSION / 100) + "." + std::to_string(BT_BULLET_VERSION % 100);
+  p.bullet_version = STAIRLAB_BULLET_VERSION;  // pkg-config's, at configure time: the store does not link Bullet
 #if defined(__clang__)
   p.compiler = __VERSION__;
 #elif defined(__GNUC__)

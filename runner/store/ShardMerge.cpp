@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 
 namespace stairlab {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "runner/common/Json.h"
 #include "runner/experiment/YamlConfig.h"
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 
 namespace stairlab {
 

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "runner/sim/PlantConfig.h"
-#include "runner/sim/SceneConfig.h"
+#include "runner/config/PlantConfig.h"
+#include "runner/config/SceneConfig.h"
 
 namespace stairlab {
 

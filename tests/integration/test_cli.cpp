@@ -16,7 +16,7 @@
 
 #include "runner/common/ExitCode.h"
 #include "runner/cli/OutputsCommand.h"
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/sim/TraceRow.h"
 
 namespace stairlab {

@@ -16,7 +16,7 @@
 #include "runner/experiment/HalfSitting.h"
 #include "runner/sim/ClosedLoop.h"
 #include "runner/sim/MujocoWorld.h"
-#include "runner/sim/ServoModel.h"
+#include "runner/config/ServoModel.h"
 #include "runner/sim/SimWorld.h"
 #include "runner/sim/Stand.h"
 #include "runner/store/ResultsDatabase.h"

@@ -126,7 +126,7 @@ TEST_F(RealisticPlant, ZmpAnswersACopStepWithTheStatedTimeConstant) {
 }
 
 // The PD servo in Bullet: the torque each motor row applies (its impulse / dt) is the backward-
-// Euler PD torque of runner/sim/ServoModel.h at the end-of-step state, K (q* − q) − D q̇, for the
+// Euler PD torque of runner/config/ServoModel.h at the end-of-step state, K (q* − q) − D q̇, for the
 // leg joints of a standing robot (within the solver's convergence after 10 iterations).
 TEST_F(RealisticPlant, PdServoAppliesItsLaw) {
   PlantConfig plant = noiselessPlant();

@@ -1,9 +1,9 @@
-// The realistic plant's torque-level PD servo (runner/sim/ServoModel.h), engine-neutral math:
+// The realistic plant's torque-level PD servo (runner/config/ServoModel.h), engine-neutral math:
 // the explicit law with its effort bound, and the implicit row checked against backward Euler on
 // a 1-DoF inertia solved independently.
 #include <gtest/gtest.h>
 
-#include "runner/sim/ServoModel.h"
+#include "runner/config/ServoModel.h"
 
 namespace stairlab {
 namespace {

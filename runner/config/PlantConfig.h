@@ -5,10 +5,10 @@
 #include <string_view>
 #include <vector>
 
-#include "runner/sim/AnkleFlexibility.h"
-#include "runner/sim/Push.h"
-#include "runner/sim/SensorModel.h"
-#include "runner/sim/ServoModel.h"
+#include "runner/config/AnkleFlexibility.h"
+#include "runner/config/Push.h"
+#include "runner/config/SensorModel.h"
+#include "runner/config/ServoModel.h"
 #include "stabilizer/FieldInfo.h"
 
 namespace stairlab {

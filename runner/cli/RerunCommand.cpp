@@ -1,4 +1,4 @@
-#include "runner/store/RerunCommand.h"
+#include "runner/cli/RerunCommand.h"
 #include "runner/common/DataRoot.h"
 
 #include <cmath>
@@ -22,7 +22,7 @@
 #include "runner/plot/PlotCommand.h"
 #include "runner/replay/ReplayCommand.h"
 #include "runner/sim/ClosedLoop.h"
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/store/ResultsDatabase.h"
 
 namespace stairlab {

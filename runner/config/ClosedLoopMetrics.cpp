@@ -1,4 +1,4 @@
-#include "runner/sim/ClosedLoopMetrics.h"
+#include "runner/config/ClosedLoopMetrics.h"
 
 #include "runner/common/OutputFields.h"
 
