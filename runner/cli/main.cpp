@@ -349,7 +349,9 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("experiment", tune_options.experiment_path, "experiment file (YAML) with an optional tune: section")->required();
   tune_cmd->add_option("overrides", tune_options.overrides, "fixed overrides key=value of every run");
   tune_cmd->add_option("--db", tune_options.db_path, "results database, e.g. results/NAME.db")->required();
-  tune_cmd->add_option("--budget", tune_options.budget, "objective evaluations at most (default: tune.budget, 40)");
+  int tune_budget = 0;
+  CLI::Option* tune_budget_option =
+      tune_cmd->add_option("--budget", tune_budget, "objective evaluations at most, >= 1 (default: tune.budget, 40)");
   tune_cmd->add_option("--algorithm", tune_options.algorithm, "NLopt algorithm (default: tune.algorithm, LN_BOBYQA)");
   tune_cmd->add_option("--jobs", tune_options.jobs, "parallel runs of one evaluation (default: the number of cores)");
   tune_cmd->add_option("--run-timeout", tune_options.run_timeout_s, "wall-clock limit of one run in s (as sweep)");
@@ -391,7 +393,10 @@ int main(int argc, char** argv) {
     }
     if (merge->parsed()) return runMergeCommand(merge_options);
     if (slurm->parsed()) return runSlurmCommand(slurm_options);
-    if (tune_cmd->parsed()) return runTuneCommand(tune_options);
+    if (tune_cmd->parsed()) {
+      if (tune_budget_option->count() > 0) tune_options.budget = tune_budget;
+      return runTuneCommand(tune_options);
+    }
     if (rerun_cmd->parsed()) return runRerunCommand(rerun_options);
     if (compare_cmd->parsed()) {
       compare_options.db_a = compare_dbs[0];

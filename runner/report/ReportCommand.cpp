@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "runner/common/ChildProcess.h"
 #include "runner/common/ExitCode.h"
@@ -25,8 +26,11 @@ int runReportCommand(const ReportOptions& options) {
     std::fprintf(stderr, "stairlab report: %s: no such results database\n", options.db_path.c_str());
     return kExitBadInput;
   }
+  // Held open while the script reads it: closing it last removes the -wal and -shm files that
+  // reading made beside a database that had none (ResultsDatabase.h).
+  std::optional<ResultsDatabase> held;
   try {
-    ResultsDatabase db = ResultsDatabase::openReadOnly(options.db_path);
+    ResultsDatabase& db = held.emplace(ResultsDatabase::openReadOnly(options.db_path));
     if (!options.experiment.empty()) {
       std::string names;
       bool found = false;

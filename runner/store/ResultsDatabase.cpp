@@ -1,5 +1,6 @@
 #include "runner/store/ResultsDatabase.h"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <chrono>
@@ -89,6 +90,27 @@ CREATE TABLE result_columns (
   key TEXT NOT NULL,
   column_name TEXT NOT NULL UNIQUE COLLATE NOCASE,
   UNIQUE (source, key));
+)sql";
+
+// The tables `stairlab tune` adds on its first tuning (schemaTables(): optional).
+constexpr const char* kTuningSchema = R"sql(
+CREATE TABLE IF NOT EXISTS tunings (
+  id INTEGER PRIMARY KEY,
+  experiment TEXT,
+  spec_hash TEXT UNIQUE,
+  algorithm TEXT,
+  objective TEXT,
+  variables_json TEXT,
+  status TEXT,
+  best_evaluation INTEGER);
+CREATE TABLE IF NOT EXISTS tune_evaluations (
+  tuning_id INTEGER,
+  idx INTEGER,
+  params_json TEXT,
+  objective REAL,
+  falls INTEGER,
+  runs INTEGER,
+  PRIMARY KEY (tuning_id, idx));
 )sql";
 
 // Columns a version-1 runs table lacks, with their types.
@@ -285,6 +307,88 @@ std::string sqlIdentifier(const std::string& text) {
 }
 
 
+std::string sqliteFileUri(const std::string& path, const std::string& query) {
+  std::string uri = "file:";
+  for (const char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#') {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
+      uri += escaped;
+    } else {
+      uri += c;
+    }
+  }
+  return query.empty() ? uri : uri + "?" + query;
+}
+
+namespace {
+
+// The names of the tables in `db`'s main schema, in creation order (SQLite's own tables left out).
+std::vector<std::string> tableNames(sqlite3* db, const std::string& path) {
+  std::vector<std::string> names;
+  Statement s(db, path, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\\_%' ESCAPE '\\'"
+                        " ORDER BY rowid");
+  while (s.step()) names.push_back(s.text(0));
+  return names;
+}
+
+std::vector<std::string> columnNames(sqlite3* db, const std::string& path, const std::string& table) {
+  std::vector<std::string> names;
+  Statement s(db, path, "SELECT name FROM pragma_table_info(?) ORDER BY cid");
+  s.bind(1, table);
+  while (s.step()) names.push_back(s.text(0));
+  return names;
+}
+
+// SQLite leaves the -wal and -shm files a read-only connection to a WAL file made: only a
+// connection that may write removes them, at its close and when it is the file's last. One such
+// connection, reading the schema, does it when the -wal is empty (nobody wrote meanwhile: its
+// close checkpoints nothing, so the database file is not written); otherwise they stay, as any
+// writer leaves them. Best effort: nothing is reported.
+void removeWalFilesLeftByReading(const std::string& path) {
+  std::error_code ec;
+  const bool wal = std::filesystem::exists(path + "-wal", ec);
+  if (!wal && !std::filesystem::exists(path + "-shm", ec)) return;
+  if (wal && std::filesystem::file_size(path + "-wal", ec) != 0) return;
+  sqlite3* handle = nullptr;
+  if (sqlite3_open_v2(sqliteFileUri(path).c_str(), &handle, SQLITE_OPEN_READWRITE | SQLITE_OPEN_URI, nullptr) == SQLITE_OK &&
+      sqlite3_db_readonly(handle, "main") == 0)
+    sqlite3_exec(handle, "SELECT COUNT(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+  sqlite3_close(handle);
+}
+
+std::string commaList(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
+}
+
+}  // namespace
+
+const std::vector<SchemaTable>& ResultsDatabase::schemaTables() {
+  static const std::vector<SchemaTable> tables = [] {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(":memory:", &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+      throw ResultsDatabaseError("schema: cannot open an in-memory database");
+    std::unique_ptr<sqlite3, int (*)(sqlite3*)> owner(db, sqlite3_close);
+    const std::string where = "schema";
+    std::vector<SchemaTable> result;
+    const auto add = [&](const char* sql, bool optional) {
+      if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK)
+        throw ResultsDatabaseError(where + ": " + sqlite3_errmsg(db));
+      for (const std::string& name : tableNames(db, where)) {
+        bool known = false;
+        for (const SchemaTable& t : result) known = known || t.name == name;
+        if (!known) result.push_back({name, columnNames(db, where, name), optional});
+      }
+    };
+    add(kSchema, false);
+    add(kTuningSchema, true);
+    return result;
+  }();
+  return tables;
+}
+
 bool ResultsDatabaseError::storageFailed() const {
   switch (sqlite_code_ & 0xff) {
     case SQLITE_FULL:
@@ -385,19 +489,87 @@ std::string ResultsDatabase::configHash(const std::string& config_json) {
 
 ResultsDatabase ResultsDatabase::open(const std::string& path) { return openChecked(path, false, false); }
 
-ResultsDatabase ResultsDatabase::openReadOnly(const std::string& path) {
+ResultsDatabase ResultsDatabase::openReadOnly(const std::string& path) { return openForReading(path, false); }
+
+ResultsDatabase ResultsDatabase::openForReading(const std::string& path, bool checking) {
   try {
-    return openChecked(path, true, false);
+    return openChecked(path, true, false, checking);
   } catch (const ResultsDatabaseError& e) {
     // No -shm can be made beside the file (read-only file system or directory): read the main
     // file as it is.
     const int code = e.sqliteCode() & 0xff;
     if (code != SQLITE_CANTOPEN && code != SQLITE_READONLY) throw;
-    return openChecked(path, true, true);
+    return openChecked(path, true, true, checking);
   }
 }
 
-ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_only, bool immutable) {
+void ResultsDatabase::checkBeforeWriting(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return;
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0) return;
+  openForReading(path, true).checkIntegrity();
+}
+
+void ResultsDatabase::checkIntegrity() {
+  sqlite3_stmt* raw = nullptr;
+  std::string problem;
+  int rc = sqlite3_prepare_v2(db_, "PRAGMA quick_check(1)", -1, &raw, nullptr);
+  std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> stmt(raw, sqlite3_finalize);
+  if (rc == SQLITE_OK) rc = sqlite3_step(raw);
+  if (rc == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(raw, 0);
+    problem = text ? reinterpret_cast<const char*>(text) : "";
+  } else if ((rc & 0xff) == SQLITE_CORRUPT || (rc & 0xff) == SQLITE_NOTADB) {
+    problem = sqlite3_errmsg(db_);
+  } else {
+    throw ResultsDatabaseError(path_ + ": PRAGMA quick_check: " + sqlite3_errmsg(db_), sqlite3_extended_errcode(db_));
+  }
+  if (problem == "ok") return;
+  for (char& c : problem)
+    if (c == '\n' || c == '\r') c = ' ';
+  throw ResultsDatabaseError(path_ + ": fails SQLite's integrity check (" + problem +
+                             "), expected an intact results database: nothing written");
+}
+
+void ResultsDatabase::ensureTuningTables() {
+  if (!sqlite3_get_autocommit(db_)) {  // inside the caller's transaction (`stairlab merge`)
+    exec(kTuningSchema);
+    return;
+  }
+  beginImmediate();
+  inTransaction(db_, [&] {
+    exec(kTuningSchema);
+    exec("COMMIT");
+    return 0;
+  });
+}
+
+void ResultsDatabase::checkSchemaTables(int64_t version) {
+  const std::vector<std::string> present = tableNames(db_, path_);
+  std::vector<std::string> required;
+  for (const SchemaTable& table : schemaTables())
+    if (!table.optional) required.push_back(table.name);
+  for (const SchemaTable& table : schemaTables()) {
+    if (std::find(present.begin(), present.end(), table.name) == present.end()) {
+      if (table.optional) continue;
+      throw ResultsDatabaseError(path_ + ": not a stairlab results database (no table '" + table.name + "', expected " +
+                                 commaList(required) + ")");
+    }
+    std::vector<std::string> expected = table.columns;
+    if (version == 1 && table.name == "runs")
+      for (const auto& added : kVersion2RunColumns) expected.erase(std::remove(expected.begin(), expected.end(), added[0]), expected.end());
+    std::vector<std::string> got = columnNames(db_, path_, table.name);
+    std::vector<std::string> expected_sorted = expected, got_sorted = got;
+    std::sort(expected_sorted.begin(), expected_sorted.end());
+    std::sort(got_sorted.begin(), got_sorted.end());
+    if (got_sorted != expected_sorted)
+      throw ResultsDatabaseError(path_ + ": not a stairlab results database (table '" + table.name + "' has columns " +
+                                 commaList(got) + ", expected " + commaList(expected) + ")");
+  }
+}
+
+ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_only, bool immutable,
+                                             bool checking) {
   namespace fs = std::filesystem;
   const fs::path file(path);
   const fs::path parent = file.has_parent_path() ? file.parent_path() : fs::path(".");
@@ -416,23 +588,10 @@ ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_
                                  std::to_string(kSchemaVersion) + ")");
   }
 
+  const bool wal_files_before = fs::exists(path + "-wal", ec) || fs::exists(path + "-shm", ec);
   sqlite3* handle = nullptr;
-  int flags = read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  std::string name = path;
-  if (immutable) {
-    name = "file:";
-    for (const char c : fs::absolute(file).string()) {
-      if (c == '%' || c == '?' || c == '#') {
-        char escaped[4];
-        std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
-        name += escaped;
-      } else {
-        name += c;
-      }
-    }
-    name += "?immutable=1";
-    flags |= SQLITE_OPEN_URI;
-  }
+  const int flags = (read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE)) | SQLITE_OPEN_URI;
+  const std::string name = sqliteFileUri(path, immutable ? "immutable=1" : "");
   if (sqlite3_open_v2(name.c_str(), &handle, flags, nullptr) != SQLITE_OK) {
     const std::string message = handle ? sqlite3_errmsg(handle) : "out of memory";
     const int code = handle ? sqlite3_extended_errcode(handle) : SQLITE_NOMEM;
@@ -441,6 +600,7 @@ ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_
   }
   if (read_only) sqlite3_limit(handle, SQLITE_LIMIT_ATTACHED, 0);
   ResultsDatabase db(handle, path);
+  db.remove_wal_files_ = read_only && !immutable && !wal_files_before;
   sqlite3_busy_timeout(handle, kBusyTimeoutMs);
 
   const auto describe = [&](int64_t version, int64_t objects) -> std::string {
@@ -460,6 +620,7 @@ ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_
   }
   db.exec("COMMIT");
   if (version == 0 && objects == 0) {
+    if (checking) return db;  // open() makes it one
     if (read_only) throw ResultsDatabaseError(path + ": empty database, expected a stairlab results database");
     db.execRetryingWhileBusy("PRAGMA journal_mode = WAL");
     db.beginImmediate();
@@ -479,14 +640,12 @@ ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_
       throw;
     }
   }
-  if (version == 1 && read_only)
+  if (version == 1 && read_only && !checking)
     throw ResultsDatabaseError(path + ": results database schema version 1; run `stairlab sweep` on it once to migrate "
                                "it to version " + std::to_string(kSchemaVersion));
-  if (version == 1) {
-    db.migrateFromVersion1();
-    version = kSchemaVersion;
-  }
-  if (version != kSchemaVersion) throw ResultsDatabaseError(describe(version, objects));
+  if (version != kSchemaVersion && version != 1) throw ResultsDatabaseError(describe(version, objects));
+  db.checkSchemaTables(version);
+  if (version == 1 && !read_only) db.migrateFromVersion1();
   if (!read_only) db.execRetryingWhileBusy("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL");
   db.exec("PRAGMA foreign_keys = ON");
   return db;
@@ -495,9 +654,11 @@ ResultsDatabase ResultsDatabase::openChecked(const std::string& path, bool read_
 ResultsDatabase::ResultsDatabase(ResultsDatabase&& other) noexcept
     : db_(other.db_),
       path_(std::move(other.path_)),
+      remove_wal_files_(other.remove_wal_files_),
       provenance_set_(other.provenance_set_),
       provenance_(std::move(other.provenance_)) {
   other.db_ = nullptr;
+  other.remove_wal_files_ = false;
 }
 
 void ResultsDatabase::migrateFromVersion1() {
@@ -519,17 +680,27 @@ void ResultsDatabase::migrateFromVersion1() {
 
 ResultsDatabase& ResultsDatabase::operator=(ResultsDatabase&& other) noexcept {
   if (this != &other) {
-    sqlite3_close(db_);
+    close();
     db_ = other.db_;
     path_ = std::move(other.path_);
+    remove_wal_files_ = other.remove_wal_files_;
     provenance_set_ = other.provenance_set_;
     provenance_ = std::move(other.provenance_);
     other.db_ = nullptr;
+    other.remove_wal_files_ = false;
   }
   return *this;
 }
 
-ResultsDatabase::~ResultsDatabase() { sqlite3_close(db_); }
+ResultsDatabase::~ResultsDatabase() { close(); }
+
+void ResultsDatabase::close() {
+  if (!db_) return;
+  sqlite3_close(db_);
+  db_ = nullptr;
+  if (remove_wal_files_) removeWalFilesLeftByReading(path_);
+  remove_wal_files_ = false;
+}
 
 void ResultsDatabase::exec(const std::string& sql) {
   char* message = nullptr;

@@ -42,6 +42,17 @@
 //   result_columns  the results view's columns, one per parameter key and metric name ever seen
 //     source TEXT ('parameter' | 'metric'), key TEXT, column_name TEXT UNIQUE COLLATE NOCASE;
 //     PRIMARY KEY(source, key)
+//   tunings      one row per `stairlab tune` tuning (runner/tune/TuningStore.h), created on the
+//                first tuning (a database without the two tuning tables is a valid version-2 file)
+//     id INTEGER PRIMARY KEY, experiment TEXT (name), spec_hash TEXT UNIQUE (SHA-256 of the spec
+//     without its budget, the resolved base config and the model files), algorithm TEXT,
+//     objective TEXT ("mean dcm_error_rms_m over ..."), variables_json TEXT ([{"key", "low",
+//     "high", "log"}, ...]), status TEXT ('running', 'done', 'interrupted', 'failed'),
+//     best_evaluation INTEGER (an idx of tune_evaluations)
+//   tune_evaluations  one row per objective evaluation of a tuning
+//     tuning_id INTEGER (tunings.id), idx INTEGER (from 0, in NLopt's order), params_json TEXT
+//     ({"stabilizer.dcm.kp": 5, ...}), objective REAL, falls INTEGER, runs INTEGER;
+//     PRIMARY KEY(tuning_id, idx). Its runs are ordinary rows of `runs`, found by config hash.
 //   results      VIEW, one row per run: run_id, experiment (name), status, seed, config_hash, error,
 //     then one typed column per parameter and per metric, named by the key's last component (kp,
 //     step_height_m, dcm_error_rms_m, fell, ...): REAL when numeric, else TEXT, NULL when absent.
@@ -55,7 +66,12 @@
 // killed process loses nothing committed; a power cut may lose the last commits, never half of
 // one. Open one ResultsDatabase per process; never use an open one across fork().
 // Reading: the query commands open the file read-only; on a read-only file system (no -shm can be
-// made) they fall back to SQLite's immutable mode, which reads the main file only.
+// made) they fall back to SQLite's immutable mode, which reads the main file only. A read-only
+// connection cannot remove the -wal and -shm files SQLite makes beside a WAL file, so when they
+// were not there before it opened and the -wal is still empty, closing it lets a brief read-write
+// connection that only reads the schema remove them if it is the file's last connection, as
+// SQLite does at any close (an empty -wal: nothing to checkpoint into the file).
+// Every file is opened through a URI (sqliteFileUri), so a path is never taken for one.
 #pragma once
 
 #include <cstdint>
@@ -149,15 +165,39 @@ class ResultsDatabaseError : public std::runtime_error {
 // view only (`stairlab export --where`).
 enum class QueryScope { kInternal, kReadOnly, kResultsView };
 
+// A table of the schema above, as SQLite reports it from the schema's own SQL: its name and
+// columns, and whether a valid database may lack it (the tuning tables).
+struct SchemaTable {
+  std::string name;
+  std::vector<std::string> columns;
+  bool optional = false;
+};
+
 class ResultsDatabase {
  public:
-  // Opens `path` for reading and writing, creating the file and schema v1 when it does not exist
+  // Every table of the schema, in creation order (the list `stairlab merge` merges, and checks
+  // shards against); derived once from the schema SQL in an in-memory database.
+  static const std::vector<SchemaTable>& schemaTables();
+
+  // Opens `path` for reading and writing, creating the file and schema v2 when it does not exist
   // (or is empty). Throws ResultsDatabaseError, leaving the file untouched, when the parent
-  // directory is missing, the file is not SQLite, not a stairlab database, or of another version.
+  // directory is missing, the file is not SQLite, not a stairlab database (another user_version,
+  // or tables without the schema's columns), or of another version.
   static ResultsDatabase open(const std::string& path);
   // Opens an existing stairlab database read-only (the query commands); same checks. On a file
   // system where SQLite cannot create the -shm file, opens it immutable.
   static ResultsDatabase openReadOnly(const std::string& path);
+  // The checks a command makes before it writes to `path`, without writing to it: an existing,
+  // non-empty file must be a stairlab database of version 2 (or 1, which open() migrates) whose
+  // tables have the schema's columns and that passes SQLite's PRAGMA quick_check. Absent or
+  // empty: nothing to check (open() creates it). Throws ResultsDatabaseError naming the file.
+  static void checkBeforeWriting(const std::string& path);
+
+  // PRAGMA quick_check (pages, cells, record formats; not index contents): throws
+  // ResultsDatabaseError ("PATH: fails SQLite's integrity check (...)") unless it says ok.
+  void checkIntegrity();
+  // The tunings and tune_evaluations tables, created (both in one transaction) if absent.
+  void ensureTuningTables();
 
   ResultsDatabase(ResultsDatabase&& other) noexcept;
   ResultsDatabase& operator=(ResultsDatabase&& other) noexcept;
@@ -213,7 +253,14 @@ class ResultsDatabase {
 
  private:
   ResultsDatabase(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
-  static ResultsDatabase openChecked(const std::string& path, bool read_only, bool immutable);
+  static ResultsDatabase openChecked(const std::string& path, bool read_only, bool immutable, bool checking = false);
+  // Read-only, immutable where no -shm can be made. checking: also what open() accepts and
+  // changes (version 1, an empty database), for checkBeforeWriting.
+  static ResultsDatabase openForReading(const std::string& path, bool checking);
+  // Throws unless every table of the schema (but the optional ones) is there with its columns;
+  // version 1: the runs table without the columns version 2 added.
+  void checkSchemaTables(int64_t version);
+  void close();
   void migrateFromVersion1();
   void exec(const std::string& sql);
   // exec() retried while another connection holds a lock the busy handler cannot wait for (a
@@ -224,9 +271,14 @@ class ResultsDatabase {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool remove_wal_files_ = false;  // read-only, and no -wal or -shm beside the file at open
   bool provenance_set_ = false;
   Provenance provenance_;
 };
+
+// The URI of the file at `path` (absolute, '%', '?' and '#' escaped) with `query` ("mode=ro")
+// appended when not empty: how every connection and ATTACH names a file.
+std::string sqliteFileUri(const std::string& path, const std::string& query = "");
 
 // `text` as an SQL string literal ('it''s') and as a quoted identifier ("col""name").
 std::string sqlStringLiteral(const std::string& text);

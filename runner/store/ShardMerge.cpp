@@ -1,6 +1,8 @@
 #include "runner/store/ShardMerge.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <stdexcept>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,10 +15,18 @@ namespace {
 // A run status's rank: which of two runs of one config a merge keeps. 0: not merged.
 constexpr const char* kRankSql =
     "CASE %s WHEN 'done' THEN 3 WHEN 'error' THEN 2 WHEN 'interrupted' THEN 1 ELSE 0 END";
+// A tuning status's rank, likewise.
+constexpr const char* kTuningRankSql =
+    "CASE %s WHEN 'done' THEN 3 WHEN 'failed' THEN 2 WHEN 'interrupted' THEN 1 ELSE 0 END";
 
-std::string rankOf(const std::string& column) {
-  std::string sql = kRankSql;
+std::string rankOf(const std::string& column, const char* rank_sql = kRankSql) {
+  std::string sql = rank_sql;
   return sql.replace(sql.find("%s"), 2, column);
+}
+
+bool hasTable(ResultsDatabase& db, const std::string& schema, const std::string& table) {
+  return !db.query("SELECT 1 FROM " + schema + ".sqlite_master WHERE type = 'table' AND name = " + sqlStringLiteral(table))
+              .rows.empty();
 }
 
 // The columns of `table` present in both schemas, but `excluded`: the merge copies what both know.
@@ -73,15 +83,18 @@ std::string comparedMetrics(const std::string& column) {
   return list.empty() ? "1" : column + " NOT IN (" + list + ")";
 }
 
-void mergeAttached(ResultsDatabase& db, ShardMergeResult& r) {
-  const std::string compared = comparedMetrics("name");
+void mergeExperiments(ResultsDatabase& db, ShardMergeResult& r) {
   const std::vector<std::string> experiment_columns = commonColumns(db, "experiments", {"id"});
   const int experiments_before = count(db, "SELECT COUNT(*) FROM main.experiments");
   db.query("INSERT INTO main.experiments (" + joined(experiment_columns) + ") SELECT " + joined(experiment_columns, "s.") +
            " FROM shard.experiments s WHERE NOT EXISTS (SELECT 1 FROM main.experiments e WHERE e.name = s.name AND"
            " e.file_hash = s.file_hash) ORDER BY s.id");
   r.experiments_added = count(db, "SELECT COUNT(*) FROM main.experiments") - experiments_before;
+}
 
+// Runs with their parameters and metrics (which belong to the run: copied or replaced with it).
+void mergeRuns(ResultsDatabase& db, ShardMergeResult& r) {
+  const std::string compared = comparedMetrics("name");
   // One row per shard run: its counterpart in the output (if any) and what the merge does.
   db.query("DROP TABLE IF EXISTS temp.merge_pairs");
   db.query(
@@ -122,12 +135,6 @@ void mergeAttached(ResultsDatabase& db, ShardMergeResult& r) {
            joined(metric_columns, "s.") +
            " FROM temp.merge_pairs p JOIN shard.metrics s ON s.run_id = p.shard_run WHERE p.action IN ('insert', 'update')");
 
-  // The results view's columns, in the order the shard gave them (so names resolve alike).
-  std::vector<std::string> parameter_keys, metric_names;
-  for (const auto& row : db.query("SELECT source, key FROM shard.result_columns ORDER BY position").rows)
-    (row[0].text == "parameter" ? parameter_keys : metric_names).push_back(row[1].text);
-  if (!parameter_keys.empty() || !metric_names.empty()) db.addResultColumns(parameter_keys, metric_names);
-
   for (const auto& row : db.query("SELECT action, COUNT(*) FROM temp.merge_pairs GROUP BY action").rows) {
     const int n = std::stoi(row[1].text);
     if (row[0].text == "insert") r.added = n;
@@ -142,6 +149,108 @@ void mergeAttached(ResultsDatabase& db, ShardMergeResult& r) {
   db.query("DROP TABLE temp.merge_pairs");
 }
 
+// The results view's columns, in the order the shard gave them (so names resolve alike).
+void mergeResultColumns(ResultsDatabase& db, ShardMergeResult&) {
+  std::vector<std::string> parameter_keys, metric_names;
+  for (const auto& row : db.query("SELECT source, key FROM shard.result_columns ORDER BY position").rows)
+    (row[0].text == "parameter" ? parameter_keys : metric_names).push_back(row[1].text);
+  if (!parameter_keys.empty() || !metric_names.empty()) db.addResultColumns(parameter_keys, metric_names);
+}
+
+// Tunings with their evaluations, the evaluations' tuning_id the output's id of their tuning.
+void mergeTunings(ResultsDatabase& db, ShardMergeResult& r) {
+  if (!hasTable(db, "shard", "tunings")) return;
+  r.has_tunings = true;
+  db.ensureTuningTables();
+  // A shard whose tune_evaluations table is missing (a tuning killed between the two CREATEs of
+  // an earlier stairlab) has no evaluations.
+  const std::string evaluations =
+      hasTable(db, "shard", "tune_evaluations") ? "shard.tune_evaluations" : "(SELECT * FROM main.tune_evaluations WHERE 0)";
+  const std::string same_evaluation =
+      "oe.idx = se.idx AND oe.params_json IS se.params_json AND oe.objective IS se.objective AND oe.falls IS se.falls"
+      " AND oe.runs IS se.runs";
+  db.query("DROP TABLE IF EXISTS temp.merge_tunings");
+  db.query("CREATE TEMP TABLE merge_tunings AS SELECT s.id AS shard_tuning, t.id AS out_tuning, s.spec_hash AS spec_hash,"
+           " s.experiment AS experiment, " + rankOf("s.status", kTuningRankSql) + " AS shard_rank, " +
+           rankOf("t.status", kTuningRankSql) + " AS out_rank,"
+           " (SELECT COUNT(*) FROM " + evaluations + " se WHERE se.tuning_id = s.id) AS shard_count,"
+           " (SELECT COUNT(*) FROM main.tune_evaluations oe WHERE oe.tuning_id = t.id) AS out_count,"
+           " (SELECT COUNT(*) FROM " + evaluations + " se JOIN main.tune_evaluations oe ON oe.tuning_id = t.id AND " +
+           same_evaluation + " WHERE se.tuning_id = s.id) AS common,"
+           " (SELECT MIN(se.idx) FROM " + evaluations + " se WHERE se.tuning_id = s.id AND NOT EXISTS (SELECT 1 FROM"
+           " main.tune_evaluations oe WHERE oe.tuning_id = t.id AND " + same_evaluation + ")) AS first_difference,"
+           " '' AS action FROM shard.tunings s LEFT JOIN main.tunings t ON t.spec_hash = s.spec_hash");
+  db.query("UPDATE temp.merge_tunings SET action = CASE"
+           " WHEN shard_rank = 0 THEN 'running'"
+           " WHEN out_tuning IS NULL THEN 'insert'"
+           " WHEN shard_rank > out_rank THEN 'update'"
+           " WHEN shard_rank < out_rank THEN 'unchanged'"
+           " WHEN common = out_count AND shard_count > out_count THEN 'update'"
+           " WHEN common = shard_count THEN 'unchanged'"
+           " ELSE 'conflict' END");
+
+  const std::vector<std::string> tuning_columns = commonColumns(db, "tunings", {"id"});
+  db.query("INSERT INTO main.tunings (" + joined(tuning_columns) + ") SELECT " + joined(tuning_columns, "s.") +
+           " FROM temp.merge_tunings p JOIN shard.tunings s ON s.id = p.shard_tuning WHERE p.action = 'insert' ORDER BY s.id");
+  db.query("UPDATE temp.merge_tunings SET out_tuning = (SELECT id FROM main.tunings t WHERE t.spec_hash ="
+           " merge_tunings.spec_hash) WHERE action = 'insert'");
+  db.query("DELETE FROM main.tune_evaluations WHERE tuning_id IN (SELECT out_tuning FROM temp.merge_tunings WHERE"
+           " action = 'update')");
+  db.query("UPDATE main.tunings SET (" + joined(tuning_columns) + ") = (SELECT " + joined(tuning_columns, "s.") +
+           " FROM temp.merge_tunings p JOIN shard.tunings s ON s.id = p.shard_tuning WHERE p.out_tuning = tunings.id)"
+           " WHERE id IN (SELECT out_tuning FROM temp.merge_tunings WHERE action = 'update')");
+  std::vector<std::string> evaluation_columns;
+  for (const SchemaTable& table : ResultsDatabase::schemaTables())
+    if (table.name == "tune_evaluations")
+      for (const std::string& column : table.columns)
+        if (column != "tuning_id") evaluation_columns.push_back(sqlIdentifier(column));
+  db.query("INSERT INTO main.tune_evaluations (tuning_id, " + joined(evaluation_columns) + ") SELECT p.out_tuning, " +
+           joined(evaluation_columns, "se.") + " FROM temp.merge_tunings p JOIN " + evaluations +
+           " se ON se.tuning_id = p.shard_tuning WHERE p.action IN ('insert', 'update') ORDER BY se.tuning_id, se.idx");
+
+  for (const auto& row : db.query("SELECT action, COUNT(*) FROM temp.merge_tunings GROUP BY action").rows) {
+    const int n = std::stoi(row[1].text);
+    if (row[0].text == "insert") r.tunings_added = n;
+    if (row[0].text == "update") r.tunings_updated = n;
+    if (row[0].text == "unchanged") r.tunings_unchanged = n;
+    if (row[0].text == "running") r.tunings_running = n;
+  }
+  for (const auto& row : db.query("SELECT experiment, spec_hash, out_count, shard_count, first_difference FROM"
+                                  " temp.merge_tunings WHERE action = 'conflict' ORDER BY shard_tuning").rows)
+    r.tuning_conflicts.push_back({row[0].text, row[1].text,
+                                  row[2].text + " evaluations vs " + row[3].text + ", first differing #" + row[4].text});
+  db.query("DROP TABLE temp.merge_tunings");
+}
+
+// The merge's steps in order (experiments before the runs that name them), each with the schema
+// tables it merges.
+struct MergeStep {
+  std::vector<std::string> tables;
+  void (*merge)(ResultsDatabase&, ShardMergeResult&);
+};
+const std::vector<MergeStep>& mergeSteps() {
+  static const std::vector<MergeStep> steps = {
+      {{"experiments"}, mergeExperiments},
+      {{"runs", "parameters", "metrics"}, mergeRuns},
+      {{"result_columns"}, mergeResultColumns},
+      {{"tunings", "tune_evaluations"}, mergeTunings},
+  };
+  return steps;
+}
+
+void requireEverySchemaTableMerged() {
+  const std::vector<std::string> merged = mergedTables();
+  for (const SchemaTable& table : ResultsDatabase::schemaTables())
+    if (std::find(merged.begin(), merged.end(), table.name) == merged.end())
+      throw std::logic_error("merge: table '" + table.name + "' of the schema has no merge rule (runner/store/ShardMerge.cpp)");
+}
+
+std::string schemaTableList() {
+  std::string list;
+  for (const SchemaTable& table : ResultsDatabase::schemaTables()) list += (list.empty() ? "" : ", ") + table.name;
+  return list;
+}
+
 }  // namespace
 
 std::vector<std::string> wallTimeMetrics() {
@@ -153,12 +262,41 @@ std::vector<std::string> wallTimeMetrics() {
   return names;
 }
 
+std::vector<std::string> mergedTables() {
+  std::vector<std::string> tables;
+  for (const MergeStep& step : mergeSteps()) tables.insert(tables.end(), step.tables.begin(), step.tables.end());
+  return tables;
+}
+
+ResultsDatabase openShard(const std::string& path) {
+  ResultsDatabase shard = ResultsDatabase::openReadOnly(path);
+  const std::vector<SchemaTable>& schema = ResultsDatabase::schemaTables();
+  for (const auto& row : shard.query("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\\_%'"
+                                     " ESCAPE '\\' ORDER BY rowid").rows) {
+    const std::string& name = row[0].text;
+    if (std::none_of(schema.begin(), schema.end(), [&](const SchemaTable& t) { return t.name == name; }))
+      throw ResultsDatabaseError(path + ": table '" + name + "' is not in the stairlab schema (" + schemaTableList() +
+                                 "): merging would drop its rows; nothing merged");
+  }
+  if (hasTable(shard, "main", "tunings")) {
+    const QueryResult unhashed = shard.query("SELECT id FROM tunings WHERE spec_hash IS NULL ORDER BY id LIMIT 1");
+    if (!unhashed.rows.empty())
+      throw ResultsDatabaseError(path + ": table 'tunings': row id " + unhashed.rows[0][0].text +
+                                 " has no spec_hash, expected the hash `stairlab tune` writes; nothing merged");
+  }
+  return shard;
+}
+
+void checkShard(const std::string& path) { openShard(path).checkIntegrity(); }
+
 ShardMergeResult mergeShard(ResultsDatabase& out, const std::string& shard_path) {
+  requireEverySchemaTableMerged();
   std::error_code ec;
   if (std::filesystem::equivalent(out.path(), shard_path, ec))
     throw ResultsDatabaseError(shard_path + ": is the output database itself, expected a shard");
-  ResultsDatabase::openReadOnly(shard_path);  // a stairlab database of this version, or a one-line error
-  out.query("ATTACH DATABASE " + sqlStringLiteral(shard_path) + " AS shard");
+  // Held open over the ATTACH: its close removes the -wal and -shm that reading the shard made.
+  const ResultsDatabase shard = openShard(shard_path);
+  out.query("ATTACH DATABASE " + sqlStringLiteral(sqliteFileUri(shard_path, "mode=ro")) + " AS shard");
   struct Detach {
     ResultsDatabase& db;
     ~Detach() {
@@ -171,7 +309,7 @@ ShardMergeResult mergeShard(ResultsDatabase& out, const std::string& shard_path)
   ShardMergeResult result;
   out.query("BEGIN IMMEDIATE");
   try {
-    mergeAttached(out, result);
+    for (const MergeStep& step : mergeSteps()) step.merge(out, result);
     out.query("COMMIT");
   } catch (...) {
     try {

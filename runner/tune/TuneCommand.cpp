@@ -98,16 +98,12 @@ int tune(const TuneOptions& options) {
   const auto t0 = Clock::now();
   if (options.experiment_path.empty()) throw std::invalid_argument("tune: expected an experiment file");
   if (options.db_path.empty()) throw std::invalid_argument("command line: --db: expected a results database path");
-  if (options.budget < 0) throw std::invalid_argument("command line: --budget: expected a number of evaluations >= 1");
   if (options.jobs < 0) throw std::invalid_argument("command line: --jobs: expected a count >= 0");
 
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
   SceneObjectiveSetup setup;
-  setup.spec = parseTuneSpec(configured, options.experiment_path);
-  if (!options.algorithm.empty()) setup.spec.algorithm = options.algorithm;
-  if (options.budget > 0) setup.spec.budget = options.budget;
-  checkTuneSpec(setup.spec, "command line");
+  setup.spec = parseTuneSpec(configured, options.experiment_path, {options.algorithm, options.budget});
   checkOverrides(options.overrides, setup.spec);
   setup.base = loadExperiment(options.experiment_path);
   setup.base.sweep = YAML::Node();
@@ -126,6 +122,7 @@ int tune(const TuneOptions& options) {
   planEvaluation(setup, file_values);
   const std::string executable = sweepExecutable(setup.sweep);
 
+  ResultsDatabase::checkBeforeWriting(options.db_path);  // a stairlab database, intact, or none yet
   const std::filesystem::path parent = std::filesystem::path(options.db_path).parent_path();
   if (!parent.empty() && !std::filesystem::exists(parent)) std::filesystem::create_directories(parent);
   ResultsDatabase db = ResultsDatabase::open(options.db_path);

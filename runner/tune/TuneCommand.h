@@ -7,6 +7,7 @@
 // values (the paper's gains in the paper's experiments), both with their metric per scene.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,7 @@ struct TuneOptions {
   std::string experiment_path;
   std::vector<std::string> overrides;  // key=value words: fixed overrides of every run
   std::string db_path;
-  int budget = 0;                      // evaluations; 0 = the spec's (default 40)
+  std::optional<int> budget;           // evaluations (>= 1); absent = the spec's (default 40)
   std::string algorithm;               // empty = the spec's (default LN_BOBYQA)
   int jobs = 0;                        // runs of one evaluation at once; 0 = the number of cores
   std::string executable;              // the stairlab binary of the runs; empty = this process's
@@ -24,8 +25,10 @@ struct TuneOptions {
 };
 
 // Returns the exit code: 0 done, 1 runs failed (the tuning stops, its status 'failed'), 2 bad
-// input (nothing written), 3 storage failed, 130 interrupted (status 'interrupted'; the same
-// command resumes).
+// input (nothing written: the experiment, the spec with the command line's algorithm and budget,
+// and an existing database, which must be a stairlab database passing SQLite's quick_check, are
+// all checked before anything is written), 3 storage failed, 130 interrupted (status
+// 'interrupted'; the same command resumes).
 int runTuneCommand(const TuneOptions& options);
 
 }  // namespace stairlab

@@ -62,6 +62,13 @@ std::string joined(const std::vector<std::string>& names) {
   throw YamlConfigError(source + ": key '" + key + "': " + what);
 }
 
+// Like fail, naming the command-line option instead when the value came from there.
+[[noreturn]] void failAt(bool from_command_line, const char* option, const std::string& source, const std::string& key,
+                         const std::string& what) {
+  if (from_command_line) throw YamlConfigError(std::string("command line: option '") + option + "': " + what);
+  fail(source, key, what);
+}
+
 void checkKeys(const YAML::Node& map, const std::string& source, const std::string& prefix,
                const std::vector<std::string>& allowed) {
   for (const auto& item : map) {
@@ -125,12 +132,17 @@ std::vector<TuneVariable> defaultTuneVariables() {
   return {{"stabilizer.dcm.kp", 1.0, 30.0, true}, {"stabilizer.dcm.ki", 1.0, 60.0, true}, {"stabilizer.dcm.kz", 0.1, 20.0, true}};
 }
 
-TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source) {
+TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source, const TuneCommandLine& command_line) {
   TuneSpec spec;
+  const auto applyCommandLine = [&] {
+    if (!command_line.algorithm.empty()) spec.algorithm = command_line.algorithm;
+    if (command_line.budget) spec.budget = *command_line.budget;
+  };
   const YAML::Node& section = base.tune;
   if (!section || section.IsNull()) {
     spec.variables = defaultTuneVariables();
-    checkTuneSpec(spec, source);
+    applyCommandLine();
+    checkTuneSpec(spec, source, command_line);
     return spec;
   }
   checkKeys(section, source, "tune", {"variables", "objective", "fall_penalty", "algorithm", "budget", "seed"});
@@ -159,7 +171,8 @@ TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source) 
   readScalar(section, "algorithm", spec.algorithm, source, "tune");
   readScalar(section, "budget", spec.budget, source, "tune");
   readScalar(section, "seed", spec.seed, source, "tune");
-  checkTuneSpec(spec, source);
+  applyCommandLine();
+  checkTuneSpec(spec, source, command_line);
   // Keys against the config's leaves.
   const std::vector<NumericLeaf> leaves = numericLeaves(base);
   for (const TuneVariable& v : spec.variables) checkVariable(v, leaves, source);
@@ -173,7 +186,8 @@ TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source) 
   return spec;
 }
 
-void checkTuneSpec(const TuneSpec& spec, const std::string& source) {
+void checkTuneSpec(const TuneSpec& spec, const std::string& source, const TuneCommandLine& command_line) {
+  const bool algorithm_given = !command_line.algorithm.empty(), budget_given = command_line.budget.has_value();
   const std::vector<std::string> metrics = metricNames();
   if (std::find(metrics.begin(), metrics.end(), spec.objective.metric) == metrics.end())
     fail(source, "tune.objective.metric",
@@ -183,11 +197,14 @@ void checkTuneSpec(const TuneSpec& spec, const std::string& source) {
   if (!std::isfinite(spec.fall_penalty) || spec.fall_penalty < 0.0)
     fail(source, "tune.fall_penalty", "expected a finite number >= 0, got " + jsonNumber(spec.fall_penalty));
   if (!isTuneAlgorithm(spec.algorithm))
-    fail(source, "tune.algorithm", "expected one of " + algorithmList() + ", got '" + spec.algorithm + "'");
+    failAt(algorithm_given, "--algorithm", source, "tune.algorithm",
+           "expected one of " + algorithmList() + ", got '" + spec.algorithm + "'");
   if (spec.budget < 1 || spec.budget > 100000)
-    fail(source, "tune.budget", "expected a number of evaluations in [1, 100000], got " + std::to_string(spec.budget));
+    failAt(budget_given, "--budget", source, "tune.budget",
+           "expected a number of evaluations in [1, 100000], got " + std::to_string(spec.budget));
   if (spec.algorithm == "LN_BOBYQA" && spec.variables.size() < 2)
-    fail(source, "tune.algorithm", "expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA needs 2 or more)");
+    failAt(algorithm_given, "--algorithm", source, "tune.algorithm",
+           "expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA needs 2 or more)");
   for (size_t i = 0; i < spec.variables.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (spec.variables[i].key == spec.variables[j].key)

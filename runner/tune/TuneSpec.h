@@ -22,6 +22,7 @@
 // rounded to 6 significant digits before it is run, so the database holds readable configs.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,15 +65,23 @@ bool isTuneAlgorithm(const std::string& name);
 // each on a log scale (the paper's 5, 20, 2 inside).
 std::vector<TuneVariable> defaultTuneVariables();
 
-// The spec of `base` (loaded with the command line's overrides) from its `tune:` section, or the
-// defaults when it has none. Errors: one line "SOURCE: key 'tune.…': expected …" (YamlConfigError),
-// SOURCE the experiment file. Checks keys against the config's numeric leaves and bounds against
-// their domains.
-TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source);
+// What `stairlab tune` may give on its command line in place of the section's values.
+struct TuneCommandLine {
+  std::string algorithm;      // --algorithm; empty: tune.algorithm
+  std::optional<int> budget;  // --budget; absent: tune.budget
+};
 
-// Checks the spec after command-line changes (algorithm, budget): throws YamlConfigError naming
-// `source` ("command line" for --algorithm and --budget) when invalid.
-void checkTuneSpec(const TuneSpec& spec, const std::string& source);
+// The spec of `base` (loaded with the command line's overrides) from its `tune:` section, or the
+// defaults when it has none, with `command_line`'s algorithm and budget in place of the file's
+// before anything is checked. Errors: one line "SOURCE: key 'tune.…': expected …"
+// (YamlConfigError), SOURCE the experiment file, or "command line: option '--budget': expected …"
+// for a value the command line gave. Checks keys against the config's numeric leaves and bounds
+// against their domains.
+TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source, const TuneCommandLine& command_line = {});
+
+// Checks the spec's algorithm, budget, objective and variables; an error names `source`'s key, or
+// the command-line option when `command_line` gave the value. Throws YamlConfigError.
+void checkTuneSpec(const TuneSpec& spec, const std::string& source, const TuneCommandLine& command_line = {});
 
 // A canonical one-line text of everything but the budget (the tuning's identity with the config).
 std::string tuneSpecText(const TuneSpec& spec);

@@ -11,14 +11,7 @@ std::string sqlReal(double value) { return std::isfinite(value) ? jsonNumber(val
 
 }  // namespace
 
-TuningStore::TuningStore(ResultsDatabase& db) : db_(db) {
-  db_.query(
-      "CREATE TABLE IF NOT EXISTS tunings (id INTEGER PRIMARY KEY, experiment TEXT, spec_hash TEXT UNIQUE, algorithm TEXT, "
-      "objective TEXT, variables_json TEXT, status TEXT, best_evaluation INTEGER)");
-  db_.query(
-      "CREATE TABLE IF NOT EXISTS tune_evaluations (tuning_id INTEGER, idx INTEGER, params_json TEXT, objective REAL, "
-      "falls INTEGER, runs INTEGER, PRIMARY KEY(tuning_id, idx))");
-}
+TuningStore::TuningStore(ResultsDatabase& db) : db_(db) { db_.ensureTuningTables(); }
 
 int64_t TuningStore::ensureTuning(const TuningRow& row) {
   db_.query("INSERT OR IGNORE INTO tunings (experiment, spec_hash, algorithm, objective, variables_json, status) VALUES (" +

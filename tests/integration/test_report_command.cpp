@@ -323,7 +323,10 @@ TEST(ReportCommand, MarksTheTunedOptimumOfATuningTable) {
              " (1, 1, '{\"stabilizer.dcm.kp\": 8}', 0.00125, 0, 2)");
   }
   const std::string out = tmp.file("report");
+  ASSERT_FALSE(fs::exists(tmp.file("tuned.db-wal")));
   ASSERT_EQ(runReportCommand({tmp.file("tuned.db"), out}), 0);
+  EXPECT_FALSE(fs::exists(tmp.file("tuned.db-wal")) || fs::exists(tmp.file("tuned.db-shm")))
+      << "reading the database (C++ and Python) left -wal/-shm beside it";
   const YAML::Node json = YAML::LoadFile(out + "/report.json");
   ASSERT_EQ(json["tunings"].size(), 1u);
   EXPECT_DOUBLE_EQ(json["tunings"][0]["best_params"]["stabilizer.dcm.kp"].as<double>(), 8.0);

@@ -1,6 +1,7 @@
 // The results database on real SQLite files in a temporary directory: schema and version checks,
 // the claim/finish state machine, the typed results view, concurrent writers (fork), runs killed
-// inside finishRun, and the query/export/runs commands. Checked through the SQLite C API directly.
+// inside finishRun, the query/export/runs commands, and reading that leaves no -wal or -shm file
+// behind. Checked through the SQLite C API directly.
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -26,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "runner/common/Json.h"
+#include "runner/store/CompareCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/store/ResultsDatabase.h"
 
@@ -191,6 +193,64 @@ TEST(ResultsDatabase, ForeignFilesAreOneLineErrorsAndStayByteIdentical) {
 
   const std::string absent = dir.file("absent.db");
   expectError(absent, absent + ": no such results database", true);
+}
+
+// A file of the right user_version whose tables are not the schema's is not a stairlab database:
+// refused before anything (its journal mode included) is changed. The schema's tables are read
+// from its own SQL; the tuning tables are optional.
+TEST(ResultsDatabase, AVersion2FileWithOtherTablesIsRefusedUntouched) {
+  TempDir dir;
+  const std::string path = dir.file("v2.db");
+  {
+    Raw raw(path);
+    raw.exec("PRAGMA user_version = 2; CREATE TABLE experiments (x); CREATE TABLE notes (y)");
+  }
+  const std::string before = readBytes(path);
+  const std::string message = path + ": not a stairlab results database (table 'experiments' has columns x, expected id, "
+                                     "name, file_path, file_content, file_hash, created_at, git_commit, git_dirty, host, "
+                                     "stairlab_version, bullet_version, compiler)";
+  for (const bool read_only : {false, true}) {
+    try {
+      read_only ? ResultsDatabase::openReadOnly(path) : ResultsDatabase::open(path);
+      ADD_FAILURE() << "opened";
+    } catch (const ResultsDatabaseError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+    try {
+      ResultsDatabase::checkBeforeWriting(path);
+      ADD_FAILURE() << "checked";
+    } catch (const ResultsDatabaseError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
+  EXPECT_EQ(readBytes(path), before);
+  EXPECT_EQ(Raw(path).scalar("PRAGMA journal_mode"), "delete");
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+
+  const std::string partial = dir.file("partial.db");
+  {
+    Raw raw(partial);
+    raw.exec("PRAGMA user_version = 2; CREATE TABLE experiments (id, name, file_path, file_content, file_hash, created_at,"
+             " git_commit, git_dirty, host, stairlab_version, bullet_version, compiler)");
+  }
+  try {
+    ResultsDatabase::open(partial);
+    ADD_FAILURE() << "opened";
+  } catch (const ResultsDatabaseError& e) {
+    EXPECT_EQ(std::string(e.what()), partial + ": not a stairlab results database (no table 'runs', expected experiments, runs,"
+                                               " parameters, metrics, result_columns)");
+  }
+
+  std::vector<std::string> names;
+  for (const SchemaTable& t : ResultsDatabase::schemaTables()) names.push_back(t.name + (t.optional ? "?" : ""));
+  EXPECT_EQ(names, (std::vector<std::string>{"experiments", "runs", "parameters", "metrics", "result_columns", "tunings?",
+                                             "tune_evaluations?"}));
+  // Absent or empty: nothing to check, nothing made.
+  EXPECT_NO_THROW(ResultsDatabase::checkBeforeWriting(dir.file("absent.db")));
+  EXPECT_FALSE(fs::exists(dir.file("absent.db")));
+  std::ofstream(dir.file("empty.db")).close();
+  EXPECT_NO_THROW(ResultsDatabase::checkBeforeWriting(dir.file("empty.db")));
+  EXPECT_EQ(fs::file_size(dir.file("empty.db")), 0u);
 }
 
 TEST(ResultsDatabase, ClaimFinishSkipRetryInterrupted) {
@@ -539,6 +599,43 @@ TEST(QueryCommands, TableCsvAndJsonOfAKnownDatabase) {
             "     1     5  done\n"
             "     2  12.5  done\n");
   EXPECT_EQ(code, 0);
+}
+
+// The read-only commands leave no -wal or -shm beside a database that had none (SQLite's read-only
+// connections make them and cannot remove them); beside one a writer holds open, they leave the
+// writer's alone.
+TEST(QueryCommands, ReadingLeavesNoWalOrShmFilesBehind) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string other = dir.file("other.db");
+  fs::copy_file(path, other);
+  const auto sidecars = [&](const std::string& db) { return fs::exists(db + "-wal") || fs::exists(db + "-shm"); };
+  ASSERT_FALSE(sidecars(path));
+  const std::string before = readBytes(path);
+  int code = -1;
+  const std::vector<std::pair<std::string, std::function<int()>>> commands = {
+      {"query", [&] { return runQueryCommand(path, kKnownSql, "csv"); }},
+      {"export", [&] { return runExportCommand(path, dir.file("r.csv"), "fell = 0"); }},
+      {"runs", [&] { return runRunsCommand(path); }},
+      {"compare", [&] { return runCompareCommand({path, other, "", "", 40}); }},
+      {"openReadOnly", [&] { ResultsDatabase::openReadOnly(path).query("SELECT COUNT(*) FROM results"); return 0; }},
+  };
+  for (const auto& [name, command] : commands) {
+    captured(command, code);
+    EXPECT_EQ(code, 0) << name;
+    EXPECT_FALSE(sidecars(path)) << name << " left -wal/-shm beside the database";
+    EXPECT_FALSE(sidecars(other)) << name;
+  }
+  EXPECT_EQ(readBytes(path), before);
+
+  ResultsDatabase writer = ResultsDatabase::open(path);
+  writer.query("SELECT COUNT(*) FROM runs");
+  ASSERT_TRUE(sidecars(path));
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT COUNT(*) AS n FROM runs", "csv"); }, code), "n\n2\n");
+  EXPECT_TRUE(fs::exists(path + "-wal") && fs::exists(path + "-shm")) << "the writer's files were removed";
+  const RunClaim claim = writer.claimRun(writer.ensureExperiment(fig4()), hashOf(3), "{}", 3, false);
+  EXPECT_EQ(claim.action, RunClaim::Action::kRun);
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT COUNT(*) AS n FROM runs", "csv"); }, code), "n\n3\n");
 }
 
 TEST(QueryCommands, SqlErrorsAndWritesAreOneLineErrorsWithExitCode2) {

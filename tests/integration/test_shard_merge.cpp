@@ -1,8 +1,10 @@
 // Shards and their merge on real SQLite files: the deterministic slicing of a sweep's points
 // (`sweep --shard`), `stairlab merge` (one row per config hash, experiments not duplicated, a
 // second merge changes nothing, differing metrics reported, running runs left for a later merge,
-// a failed run replaced by its later success, bad shards refused before anything is written) and
-// the scripts `stairlab slurm` writes. The real Slurm run is tests/slurm/run.sh.
+// a failed run replaced by its later success, tunings merged under new ids with their evaluations,
+// every schema table merged, bad shards refused before anything is written, shards and foreign
+// files never written, a failed merge leaving no new file) and the scripts `stairlab slurm`
+// writes. The real Slurm run is tests/slurm/run.sh.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -13,17 +15,23 @@
 #include <string>
 #include <vector>
 
+#include <sys/mount.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "runner/cluster/SlurmCommand.h"
+#include "runner/report/ReportCommand.h"
 #include "runner/store/MergeCommand.h"
+#include "runner/store/NewDatabaseFile.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/store/ShardMerge.h"
 #include "runner/sweep/RunPlan.h"
 #include "runner/sweep/Shard.h"
 #include "runner/sweep/SweepCommand.h"
+#include "runner/tune/TuneCommand.h"
+#include "runner/tune/TuningStore.h"
 
 namespace stairlab {
 namespace {
@@ -74,19 +82,79 @@ void addDoneRun(const std::string& path, const std::string& hash, double kp, dou
   db.finishRun(claim.run_id, resultJson(kp, error, wall_time_s));
 }
 
-// Every table and the results view, as text: what "changes nothing" compares.
+// Every table of the schema (those the file has), the results view and the schema SQL, as text:
+// what "changes nothing" compares.
 std::string dump(const std::string& path) {
   ResultsDatabase db = ResultsDatabase::openReadOnly(path);
   std::string text;
-  for (const char* sql : {"SELECT * FROM experiments ORDER BY id", "SELECT * FROM runs ORDER BY id",
-                          "SELECT * FROM parameters ORDER BY run_id, key", "SELECT * FROM metrics ORDER BY run_id, name",
-                          "SELECT * FROM result_columns ORDER BY position", "SELECT * FROM results ORDER BY run_id",
-                          "SELECT sql FROM sqlite_master ORDER BY name"})
+  std::vector<std::string> queries = {"SELECT * FROM results ORDER BY run_id", "SELECT sql FROM sqlite_master ORDER BY name"};
+  for (const SchemaTable& table : ResultsDatabase::schemaTables())
+    if (!db.query("SELECT 1 FROM sqlite_master WHERE name = '" + table.name + "'").rows.empty())
+      queries.push_back("SELECT * FROM " + table.name + " ORDER BY 1, 2");
+  for (const std::string& sql : queries)
     for (const auto& row : db.query(sql).rows) {
       for (const QueryCell& cell : row) text += cell.text + "|";
       text += "\n";
     }
   return text;
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// Every tuning with its evaluations, one line each, without the ids (a merge renumbers them),
+// sorted: what a merged database must hold of its shards' tunings, all of it.
+std::vector<std::string> tuningRows(const std::string& path) {
+  ResultsDatabase db = ResultsDatabase::openReadOnly(path);
+  std::vector<std::string> rows;
+  for (const auto& row :
+       db.query("SELECT t.spec_hash, t.experiment, t.algorithm, t.objective, t.variables_json, t.status, t.best_evaluation,"
+                " e.idx, e.params_json, quote(e.objective), e.falls, e.runs FROM tunings t LEFT JOIN tune_evaluations e"
+                " ON e.tuning_id = t.id").rows) {
+    std::string line;
+    for (const QueryCell& cell : row) line += cell.text + "|";
+    rows.push_back(line);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+template <class T>
+std::vector<T> joinedSorted(std::vector<T> a, const std::vector<T>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::sort(a.begin(), a.end());
+  return a;
+}
+
+// One tuning of spec hash `hash` in the database at `path`: its evaluations' objectives in order
+// (their point {"k": i}), the status it ends with (done: best = the lowest).
+void addTuning(const std::string& path, const std::string& hash, const std::vector<double>& objectives,
+               const std::string& status = "done") {
+  ResultsDatabase db = ResultsDatabase::open(path);
+  TuningStore store(db);
+  const int64_t id = store.ensureTuning({"shard-test", hash, "LN_SBPLX", "mean dcm_error_rms_m", "[]"});
+  int best = -1;
+  for (size_t i = 0; i < objectives.size(); ++i) {
+    store.recordEvaluation(id, static_cast<int>(i), "{\"k\": " + std::to_string(i) + "}", objectives[i], 0, 1);
+    if (best < 0 || objectives[i] < objectives[best]) best = static_cast<int>(i);
+  }
+  if (status != "running") store.finish(id, status, best, static_cast<int>(objectives.size()));
+}
+
+// The journal mode a database file's header records, read without SQLite (byte 18: 1 rollback
+// journal, 2 WAL).
+int journalModeByte(const std::string& path) { return static_cast<unsigned char>(readBytes(path).at(18)); }
+
+// Runs `f` with stderr captured; returns what it wrote.
+template <class F>
+std::string stderrOf(F&& f, int& code) {
+  testing::internal::CaptureStderr();
+  code = f();
+  return testing::internal::GetCapturedStderr();
 }
 
 std::string one(const std::string& path, const std::string& sql) {
@@ -366,6 +434,288 @@ TEST(MergeCommand, AMissingShardIsSkippedAndReported) {
   addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
   EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("never-ran.db")}}), 1);
   EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM runs WHERE status = 'done'"), "1");
+}
+
+TEST(ShardMerge, EveryTableOfTheSchemaIsMerged) {
+  std::set<std::string> schema;
+  for (const SchemaTable& table : ResultsDatabase::schemaTables()) schema.insert(table.name);
+  const std::vector<std::string> merged = mergedTables();
+  EXPECT_EQ(std::set<std::string>(merged.begin(), merged.end()), schema);
+  EXPECT_EQ(merged.size(), schema.size()) << "a table merged by two rules";
+  EXPECT_TRUE(schema.count("tunings") && schema.count("tune_evaluations") && schema.count("runs"));
+}
+
+// Tunings by spec hash under the output's own ids (both shards have a tuning 1), evaluations with
+// them; a longer run of the same tuning replaces a shorter one, a shorter one changes nothing,
+// evaluations that disagree are a conflict (the output's kept), a running tuning waits.
+TEST(ShardMerge, TuningsMergeBySpecHashWithTheirEvaluationsUnderNewIds) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  addTuning(dir.file("a.db"), "spec-a", {0.3, 0.2});
+  addTuning(dir.file("b.db"), "spec-b", {0.5, 0.4, 0.6});
+  addTuning(dir.file("b.db"), "spec-a", {0.3, 0.2});
+  EXPECT_EQ(one(dir.file("b.db"), "SELECT id FROM tunings WHERE spec_hash = 'spec-b'"), "1");
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("b.db")}}), 0);
+  EXPECT_EQ(tuningRows(dir.file("out.db")), tuningRows(dir.file("b.db")));  // spec-a, equal in both, once
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT id FROM tunings WHERE spec_hash = 'spec-a'"), "1");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT id FROM tunings WHERE spec_hash = 'spec-b'"), "2");
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM tune_evaluations e JOIN tunings t ON t.id = e.tuning_id"
+                                    " WHERE t.spec_hash = 'spec-b'"),
+            "3");
+
+  addTuning(dir.file("longer.db"), "spec-a", {0.3, 0.2, 0.1, 0.15});
+  addTuning(dir.file("other.db"), "spec-a", {0.3, 0.25});
+  addTuning(dir.file("running.db"), "spec-c", {0.7}, "running");
+  ResultsDatabase out = ResultsDatabase::open(dir.file("out.db"));
+  const ShardMergeResult longer = mergeShard(out, dir.file("longer.db"));
+  EXPECT_TRUE(longer.has_tunings);
+  EXPECT_EQ(longer.tunings_updated, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT best_evaluation || ' ' || COUNT(*) FROM tunings t JOIN tune_evaluations e"
+                                    " ON e.tuning_id = t.id WHERE t.spec_hash = 'spec-a'"),
+            "2 4");
+  EXPECT_EQ(mergeShard(out, dir.file("a.db")).tunings_unchanged, 1);  // its two are the first of the four
+  const ShardMergeResult other = mergeShard(out, dir.file("other.db"));
+  ASSERT_EQ(other.tuning_conflicts.size(), 1u);
+  EXPECT_EQ(other.tuning_conflicts[0].spec_hash, "spec-a");
+  EXPECT_EQ(other.tuning_conflicts[0].differences, "4 evaluations vs 2, first differing #1");
+  const ShardMergeResult running = mergeShard(out, dir.file("running.db"));
+  EXPECT_EQ(running.tunings_running, 1);
+  EXPECT_EQ(one(dir.file("out.db"), "SELECT COUNT(*) FROM tunings WHERE spec_hash = 'spec-c'"), "0");
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("running.db")}}), 1);
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("other.db")}}), 1);
+  const std::string before = dump(dir.file("out.db"));
+  EXPECT_EQ(runMergeCommand({dir.file("out.db"), {dir.file("a.db"), dir.file("b.db"), dir.file("longer.db")}}), 0);
+  EXPECT_EQ(dump(dir.file("out.db")), before) << "merging again changed the output";
+}
+
+// The report's tunings, each without its id (the merged database numbers them anew), sorted.
+std::vector<std::string> reportedTunings(const std::string& db, const std::string& out_dir) {
+  EXPECT_EQ(runReportCommand({db, out_dir, ""}), 0) << db;
+  std::vector<std::string> list;
+  for (const YAML::Node& tuning : YAML::LoadFile(out_dir + "/report.json")["tunings"]) {
+    std::map<std::string, std::string> fields;
+    for (const auto& field : tuning)
+      if (field.first.as<std::string>() != "id") fields[field.first.as<std::string>()] = YAML::Dump(field.second);
+    std::string text;
+    for (const auto& [key, value] : fields) text += key + "=" + value + "; ";
+    list.push_back(text);
+  }
+  std::sort(list.begin(), list.end());
+  return list;
+}
+
+// Two real tunings (0.5 s runs of a one-step staircase, budgets of 3), one per shard, both with
+// tuning id 1: the merged database holds both with all their evaluations and runs, `stairlab
+// report` on it reports the two tunings its shards report, and the shards are not written.
+TEST(ShardMerge, MergedTuningsReportWhatTheirShardsReport) {
+  ASSERT_TRUE(fs::exists(stairlabBinary())) << stairlabBinary() << " missing: build the stairlab target first";
+  TempDir dir;
+  const std::string scene = "scene: {file: " + std::string(STAIRLAB_SOURCE_DIR) +
+                            "/assets/scenes/airbus-staircase.yaml, num_steps: 1}\nsimulation: {duration_s: 0.5}\n";
+  const std::string one_gain = dir.file("one-gain.yaml"), two_gains = dir.file("two-gains.yaml");
+  std::ofstream(one_gain) << "name: one-gain\n" << scene
+                          << "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n";
+  std::ofstream(two_gains) << "name: two-gains\n" << scene
+                           << "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
+                              "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n";
+  TuneOptions o;
+  o.executable = stairlabBinary();
+  o.jobs = 1;
+  o.budget = 3;
+  o.experiment_path = one_gain;
+  o.algorithm = "LN_SBPLX";  // one variable: LN_BOBYQA (the default) cannot
+  o.db_path = dir.file("shard-0.db");
+  ASSERT_EQ(runTuneCommand(o), 0);
+  o.experiment_path = two_gains;
+  o.algorithm = "";
+  o.db_path = dir.file("shard-1.db");
+  ASSERT_EQ(runTuneCommand(o), 0);
+  const std::vector<std::string> shards = {dir.file("shard-0.db"), dir.file("shard-1.db")};
+  for (const std::string& shard : shards) EXPECT_EQ(one(shard, "SELECT group_concat(id) FROM tunings"), "1") << shard;
+  std::map<std::string, std::string> bytes;
+  for (const std::string& shard : shards) bytes[shard] = readBytes(shard);
+
+  const std::string merged = dir.file("merged/out.db");
+  int code = -1;
+  const std::string log = stderrOf([&] { return runMergeCommand({merged, shards}); }, code);
+  EXPECT_EQ(code, 0) << log;
+  EXPECT_NE(log.find("merge: " + shards[1] + ": tunings: 1 added, 0 updated, 0 unchanged"), std::string::npos) << log;
+  for (const std::string& shard : shards) {
+    EXPECT_EQ(readBytes(shard), bytes[shard]) << shard << " was written";
+    EXPECT_FALSE(fs::exists(shard + "-wal") || fs::exists(shard + "-shm")) << shard << ": reading it left -wal/-shm";
+  }
+  const std::vector<std::string> rows0 = tuningRows(shards[0]), rows1 = tuningRows(shards[1]);
+  EXPECT_EQ(rows0.size(), 3u);
+  EXPECT_EQ(tuningRows(merged), joinedSorted(rows0, rows1));
+  EXPECT_EQ(one(merged, "SELECT COUNT(DISTINCT id) FROM tunings"), "2");
+  EXPECT_EQ(one(merged, "SELECT COUNT(*) FROM tune_evaluations e LEFT JOIN tunings t ON t.id = e.tuning_id WHERE t.id IS NULL"),
+            "0");
+  const auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(lines(doneMetrics(merged)), joinedSorted(lines(doneMetrics(shards[0])), lines(doneMetrics(shards[1]))));
+
+  const std::vector<std::string> reported0 = reportedTunings(shards[0], dir.file("report-0"));
+  const std::vector<std::string> reported1 = reportedTunings(shards[1], dir.file("report-1"));
+  ASSERT_EQ(reported0.size(), 1u);
+  ASSERT_EQ(reported1.size(), 1u);
+  EXPECT_NE(reported0[0].find("algorithm=LN_SBPLX"), std::string::npos) << reported0[0];
+  EXPECT_NE(reported0[0].find("evaluations=3"), std::string::npos) << reported0[0];
+  EXPECT_EQ(reportedTunings(merged, dir.file("report-merged")), joinedSorted(reported0, reported1));
+  const std::string before = dump(merged);
+  EXPECT_EQ(runMergeCommand({merged, shards}), 0);
+  EXPECT_EQ(dump(merged), before);
+}
+
+TEST(MergeCommand, AShardWithATableOutsideTheSchemaIsRefused) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  addDoneRun(dir.file("notes.db"), "h2", 4, 0.012);
+  { ResultsDatabase::open(dir.file("notes.db")).query("CREATE TABLE notes (run_id INTEGER, text TEXT)"); }
+  int code = -1;
+  const std::string log =
+      stderrOf([&] { return runMergeCommand({dir.file("out/m.db"), {dir.file("a.db"), dir.file("notes.db")}}); }, code);
+  EXPECT_EQ(code, 2);
+  EXPECT_EQ(log, "stairlab: merge: " + dir.file("notes.db") +
+                     ": table 'notes' is not in the stairlab schema (experiments, runs, parameters, metrics, result_columns,"
+                     " tunings, tune_evaluations): merging would drop its rows; nothing merged\n");
+  EXPECT_FALSE(fs::exists(dir.file("out")));
+
+  addTuning(dir.file("unhashed.db"), "spec-a", {0.3});
+  { ResultsDatabase::open(dir.file("unhashed.db")).query("UPDATE tunings SET spec_hash = NULL"); }
+  EXPECT_EQ(stderrOf([&] { return runMergeCommand({dir.file("out/m.db"), {dir.file("unhashed.db")}}); }, code),
+            "stairlab: merge: " + dir.file("unhashed.db") +
+                ": table 'tunings': row id 1 has no spec_hash, expected the hash `stairlab tune` writes; nothing merged\n");
+  EXPECT_EQ(code, 2);
+  EXPECT_FALSE(fs::exists(dir.file("out")));
+}
+
+// Files that are not intact stairlab databases, as shard or as output: refused in one line before
+// anything is written; each stays byte-identical in its journal mode, with no -wal or -shm beside
+// it, and no output (nor its folder) is made.
+TEST(MergeCommand, ForeignAndCorruptFilesAreRefusedUntouched) {
+  TempDir dir;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  const std::string foreign = dir.file("foreign.db");  // rollback journal, user_version 2, not ours
+  ASSERT_EQ(std::system(("python3 -c \"import sqlite3; c = sqlite3.connect('" + foreign +
+                         "'); c.execute('PRAGMA user_version = 2'); c.execute('CREATE TABLE experiments (x)'); c.commit()\"")
+                            .c_str()),
+            0);
+  ASSERT_EQ(journalModeByte(foreign), 1);
+  const std::string corrupt = dir.file("corrupt.db");
+  for (int i = 0; i < 40; ++i) addDoneRun(corrupt, std::to_string(100 + i), 3 + i, 0.01);
+  const int page = std::stoi(one(corrupt, "SELECT rootpage FROM sqlite_master WHERE name = 'metrics'"));
+  {
+    std::string bytes = readBytes(corrupt);
+    ASSERT_GT(bytes.size(), static_cast<size_t>(page) * 4096);
+    std::fill(bytes.begin() + (page - 1) * 4096, bytes.begin() + page * 4096, '\xff');
+    std::ofstream(corrupt, std::ios::binary) << bytes;
+  }
+  const struct {
+    std::vector<std::string> shards;
+    std::string out, file, message;
+  } cases[] = {
+      {{dir.file("a.db"), foreign}, dir.file("new/out.db"), foreign,
+       foreign + ": not a stairlab results database (table 'experiments' has columns x, expected id, name, file_path,"
+                 " file_content, file_hash, created_at, git_commit, git_dirty, host, stairlab_version, bullet_version, compiler)"},
+      {{dir.file("a.db")}, foreign, foreign, ""},
+      {{dir.file("a.db"), corrupt}, dir.file("new/out.db"), corrupt,
+       corrupt + ": fails SQLite's integrity check (*** in database main *** Page " + std::to_string(page) + ":"},
+      {{dir.file("a.db")}, corrupt, corrupt, ""},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.out + " <- " + c.shards.back());
+    const std::string before = readBytes(c.file);
+    const int mode = journalModeByte(c.file);
+    int code = -1;
+    const std::string log = stderrOf([&] { return runMergeCommand({c.out, c.shards}); }, code);
+    EXPECT_EQ(code, 2);
+    EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+    EXPECT_NE(log.find("stairlab: merge: " + c.file + ": "), std::string::npos) << log;
+    if (!c.message.empty()) {
+      EXPECT_EQ(log.rfind("stairlab: merge: " + c.message, 0), 0u) << log;
+    }
+    EXPECT_EQ(readBytes(c.file), before);
+    EXPECT_EQ(journalModeByte(c.file), mode);
+    for (const char* suffix : {"-wal", "-shm", "-journal"}) EXPECT_FALSE(fs::exists(c.file + suffix)) << suffix;
+    EXPECT_FALSE(fs::exists(dir.file("new")));
+  }
+}
+
+// A new output is built beside its path: uncommitted, the temporary file, its -wal/-shm and the
+// folders made for it go; committed, only the output is left.
+TEST(MergeCommand, ANewOutputAppearsOnlyOnceComplete) {
+  TempDir dir;
+  const std::string target = dir.file("x/y/out.db");
+  {
+    NewDatabaseFile file(target);
+    ResultsDatabase db = ResultsDatabase::open(file.path());
+    EXPECT_TRUE(fs::exists(file.path() + "-wal"));
+    EXPECT_FALSE(fs::exists(target));
+  }
+  EXPECT_FALSE(fs::exists(dir.file("x")));
+  {
+    NewDatabaseFile file(target);
+    { ResultsDatabase::open(file.path()); }
+    file.commit();
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("x/y")), fs::directory_iterator{}), 1);
+  EXPECT_EQ(one(target, "SELECT COUNT(*) FROM runs"), "0");
+  std::ofstream(dir.file("stale.db-wal")) << "left by a deleted database";
+  int code = -1;
+  addDoneRun(dir.file("a.db"), "h1", 3, 0.011);
+  const std::string log = stderrOf([&] { return runMergeCommand({dir.file("stale.db"), {dir.file("a.db")}}); }, code);
+  EXPECT_EQ(code, 2);
+  EXPECT_EQ(log.rfind("stairlab: merge: " + dir.file("stale.db-wal") + ": exists without its database", 0), 0u) << log;
+  EXPECT_FALSE(fs::exists(dir.file("stale.db")));
+}
+
+// A tmpfs of 1 MB on a fresh folder for the test's lifetime; mounted() is false where mounting is
+// not allowed (no CAP_SYS_ADMIN), and the test then skips.
+class SmallTmpfs {
+ public:
+  SmallTmpfs() {
+    char pattern[] = "/tmp/stairlab-merge-full-XXXXXX";
+    path_ = ::mkdtemp(pattern);
+    mounted_ = ::mount("tmpfs", path_.c_str(), "tmpfs", 0, "size=1m") == 0;
+  }
+  ~SmallTmpfs() {
+    if (mounted_) ::umount2(path_.c_str(), MNT_DETACH);
+    fs::remove_all(path_);
+  }
+  bool mounted() const { return mounted_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool mounted_ = false;
+};
+
+// A merge that fails writing (a full file system) leaves no new file: exit 3, the folder as it was.
+TEST(MergeCommand, AFailedWriteLeavesNoNewFile) {
+  SmallTmpfs tmpfs;
+  if (!tmpfs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here";
+  TempDir dir;
+  for (int i = 0; i < 20; ++i) addDoneRun(dir.file("a.db"), std::to_string(100 + i), 3 + i, 0.01);
+  {
+    std::FILE* f = std::fopen((tmpfs.path() + "/filler").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::setvbuf(f, nullptr, _IONBF, 0);
+    const std::string block(4096, 'x');
+    while (std::fwrite(block.data(), 1, block.size(), f) == block.size()) {
+    }
+    std::fclose(f);
+  }
+  int code = -1;
+  const std::string log = stderrOf([&] { return runMergeCommand({tmpfs.path() + "/new/out.db", {dir.file("a.db")}}); }, code);
+  EXPECT_EQ(code, 3) << log;
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(tmpfs.path())) left.push_back(entry.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"filler"});
 }
 
 TEST(SlurmScripts, ArrayOfShardsAndAMergeAfterIt) {

@@ -1,7 +1,9 @@
 // `stairlab tune`: the NLopt plumbing on a synthetic objective with a known minimum (no
-// simulation), the `tune:` section's one-line errors, and a real small tuning (the one-step Fig. 4
-// experiment cut to 0.5 s) killed with SIGKILL and started again: its finished evaluations are
-// read back from the database, not run again, and the sequence equals an uninterrupted one's.
+// simulation), the `tune:` section's one-line errors, the command line's algorithm and budget
+// being the ones checked, a database that is not an intact stairlab one left unwritten, and a real
+// small tuning (the one-step Fig. 4 experiment cut to 0.5 s) killed with SIGKILL and started again:
+// its finished evaluations are read back from the database, not run again, and the sequence
+// equals an uninterrupted one's.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,7 +14,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -174,6 +178,100 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
   o.algorithm = "LN_NOPE";
   EXPECT_EQ(runTuneCommand(o), 2);
   EXPECT_FALSE(fs::exists(path("never.db")));
+}
+
+// --algorithm and --budget replace the file's values before any check: a one-variable tuning
+// runs with --algorithm LN_SBPLX, a file's budget 0 with --budget 3; an error from a value the
+// command line gave names its option.
+TEST_F(TuneTest, CommandLineAlgorithmAndBudgetAreTheValuesChecked) {
+  const std::string file = write("one.yaml", "name: one\ntune: {variables: {stabilizer.dcm.kp: {low: 1, high: 10}}, budget: 0}\n");
+  const ExperimentConfig config = loadExperiment(file);
+  const TuneSpec spec = parseTuneSpec(config, file, {"LN_SBPLX", 3});
+  EXPECT_EQ(spec.algorithm, "LN_SBPLX");
+  EXPECT_EQ(spec.budget, 3);
+  const auto error = [&](const TuneCommandLine& command_line) {
+    try {
+      parseTuneSpec(config, file, command_line);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({"LN_BOBYQA", 3}),
+            "command line: option '--algorithm': expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA "
+            "needs 2 or more)");
+  EXPECT_EQ(error({"LN_SBPLX", 0}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got 0");
+  EXPECT_EQ(error({"LN_SBPLX", -4}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got -4");
+  EXPECT_EQ(error({"LN_SBPLX", std::nullopt}), file + ": key 'tune.budget': expected a number of evaluations in [1, 100000], got 0");
+  EXPECT_EQ(error({"", 3}), file + ": key 'tune.algorithm': expected an algorithm other than LN_BOBYQA for one variable "
+                                   "(LN_BOBYQA needs 2 or more)");
+  EXPECT_EQ(error({"GN_NOPE", 3}).rfind("command line: option '--algorithm': expected one of LN_BOBYQA, ", 0), 0u);
+
+  // The binary: --budget 0 is refused in one line (it once meant "the file's 40"), nothing written.
+  ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0) << stairlabBinary() << " missing: build the stairlab target first";
+  const std::string db = path("never.db"), log = path("budget.log");
+  const int status = std::system((stairlabBinary() + " tune " + kFig4 + " --db " + db + " --budget 0 2> " + log).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "stairlab: command line: option '--budget': expected a number of evaluations in [1, 100000], got 0\n");
+  EXPECT_FALSE(fs::exists(db));
+}
+
+std::string bytesOf(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A database that is not a stairlab one (user_version 2, a foreign experiments table) or fails
+// SQLite's quick_check is refused before tune writes anything: no tunings tables, no `failed`
+// row, the file byte-identical with no -wal beside it.
+TEST_F(TuneTest, ADatabaseThatIsNotAnIntactStairlabOneIsNotWritten) {
+  const std::string foreign = path("foreign.db");
+  ASSERT_EQ(std::system(("python3 -c \"import sqlite3; c = sqlite3.connect('" + foreign +
+                         "'); c.execute('PRAGMA user_version = 2'); c.execute('CREATE TABLE experiments (x)'); c.commit()\"")
+                            .c_str()),
+            0);
+  const std::string corrupt = path("corrupt.db");
+  {
+    ResultsDatabase db = ResultsDatabase::open(corrupt);
+    const int64_t e = db.ensureExperiment({"c", "c.yaml", "name: c\n", ""});
+    for (int i = 0; i < 40; ++i) {
+      const RunClaim claim = db.claimRun(e, std::to_string(100 + i), "{}", 0, false);
+      db.finishRun(claim.run_id, "{\"params\": {\"stabilizer.dcm.kp\": \"5\"}, \"metrics\": {\"dcm_error_rms_m\": 0.01}}");
+    }
+  }
+  {
+    const int page = std::stoi(ResultsDatabase::openReadOnly(corrupt)
+                                   .query("SELECT rootpage FROM sqlite_master WHERE name = 'metrics'")
+                                   .rows.at(0)
+                                   .at(0)
+                                   .text);
+    std::string bytes = bytesOf(corrupt);
+    ASSERT_GT(bytes.size(), static_cast<size_t>(page) * 4096);
+    std::fill(bytes.begin() + (page - 1) * 4096, bytes.begin() + page * 4096, '\xff');
+    std::ofstream(corrupt, std::ios::binary) << bytes;
+  }
+  for (const std::string& db : {foreign, corrupt}) {
+    SCOPED_TRACE(db);
+    const std::string before = bytesOf(db);
+    TuneOptions o;
+    o.experiment_path = kFig4;
+    o.db_path = db;
+    o.executable = stairlabBinary();
+    o.budget = 1;
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(runTuneCommand(o), 2);
+    const std::string log = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(log.rfind("stairlab: " + db + ": " + (db == foreign ? "not a stairlab results database (table 'experiments'"
+                                                                  : "fails SQLite's integrity check ("),
+                        0),
+              0u)
+        << log;
+    EXPECT_EQ(bytesOf(db), before);
+    EXPECT_FALSE(fs::exists(db + "-wal"));
+  }
 }
 
 TEST_F(TuneTest, EveryShippedExperimentHasAValidTuneSpec) {
