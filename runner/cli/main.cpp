@@ -1,5 +1,4 @@
 // stairlab: offline experiments on the HRP-4 stair-climbing stabilizer of Caron et al. (ICRA 2019).
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,9 +7,12 @@
 #include <CLI/CLI.hpp>
 
 #include "runner/cli/BenchCommand.h"
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
 #include "runner/cli/OutputsCommand.h"
 #include "runner/common/OutputFields.h"
+#include "runner/common/OutputFile.h"
+#include "runner/common/StandardStreams.h"
 #include "runner/common/StorageError.h"
 #include "runner/cli/KeysCommand.h"
 #include "runner/sim/SimWorld.h"
@@ -40,24 +42,10 @@ namespace {
 constexpr double kMaxStandDuration_s = 3600.0;  // an hour of simulated standing: beyond, a typo
 constexpr double kMaxBenchSeconds = 600.0;     // the paper's climb records in 17 s
 
-// Bad command-line values, reported as "command line: option '--x': expected ..., got ...".
-class CommandLineError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-
-void requireInRange(const char* option, double value, const Domain& domain, const char* unit, const char* note = "") {
-  const bool below = domain.min_open ? !(value > domain.min) : !(value >= domain.min);
-  const bool above = domain.max_open ? !(value < domain.max) : !(value <= domain.max);
-  if (std::isfinite(value) && !below && !above) return;
-  throw CommandLineError(std::string("command line: option '") + option + "': expected a number in " +
-                         domainText(domain) + " " + unit + note + ", got " + printedValue(value));
-}
-
 // An output file given on the command line: refused before anything runs when it is a folder.
 void requireFilePath(const char* option, const std::string& path) {
   std::error_code error;
-  if (!path.empty() && std::filesystem::is_directory(path, error))
+  if (!path.empty() && !isStdoutPath(path) && std::filesystem::is_directory(path, error))
     throw CommandLineError(std::string("command line: option '") + option + "': '" + path +
                            "' is a directory, expected a file path");
 }
@@ -134,14 +122,15 @@ int commandStand(const std::string& urdf, const std::string& half_sitting_path, 
   const std::unique_ptr<SimWorld> world = makeSimWorld(urdf, scene);
   const StandResult r = runStand(*world, q0, duration_s);
   const std::string text = r.toJson().str();
+  std::FILE* printout = printoutStream({out_path});
   if (json) {
-    std::cout << text << "\n";
+    std::fprintf(printout, "%s\n", text.c_str());
   } else {
-    std::printf("stand on %s\n%s", scene_path.c_str(), fieldsText(r).c_str());
+    std::fprintf(printout, "stand on %s\n%s", scene_path.c_str(), fieldsText(r).c_str());
   }
   if (!out_path.empty()) {
-    writeFileAtomically(out_path, text + "\n");
-    if (!json) std::printf("wrote %s\n", out_path.c_str());
+    writeOutputFile(out_path, text + "\n");
+    if (!json && !isStdoutPath(out_path)) std::printf("wrote %s\n", out_path.c_str());
   }
   return 0;
 }
@@ -158,6 +147,7 @@ int commandRun(const std::string& experiment_path, const std::vector<std::string
   }
   requireFilePath("--out", out_path);
   requireFilePath("--trace", trace_path);
+  requireOneStdout("--out", out_path, "--trace", trace_path);
   const ExperimentConfig experiment =
       resolved.empty() ? loadExperiment(experiment_path, overrides) : loadResolvedConfigFile(resolved);
   ClosedLoopSetup setup = closedLoopSetup(experiment);
@@ -167,12 +157,13 @@ int commandRun(const std::string& experiment_path, const std::vector<std::string
   for (const auto& [key, value] : flattenedParameters(experiment)) params.add(key, value);
   JsonObject result;
   result.add("status", "done").add("experiment", experiment.name).add("params", params).add("metrics", m.toJson());
+  std::FILE* printout = printoutStream({out_path, trace_path});
   if (json) {
-    std::cout << result.str() << "\n";
+    std::fprintf(printout, "%s\n", result.str().c_str());
   } else {
-    std::printf("%s: %s\n%s", experiment.name.c_str(), m.fell ? "fell" : "completed", fieldsText(m).c_str());
+    std::fprintf(printout, "%s: %s\n%s", experiment.name.c_str(), m.fell ? "fell" : "completed", fieldsText(m).c_str());
   }
-  if (!out_path.empty()) writeFileAtomically(out_path, result.str() + "\n");
+  if (!out_path.empty()) writeOutputFile(out_path, result.str() + "\n");
   return 0;
 }
 
@@ -203,11 +194,15 @@ std::string parseErrorMessage(const CLI::App& app, int argc, char** argv, const 
   return subcommand + ": " + e.what();
 }
 
-}  // namespace
-}  // namespace stairlab
+// A lost printout makes a success (0, or 1: some runs failed) a storage failure (3).
+int withStdoutChecked(int code) {
+  const std::string error = stdoutWriteError();
+  if (error.empty() || (code != kExitDone && code != kExitSomeRunsFailed)) return code;
+  std::fprintf(stderr, "stairlab: %s\n", cannotWrite("-", "", error).c_str());
+  return kExitStorageFailed;
+}
 
-int main(int argc, char** argv) {
-  using namespace stairlab;
+int runCommandLine(int argc, char** argv) {
   CLI::App app{"stairlab: Bullet experiments on the HRP-4 stair-climbing stabilizer of Caron et al. (ICRA 2019)"};
   app.require_subcommand(1);
   std::string urdf = defaultUrdfPath();
@@ -420,4 +415,12 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace stairlab
+
+int main(int argc, char** argv) {
+  stairlab::reserveStandardStreams();
+  return stairlab::withStdoutChecked(stairlab::runCommandLine(argc, argv));
 }

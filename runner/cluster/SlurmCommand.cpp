@@ -8,14 +8,15 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
+#include "runner/common/OutputFile.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/RunPlan.h"
 
@@ -54,7 +55,7 @@ void checkOptions(const SlurmOptions& o) {
     throw std::invalid_argument("command line: slurm: --time '" + o.time +
                                 "': expected minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS");
   if (o.wait && !o.submit) throw std::invalid_argument("command line: slurm: --wait: needs --submit");
-  if (!(o.poll_s > 0.0)) throw std::invalid_argument("command line: slurm: --poll: expected seconds > 0");
+  requireWallClockSeconds("--poll", o.poll_s);
 }
 
 // A Slurm job name: the experiment's name with anything but [A-Za-z0-9_.-] replaced.
@@ -64,22 +65,9 @@ std::string jobName(const std::string& name) {
   return out;
 }
 
-// Writes `text` through a temporary file in the same folder, so a script is whole or absent.
+// A script whole or absent (runner/common/OutputFile.h), executable.
 void writeScript(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw std::runtime_error(path + ": cannot write the script");
-    }
-  }
-  fs::permissions(temporary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
-                                 fs::perms::others_exec);
-  fs::rename(temporary, path);
+  writeOutputFile(path, text, OutputOptions{.what = "script", .create_folders = true, .mode = 0755});
 }
 
 std::string sbatchHeader(const SlurmOptions& o, const std::string& name, const std::string& output, int cpus) {

@@ -1,15 +1,8 @@
 #include "runner/common/Json.h"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-
-#include "runner/common/StorageError.h"
 
 namespace stairlab {
 
@@ -104,30 +97,6 @@ std::string JsonObject::str(int indent) const {
     out += pad + jsonString(items_[i].first) + ": " + value + (i + 1 < items_.size() ? ",\n" : "\n");
   }
   return out + std::string(indent, ' ') + "}";
-}
-
-std::string temporaryPathBeside(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
-
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  auto fail = [&](const std::string& temporary, const std::string& reason) {
-    if (!temporary.empty()) std::remove(temporary.c_str());
-    throw StorageError(path + ": cannot write file: " + reason);
-  };
-  std::error_code error;
-  if (std::filesystem::is_directory(target, error)) fail("", "is a directory");
-  if (target.has_parent_path()) {
-    std::filesystem::create_directories(target.parent_path(), error);
-    if (error) fail("", error.message());
-  }
-  const std::string temporary = temporaryPathBeside(path);
-  std::FILE* file = std::fopen(temporary.c_str(), "w");
-  if (file == nullptr) fail("", std::strerror(errno));
-  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size() && std::fflush(file) == 0;
-  const int write_error = errno;
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed) fail(temporary, std::strerror(written ? errno : write_error));
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail(temporary, std::strerror(errno));
 }
 
 }  // namespace stairlab

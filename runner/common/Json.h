@@ -29,12 +29,4 @@ class JsonObject {
 std::string jsonNumber(double value);
 std::string jsonString(const std::string& text);
 
-// Writes `text` to `path` atomically (temporary file beside it, then rename): never a
-// half-written file. On failure the temporary file is removed, `path` is left as it was and
-// StorageError (runner/common/StorageError.h) says "<path>: cannot write file: <reason>".
-void writeFileAtomically(const std::string& path, const std::string& text);
-
-// A temporary file name in `path`'s folder, unique to this process: "<path>.tmp.<pid>".
-std::string temporaryPathBeside(const std::string& path);
-
 }  // namespace stairlab

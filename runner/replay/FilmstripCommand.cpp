@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
 #include "runner/replay/ReplayRun.h"
 #include "runner/replay/RgbImage.h"
 
@@ -130,6 +132,9 @@ Rgb limbColor(const ReplayRun& run, int body, bool fallen) {
 }  // namespace
 
 FilmstripResult writeFilmstrip(const FilmstripOptions& o) {
+  requireOneStdout("--out", o.out_path, "--svg", o.svg_path);
+  if (isStdoutPath(o.out_path) && o.svg_path.empty())
+    throw std::invalid_argument("command line: option '--out': - (stdout) needs --svg FILE (the SVG's default name is the PNG's)");
   const std::string json = o.run_json_path.empty() ? runJsonBesideTrace(o.trace_path) : o.run_json_path;
   const ReplayRun run = loadReplayRun(o.trace_path, json);
   const std::vector<int> rows = filmstripRows(run, o.frames);
@@ -200,7 +205,7 @@ FilmstripResult writeFilmstrip(const FilmstripOptions& o) {
     result.svg_path = (p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0 ? p.substr(0, p.size() - 4) : p) + ".svg";
   }
   big.downsampled(k).writePng(result.png_path);
-  writeFileAtomically(result.svg_path, svg);
+  writeOutputFile(result.svg_path, svg);
   return result;
 }
 
@@ -211,7 +216,8 @@ int runFilmstripCommand(const FilmstripOptions& o) {
     return kExitBadInput;
   }
   const FilmstripResult r = writeFilmstrip(o);
-  std::printf("wrote %s and %s (%zu frames)\n", r.png_path.c_str(), r.svg_path.c_str(), r.times_s.size());
+  std::fprintf(printoutStream({r.png_path, r.svg_path}), "wrote %s and %s (%zu frames)\n", outputName(r.png_path).c_str(),
+               outputName(r.svg_path).c_str(), r.times_s.size());
   return 0;
 }
 

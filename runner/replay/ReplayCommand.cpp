@@ -5,14 +5,17 @@
 #include <optional>
 #include <stdexcept>
 
-#include "runner/common/ExitCode.h"
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/FileBytes.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
 #include "runner/replay/ReplayRun.h"
 
 namespace stairlab {
 namespace {
+
+constexpr double kMaxReplayRate_hz = 10000.0;  // frames per second of trace time: beyond, a typo
 
 const std::string kTemplatePath = std::string(STAIRLAB_SOURCE_DIR) + "/runner/replay/replay.html";
 
@@ -201,13 +204,10 @@ std::string replayHtml(const ReplayOptions& o) {
 }
 
 int runReplayCommand(const ReplayOptions& o) {
-  if (!(o.rate_hz > 0.0 && o.rate_hz <= 10000.0)) {
-    std::fprintf(stderr, "stairlab: command line: option '--rate': expected a number in (0, 10000] Hz, got %g\n", o.rate_hz);
-    return kExitBadInput;
-  }
+  requireInRange("--rate", o.rate_hz, positive(kMaxReplayRate_hz), "Hz");
   const std::string page = replayHtml(o);
-  writeFileAtomically(o.out_path, page);
-  std::printf("wrote %s (%.1f MB)\n", o.out_path.c_str(), page.size() / 1e6);
+  writeOutputFile(o.out_path, page);
+  std::fprintf(printoutStream({o.out_path}), "wrote %s (%.1f MB)\n", outputName(o.out_path).c_str(), page.size() / 1e6);
   return 0;
 }
 

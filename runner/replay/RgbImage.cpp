@@ -7,7 +7,7 @@
 
 #include <png.h>
 
-#include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
 
 namespace stairlab {
@@ -64,15 +64,32 @@ RgbImage RgbImage::downsampled(int factor) const {
   return out;
 }
 
+namespace {
+
+// libpng's output through an OutputFile, each write checked there; its errors end the encoding
+// (longjmp back to writePng) without libpng printing them.
+void pngWrite(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<OutputFile*>(png_get_io_ptr(png));
+  const bool ok = std::fwrite(data, 1, size, out->stream()) == size;
+  out->check(ok);
+  if (!ok) png_error(png, "write failed");
+}
+
+void pngFlush(png_structp) {}
+
+[[noreturn]] void pngError(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+
+void pngWarning(png_structp, png_const_charp) {}
+
+}  // namespace
+
 void RgbImage::writePng(const std::string& path) const {
-  const std::string temporary = temporaryPathBeside(path);
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) throw StorageError(path + ": cannot write file: cannot create it");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  OutputFile out(path);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, pngError, pngWarning);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   bool ok = png != nullptr && info != nullptr;
   if (ok && setjmp(png_jmpbuf(png)) == 0) {
-    png_init_io(png, file);
+    png_set_write_fn(png, &out, pngWrite, pngFlush);
     png_set_IHDR(png, info, width_, height_, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 9);
@@ -84,11 +101,9 @@ void RgbImage::writePng(const std::string& path) const {
     ok = false;
   }
   png_destroy_write_struct(&png, &info);
-  const bool closed = std::fclose(file) == 0;
-  if (!ok || !closed || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw StorageError(path + ": cannot write file: PNG encoding or rename failed");
-  }
+  // A failed write is the stream's error, reported by commit(); any other stop is libpng's.
+  if (!ok && !std::ferror(out.stream())) throw StorageError(cannotWrite(path, "file", "PNG encoding failed"));
+  out.commit();
 }
 
 RgbImage readPng(const std::string& path) {

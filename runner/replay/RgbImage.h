@@ -27,7 +27,8 @@ class RgbImage {
   void fillRect(int x0, int y0, int x1, int y1, Rgb color);
   // The image shrunk by `factor` (each output pixel the mean of factor x factor pixels).
   RgbImage downsampled(int factor) const;
-  // Writes an 8-bit RGB PNG; throws StorageError "<path>: cannot write file: <reason>".
+  // Writes an 8-bit RGB PNG as runner/common/OutputFile.h says ("-": stdout); throws StorageError
+  // "<path>: cannot write file: <reason>".
   void writePng(const std::string& path) const;
 
  private:

@@ -8,6 +8,7 @@
 #include "runner/common/ChildProcess.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
 
@@ -67,7 +68,7 @@ int runReportCommand(const ReportOptions& options) {
   JsonObject defaults;
   for (const auto& [key, text] : flattenedParameters(ExperimentConfig{})) defaults.add(key, text);
   const std::string defaults_path = (fs::path(options.out_dir) / "paper-tuning.json").string();
-  writeFileAtomically(defaults_path, defaults.str() + "\n");
+  writeOutputFile(defaults_path, defaults.str() + "\n");
   std::vector<std::string> args = {python, kScript, "--db", options.db_path, "--out", options.out_dir, "--defaults",
                                    defaults_path};
   if (!options.experiment.empty()) args.insert(args.end(), {"--experiment", options.experiment});

@@ -1,21 +1,18 @@
 #include "runner/store/QueryCommands.h"
 
-#include <fcntl.h>
-#include <stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <stdexcept>
 
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
+#include "runner/common/StorageError.h"
 
 namespace stairlab {
 namespace {
@@ -103,7 +100,8 @@ std::string formatJson(const QueryResult& result) {
 int fail(const std::exception& e) {
   std::cerr << "stairlab: " << e.what() << "\n";
   const auto* db_error = dynamic_cast<const ResultsDatabaseError*>(&e);
-  return db_error && db_error->storageFailed() ? kExitStorageFailed : kExitBadInput;
+  const bool storage = dynamic_cast<const StorageError*>(&e) != nullptr || (db_error && db_error->storageFailed());
+  return storage ? kExitStorageFailed : kExitBadInput;
 }
 
 namespace fs = std::filesystem;
@@ -116,7 +114,9 @@ bool isSqliteFile(const fs::path& path) {
 }
 
 // An export target that would destroy data: the database, its journal files, or any SQLite file.
+// Only a regular file is read for its header (a FIFO would block).
 void refuseDatabaseTarget(const std::string& db_path, const std::string& target_path) {
+  if (isStdoutPath(target_path)) return;
   const std::string where = "export --csv " + target_path + ": ";
   std::error_code ec;
   const fs::path target(target_path);
@@ -128,46 +128,8 @@ void refuseDatabaseTarget(const std::string& db_path, const std::string& target_
     if (resolved == fs::path(db.string() + suffix))
       throw std::invalid_argument(where + "is the database's " + std::string(suffix + 1) + " file; give a .csv file");
   if (fs::is_directory(target, ec)) throw std::invalid_argument(where + "is a directory, expected a file");
-  if (fs::exists(target, ec) && isSqliteFile(target))
+  if (fs::is_regular_file(target, ec) && isSqliteFile(target))
     throw std::invalid_argument(where + "is an SQLite file; refusing to overwrite it");
-}
-
-// Writes `text` to a temporary file beside `path` and renames it over `path`; on any failure the
-// temporary file is removed and `path` is as it was.
-void writeThroughTemporary(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::string leaf = ".";
-  leaf += target.filename().string();
-  leaf += ".tmp-XXXXXX";
-  std::string temporary = (dir / leaf).string();
-  const int fd = mkstemp(temporary.data());
-  if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno));
-  const auto failWith = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    close(fd);
-    unlink(temporary.c_str());
-    throw std::runtime_error(path + ": " + what + ": " + reason);
-  };
-  for (size_t written = 0; written < text.size();) {
-    const ssize_t n = write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) failWith("write failed");
-    written += static_cast<size_t>(n);
-  }
-  if (fsync(fd) != 0) failWith("write failed");
-  if (fchmod(fd, 0644) != 0) failWith("cannot set permissions");
-  if (close(fd) != 0) {
-    unlink(temporary.c_str());
-    throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-  }
-  if (rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    unlink(temporary.c_str());
-    throw std::runtime_error(path + ": cannot replace: " + reason);
-  }
 }
 
 std::string indented(const std::string& text, const std::string& pad) {
@@ -256,6 +218,7 @@ std::string formatQueryResult(const QueryResult& result, const std::string& form
 
 int runQueryCommand(const std::string& db_path, const std::string& sql, const std::string& format, double timeout_s) {
   try {
+    requireWallClockSeconds("--timeout", timeout_s);
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
     std::cout << formatQueryResult(db.query(sql, QueryScope::kReadOnly, timeout_s), format) << std::flush;
     return 0;
@@ -267,6 +230,7 @@ int runQueryCommand(const std::string& db_path, const std::string& sql, const st
 int runExportCommand(const std::string& db_path, const std::string& csv_path, const std::string& where_expr,
                      double timeout_s) {
   try {
+    requireWallClockSeconds("--timeout", timeout_s);
     refuseDatabaseTarget(db_path, csv_path);
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
     // The condition may read the results view only (the authorizer refuses anything else), so
@@ -274,8 +238,9 @@ int runExportCommand(const std::string& db_path, const std::string& csv_path, co
     const std::string sql =
         "SELECT * FROM results" + (where_expr.empty() ? std::string() : " WHERE (" + where_expr + "\n)") + " ORDER BY run_id";
     const QueryResult result = db.query(sql, QueryScope::kResultsView, timeout_s);
-    writeThroughTemporary(csv_path, formatCsv(result));
-    std::cout << csv_path << ": " << result.rows.size() << " runs, " << result.columns.size() << " columns\n";
+    writeOutputFile(csv_path, formatCsv(result));
+    std::fprintf(printoutStream({csv_path}), "%s: %zu runs, %zu columns\n", outputName(csv_path).c_str(), result.rows.size(),
+                 result.columns.size());
     return 0;
   } catch (const std::exception& e) {
     return fail(e);

@@ -18,13 +18,14 @@ inline constexpr double kDefaultQueryTimeoutS = 60.0;
 std::string formatQueryResult(const QueryResult& result, const std::string& format);
 
 // Each command prints its output on stdout and returns the exit code: 0, or 2 with one line
-// "stairlab: ..." on stderr (bad database, SQL error with SQLite's message, refused statement,
-// unwritable file), 3 when the file system failed. The database is opened read-only (immutable on
-// a read-only file system). `query` runs one read-only statement (no ATTACH, VACUUM INTO, PRAGMA
-// writes); `export --where` is a condition over the results view, which is all it may read. Both
-// stop after timeout_s seconds (> 0). `export` refuses a target that is the database, one of its
-// -wal/-shm/-journal files or any SQLite file, and writes through a temporary file in the
-// target's directory, removed on failure.
+// "stairlab: ..." on stderr (bad database, SQL error with SQLite's message, refused statement, a
+// time limit that is no positive finite number of seconds up to a week), 3 when the file system or
+// the CSV's write failed. The database is opened read-only (immutable on a read-only file system).
+// `query` runs one read-only statement (no ATTACH, VACUUM INTO, PRAGMA writes); `export --where` is
+// a condition over the results view, which is all it may read. Both stop after timeout_s seconds.
+// `export` refuses a target that is the database, one of its -wal/-shm/-journal files or any
+// SQLite file, and writes it as runner/common/OutputFile.h says ("-": stdout, the summary line
+// then on stderr; a device or FIFO written through; a file or a link's target replaced whole).
 int runQueryCommand(const std::string& db_path, const std::string& sql, const std::string& format,
                     double timeout_s = kDefaultQueryTimeoutS);
 int runExportCommand(const std::string& db_path, const std::string& csv_path, const std::string& where_expr,

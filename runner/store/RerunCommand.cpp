@@ -14,6 +14,7 @@
 
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFile.h"
 #include "runner/common/Sha256.h"
 #include "runner/common/StorageError.h"
 #include "runner/experiment/ResolvedConfig.h"
@@ -106,6 +107,11 @@ std::vector<std::string> provenanceChanges(const StoredRun& run) {
 std::string real(double v) { return std::isnan(v) ? std::string("NULL") : jsonNumber(v); }
 
 int rerun(const RerunOptions& o) {
+  if (isStdoutPath(o.replay_path))
+    throw std::invalid_argument("command line: option '--replay': expected an HTML file (its trace and run JSON go beside it), got -");
+  if (isStdoutPath(o.trace_path) && (!o.plots_dir.empty() || !o.replay_path.empty()))
+    throw std::invalid_argument("command line: option '--trace': - (stdout) cannot be read back by --plots or --replay: give a file");
+  std::FILE* printout = printoutStream({o.trace_path});
   ResultsDatabase db = ResultsDatabase::openReadOnly(o.db_path);
   const StoredRun run = readRun(db, o.run_id);
   const std::string source = o.db_path + " run " + std::to_string(o.run_id);
@@ -169,22 +175,22 @@ int rerun(const RerunOptions& o) {
   for (const auto& [name, value] : stored)
     if (!seen.count(name)) differing.push_back(name + ": stored " + real(value.first) + ", no longer a metric");
 
-  std::printf("run %lld (%s): rerun %s\n", static_cast<long long>(o.run_id), run.experiment.c_str(),
-              m.fell ? ("fell (" + m.fall_reason + ")").c_str() : "completed");
+  std::fprintf(printout, "run %lld (%s): rerun %s\n", static_cast<long long>(o.run_id), run.experiment.c_str(),
+                         m.fell ? ("fell (" + m.fall_reason + ")").c_str() : "completed");
   if (differing.empty()) {
-    std::printf("metrics: all %d bit-identical to the stored ones (%d timing metrics not compared)\n", compared, timings);
+    std::fprintf(printout, "metrics: all %d bit-identical to the stored ones (%d timing metrics not compared)\n", compared, timings);
   } else {
-    std::printf("metrics: %zu of %d differ from the stored ones:\n", differing.size(), compared);
-    for (const std::string& d : differing) std::printf("  %s\n", d.c_str());
+    std::fprintf(printout, "metrics: %zu of %d differ from the stored ones:\n", differing.size(), compared);
+    for (const std::string& d : differing) std::fprintf(printout, "  %s\n", d.c_str());
   }
   if (changes.empty()) {
-    std::printf("provenance: unchanged (commit, binary, every file the run read)\n");
+    std::fprintf(printout, "provenance: unchanged (commit, binary, every file the run read)\n");
   } else {
-    std::printf("provenance changed since the run:\n");
-    for (const std::string& c : changes) std::printf("  %s\n", c.c_str());
+    std::fprintf(printout, "provenance changed since the run:\n");
+    for (const std::string& c : changes) std::fprintf(printout, "  %s\n", c.c_str());
   }
-  if (!trace.empty()) std::printf("trace: %s\n", trace.c_str());
-  std::fflush(stdout);
+  if (!trace.empty()) std::fprintf(printout, "trace: %s\n", outputName(trace).c_str());
+  std::fflush(printout);
   if (!o.plots_dir.empty()) {
     const int code = runPlotCommand({trace}, o.plots_dir, "");
     if (code != kExitDone) return code;
@@ -196,7 +202,7 @@ int rerun(const RerunOptions& o) {
     for (const auto& [key, value] : flattenedParameters(experiment)) params.add(key, value);
     JsonObject result;
     result.add("status", "done").add("experiment", experiment.name).add("params", params).add("metrics", m.toJson());
-    writeFileAtomically(run_json, result.str() + "\n");
+    writeOutputFile(run_json, result.str() + "\n");
     const int code = runReplayCommand({trace, o.replay_path, run_json});
     if (code != kExitDone) return code;
   }

@@ -21,6 +21,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/FileBytes.h"
 #include "runner/store/ResultsDatabase.h"
@@ -415,9 +416,7 @@ class SweepExecution {
 void checkOptions(const SweepOptions& options) {
   if (options.experiment_path.empty()) throw std::invalid_argument("sweep: expected an experiment file");
   if (options.jobs < 0) throw std::invalid_argument("sweep: --jobs " + std::to_string(options.jobs) + ": expected a count >= 0");
-  if (!(options.run_timeout_s >= 0.0))
-    throw std::invalid_argument("sweep: --run-timeout " + std::to_string(options.run_timeout_s) +
-                                ": expected seconds >= 0 (0: 20 x the simulated time + 60 s)");
+  checkRunTimeout(options.run_timeout_s);
   if (!options.dry_run && options.db_path.empty()) throw std::invalid_argument("sweep: --db: expected a results database path");
 }
 
@@ -510,6 +509,10 @@ int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitBadInput;
   }
+}
+
+void checkRunTimeout(double run_timeout_s) {
+  if (run_timeout_s != 0.0) requireWallClockSeconds("--run-timeout", run_timeout_s, ", or 0 for 20 x the simulated time + 60 s");
 }
 
 int runSweepCommand(const SweepOptions& options) {

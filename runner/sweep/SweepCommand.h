@@ -58,6 +58,10 @@ struct SweepSummary {
 // for, since this host cannot tell whether that process lives; the sweep says so once, and
 // reclaim_other_hosts runs such rows again as a shard does.
 int runSweepCommand(const SweepOptions& options);
+
+// Refuses (CommandLineError, exit 2) a run_timeout_s that is neither 0 (the default limit) nor a
+// positive finite number of seconds up to a week: --run-timeout of sweep and tune.
+void checkRunTimeout(double run_timeout_s);
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary);
 
 struct RunPlan;

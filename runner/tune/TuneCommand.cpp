@@ -11,6 +11,7 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/experiment/YamlConfig.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/sweep/SweepCommand.h"
 #include "runner/tune/SceneObjective.h"
 #include "runner/tune/TuneDriver.h"
 #include "runner/tune/TuningStore.h"
@@ -100,6 +101,7 @@ int tune(const TuneOptions& options) {
   if (options.db_path.empty()) throw std::invalid_argument("command line: --db: expected a results database path");
   if (options.budget < 0) throw std::invalid_argument("command line: --budget: expected a number of evaluations >= 1");
   if (options.jobs < 0) throw std::invalid_argument("command line: --jobs: expected a count >= 0");
+  checkRunTimeout(options.run_timeout_s);
 
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);

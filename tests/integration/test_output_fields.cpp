@@ -17,6 +17,7 @@
 #include "runner/cli/OutputsCommand.h"
 #include "runner/common/Json.h"
 #include "runner/common/OutputFields.h"
+#include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/sim/ClosedLoop.h"
@@ -186,15 +187,15 @@ TEST(OutputFields, FailedAtomicWriteLeavesNoTemporaryFile) {
   const fs::path dir = scratchDir();
   fs::create_directories(dir / "result.json");
   try {
-    writeFileAtomically((dir / "result.json").string(), "{}\n");
+    writeOutputFile((dir / "result.json").string(), "{}\n");
     ADD_FAILURE() << "wrote onto a directory";
   } catch (const StorageError& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "result.json").string() + ": cannot write file: is a directory");
   }
   std::ofstream(dir / "plain") << "x";
-  EXPECT_THROW(writeFileAtomically((dir / "plain" / "result.json").string(), "{}\n"), StorageError);
+  EXPECT_THROW(writeOutputFile((dir / "plain" / "result.json").string(), "{}\n"), StorageError);
   EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
-  writeFileAtomically((dir / "ok.json").string(), "{}\n");
+  writeOutputFile((dir / "ok.json").string(), "{}\n");
   EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
   std::ifstream in(dir / "ok.json");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "{}\n");
