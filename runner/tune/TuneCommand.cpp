@@ -11,6 +11,7 @@
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/experiment/YamlConfig.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/sweep/SweepCommand.h"
 #include "runner/tune/SceneObjective.h"
 #include "runner/tune/TuneDriver.h"
 #include "runner/tune/TuningStore.h"
@@ -99,6 +100,7 @@ int tune(const TuneOptions& options) {
   if (options.experiment_path.empty()) throw std::invalid_argument("tune: expected an experiment file");
   if (options.db_path.empty()) throw std::invalid_argument("command line: --db: expected a results database path");
   if (options.jobs < 0) throw std::invalid_argument("command line: --jobs: expected a count >= 0");
+  checkRunTimeout(options.run_timeout_s);
 
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
