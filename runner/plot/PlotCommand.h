@@ -9,7 +9,7 @@
 
 namespace stairlab {
 
-// Runs /usr/bin/python3 STAIRLAB_SOURCE_DIR/runner/plot/plot_traces.py on `traces` (paths to CSV
+// Runs /usr/bin/python3 <dataRoot()>/runner/plot/plot_traces.py on `traces` (paths to CSV
 // files), writing into `out_dir` (created if missing): <stem>-dcm.png and <stem>-zmp.png per
 // trace, and compare-dcm-zmp.png when there are two or more traces. `labels` is a comma-separated
 // title per trace ("" = file stems). The script is executed directly (fork/execv, no shell).
