@@ -287,7 +287,11 @@ int main(int argc, char** argv) {
   sweep->add_option("--db", sweep_options.db_path, "results database, e.g. results/NAME.db");
   sweep->add_option("--jobs", sweep_options.jobs, "parallel runs (default: the number of cores)");
   sweep->add_option("--shard", sweep_options.shard, "I/N or slurm: run only the points whose index is I mod N (own --db per shard)");
-  sweep->add_flag("--dry-run", sweep_options.dry_run, "print the number of runs and the first few, run nothing");
+  CLI::Option* dry_run = sweep->add_flag("--dry-run", sweep_options.dry_run,
+                                         "validate and count the runs, print the first few, run nothing");
+  sweep->add_flag("--hashes", sweep_options.dry_run_hashes,
+                  "with --dry-run: also resolve and hash every point, so repeated configs count once")
+      ->needs(dry_run);
   sweep->add_flag("--retry-failed", sweep_options.retry_failed, "run again the points whose run errored");
   sweep->add_flag("--reclaim-other-hosts", sweep_options.reclaim_other_hosts,
                   "run again the runs another host left running in this database (that host's sweep is gone)");

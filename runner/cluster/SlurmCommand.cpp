@@ -223,7 +223,7 @@ int slurm(const SlurmOptions& o) {
 
 SlurmLayout writeSlurmScripts(const SlurmOptions& o) {
   checkOptions(o);
-  const RunPlan plan = planRuns(o.experiment_path, o.args, false);
+  const RunPlan plan = planRuns(o.experiment_path, o.args, PlanDetail::kHashes);
   if (o.tasks > plan.points)
     throw std::invalid_argument("command line: slurm: --tasks " + std::to_string(o.tasks) + ": the sweep has " +
                                 std::to_string(plan.points) + " points, expected at most that many tasks");

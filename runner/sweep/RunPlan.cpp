@@ -2,6 +2,8 @@
 #include "runner/common/DataRoot.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -55,15 +57,18 @@ double simulatedTimeBound(const ExperimentConfig& c) {
 
 }  // namespace
 
-RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs,
-                 const Shard& shard) {
-  return planRuns(loadExperiment(experiment_path), experiment_path, args, keep_configs, shard);
+RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, PlanDetail detail,
+                 const Shard& shard, double progress_s) {
+  return planRuns(loadExperiment(experiment_path), experiment_path, args, detail, shard, progress_s);
 }
 
 RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
-                 bool keep_configs, const Shard& shard) {
+                 PlanDetail detail, const Shard& shard, double progress_s) {
   RunPlan plan;
   plan.name = base.name;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  Clock::time_point next_report = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_s));
   FileHashes files;
   // The assets of the points that read the same files, shared.
   std::map<std::string, std::shared_ptr<const RunAssets>> assets_by_files;
@@ -72,7 +77,18 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
   // Each run's resolved config comes from the expansion itself: no experiment is loaded per point.
   const auto add_run = [&](const SweepPoint& point, const ExperimentConfig& config) {
     ++plan.points;
+    if (progress_s > 0.0 && (plan.points & 1023) == 0 && Clock::now() >= next_report) {
+      std::fprintf(stderr, "sweep: %d points validated (%.1f s)\n", plan.points,
+                   std::chrono::duration<double>(Clock::now() - started).count());
+      next_report += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_s));
+    }
     if (!shard.contains(point.index)) return;
+    if (detail == PlanDetail::kCount && !plan.runs.empty()) {
+      // Counted only: no resolved config, no hash (repeats are not looked for).
+      if (plan.runs.size() < kCountedRunsKept) plan.runs.push_back(PlannedRun{describePoint(point)});
+      ++plan.planned;
+      return;
+    }
     PlannedRun run;
     const std::string files_key = config.robot.urdf + "\n" + config.robot.half_sitting + "\n" + config.scene_file;
     auto& model = model_by_files[files_key];
@@ -109,8 +125,9 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
     // The first point is loaded back as its child will: a config that does not survive the trip
     // is refused here rather than in every run.
     if (plan.runs.empty()) loadResolvedConfig(runDocument(plan.name, run), experiment_path + " (resolved)");
-    if (!keep_configs) std::string().swap(run.config_json);
+    if (detail != PlanDetail::kConfigs) std::string().swap(run.config_json);
     plan.runs.push_back(std::move(run));
+    ++plan.planned;
   };
   const SweepSpec spec = expandSweep(base, args, experiment_path, add_run);
   plan.mode = spec.mode;

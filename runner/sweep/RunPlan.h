@@ -27,23 +27,32 @@ struct PlannedRun {
 struct RunPlan {
   std::string name;  // the experiment's
   std::string mode;  // the sweep mode
+  // kConfigs and kHashes: every planned run; kCount: the first kCountedRunsKept, descriptions only.
   std::vector<PlannedRun> runs;
-  int duplicates = 0;  // points that resolved to an earlier point's config (run once)
+  int duplicates = 0;  // points that resolved to an earlier point's config (run once); kCount: not looked for
   int points = 0;      // points of the whole sweep, every shard's
+  int planned = 0;     // runs of this shard: runs.size() unless kCount
 };
+
+// How much of each point planRuns works out. kConfigs: resolved, hashed, its config kept (a sweep
+// that runs); kHashes: resolved and hashed to find repeated configs, the config dropped (~8 KB a
+// run); kCount: validated and counted only, as fast as the expansion (a dry run; the first point
+// is still resolved and read back as its child will).
+enum class PlanDetail { kConfigs, kHashes, kCount };
+inline constexpr size_t kCountedRunsKept = 10;
 
 // Expands and validates every point of the experiment's sweep and the command-line `args`.
 // Throws (std::invalid_argument, YamlConfigError) on bad input; reads files, writes nothing.
-// `keep_configs` false (a dry run) drops each run's config_json once hashed: a run keeps ~8 KB
-// of resolved config otherwise. With a `shard`, every point is still validated but only the
-// shard's points (by point index) are resolved, hashed and planned; a point repeating another
-// shard's config is planned in both (same hash: `stairlab merge` keeps one row).
-RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, bool keep_configs = true,
-                 const Shard& shard = {});
+// With a `shard`, every point is still validated but only the shard's points (by point index) are
+// resolved, hashed and planned; a point repeating another shard's config is planned in both
+// (same hash: `stairlab merge` keeps one row). With `progress_s` > 0 a line on stderr every that
+// many seconds counts the points validated so far.
+RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args,
+                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0);
 // The same from the experiment already loaded without overrides (`base`, from experiment_path); its
 // `sweep` member is the section expanded (`stairlab tune` clears it and passes its own axes).
 RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
-                 bool keep_configs = true, const Shard& shard = {});
+                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0);
 
 // The config as the database stores it: repository root stripped from every path.
 std::string storedConfigJson(const PlannedRun& run);

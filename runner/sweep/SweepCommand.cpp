@@ -422,9 +422,10 @@ void checkOptions(const SweepOptions& options) {
 }
 
 void printDryRun(const RunPlan& plan) {
-  std::printf("%s: %zu runs (%s)\n", plan.name.c_str(), plan.runs.size(), plan.mode.c_str());
-  for (size_t i = 0; i < plan.runs.size() && i < 10; ++i) std::printf("  %s\n", plan.runs[i].description.c_str());
-  if (plan.runs.size() > 10) std::printf("  ... and %zu more\n", plan.runs.size() - 10);
+  const size_t shown = std::min<size_t>(plan.runs.size(), kCountedRunsKept);
+  std::printf("%s: %d runs (%s)\n", plan.name.c_str(), plan.planned, plan.mode.c_str());
+  for (size_t i = 0; i < shown; ++i) std::printf("  %s\n", plan.runs[i].description.c_str());
+  if (static_cast<size_t>(plan.planned) > shown) std::printf("  ... and %zu more\n", plan.planned - shown);
   std::fflush(stdout);
 }
 
@@ -432,11 +433,15 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   checkOptions(options);
   // Everything is validated before the database is opened.
   const Shard shard = options.shard.empty() ? Shard{} : parseShard(options.shard);
-  const RunPlan plan = planRuns(options.experiment_path, options.args, !options.dry_run, shard);
-  s.total = static_cast<int>(plan.runs.size());
+  const PlanDetail detail = !options.dry_run ? PlanDetail::kConfigs
+                            : options.dry_run_hashes ? PlanDetail::kHashes : PlanDetail::kCount;
+  const RunPlan plan = planRuns(options.experiment_path, options.args, detail, shard, options.dry_run ? 1.0 : 0.0);
+  s.total = plan.planned;
   if (shard.active())
-    std::fprintf(stderr, "sweep: shard %d/%d: %zu of the sweep's %d points\n", shard.index, shard.count, plan.runs.size(),
+    std::fprintf(stderr, "sweep: shard %d/%d: %d of the sweep's %d points\n", shard.index, shard.count, plan.planned,
                  plan.points);
+  if (detail == PlanDetail::kCount && plan.planned > 1)
+    std::fprintf(stderr, "sweep: dry run: points validated and counted; repeated configs are looked for with --hashes\n");
   if (plan.duplicates > 0)
     std::fprintf(stderr, "sweep: %d points repeat an earlier point's resolved config; each config runs once\n", plan.duplicates);
   if (options.dry_run) {

@@ -18,6 +18,7 @@ struct SweepOptions {
   std::string db_path;            // results database (created with its parent directory if absent)
   int jobs = 0;                   // child processes at once; 0 = hardware cores
   bool dry_run = false;           // print the number of runs and the first points; no database
+  bool dry_run_hashes = false;    // the dry run also resolves and hashes each point (finds repeats)
   bool retry_failed = false;      // run again points whose earlier run ended in error
   bool fail_fast = false;         // start no run after the first error; running ones finish
   std::string executable;         // the stairlab binary run by the children; empty = this process's

@@ -136,11 +136,11 @@ TEST(Shard, SlurmTakesTheArrayTaskRelativeToItsMinimum) {
 // The shards of one sweep partition its runs: disjoint, complete, the same hashes as the whole.
 TEST(Shard, ShardsPartitionTheSweepsRunsWithTheSameHashes) {
   const std::vector<std::string> args = {"stabilizer.dcm.kp=3,4,5,6,7"};
-  const RunPlan whole = planRuns(kExperiment, args, false);
+  const RunPlan whole = planRuns(kExperiment, args, PlanDetail::kHashes);
   ASSERT_EQ(whole.runs.size(), 2u * 5u * 2u);
   std::map<std::string, int> seen;
   for (int i = 0; i < 3; ++i) {
-    const RunPlan part = planRuns(kExperiment, args, false, Shard{i, 3});
+    const RunPlan part = planRuns(kExperiment, args, PlanDetail::kHashes, Shard{i, 3});
     EXPECT_EQ(part.points, static_cast<int>(whole.runs.size()));
     for (const PlannedRun& run : part.runs) {
       const int index = std::stoi(run.description.substr(1));
@@ -185,7 +185,7 @@ TEST(ShardSweep, MergedShardsEqualTheWholeSweep) {
   o.db_path = dir.file("whole.db");
   ASSERT_EQ(runSweepCommand(o), 0);
 
-  const RunPlan second = planRuns(kExperiment, o.args, false, Shard{1, 2});
+  const RunPlan second = planRuns(kExperiment, o.args, PlanDetail::kHashes, Shard{1, 2});
   ASSERT_EQ(second.runs.size(), 1u);
   {
     ResultsDatabase shard = ResultsDatabase::open(dir.file("shard-1.db"));
@@ -216,7 +216,7 @@ TEST(ShardSweep, OtherHostsRunningRowsAreExplainedAndReclaimedOnRequest) {
   TempDir dir;
   const std::vector<std::string> args = {"scene.step_height_m=0.12", "stabilizer.dcm.ki=20", "stabilizer.dcm.kp=4,5",
                                          "simulation.duration_s=2"};
-  const RunPlan plan = planRuns(kExperiment, args, false, Shard{});
+  const RunPlan plan = planRuns(kExperiment, args, PlanDetail::kHashes, Shard{});
   ASSERT_EQ(plan.runs.size(), 2u);
   const std::string db = dir.file("shared.db");
   {

@@ -263,8 +263,17 @@ TEST_F(SweepCommandTest, DryRunPrintsThePointsAndCreatesNoFile) {
   EXPECT_NE(many.find("#9 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=4"), std::string::npos) << many;
   EXPECT_EQ(many.find("#10 "), std::string::npos) << many;
 
-  // A repeated value resolves to the same config: one run, not two.
+  // Without --hashes the dry run only validates and counts: a repeated value is not looked for.
   o.args = grid("4,4.0");
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runSweepCommand(o), 0);
+  const std::string counted = testing::internal::GetCapturedStdout();
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("--hashes"), std::string::npos);
+  EXPECT_NE(counted.find(": 4 runs (grid)"), std::string::npos) << counted;
+
+  // A repeated value resolves to the same config: one run, not two (looked for with --hashes).
+  o.dry_run_hashes = true;
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
   EXPECT_EQ(runSweepCommand(o), 0);
