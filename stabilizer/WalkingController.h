@@ -151,7 +151,23 @@ class WalkingController {
     Eigen::Vector3d zmp_W;
     SupportPolygon support;
   };
-  // What one cycle's stages hand each other; refreshed by every step().
+  // What one cycle's stages hand each other; refreshed by every step(). Who writes and who reads
+  // each field, in the stages' order (trackLanding runs inside observe):
+  //   field                                writer                          readers
+  //   phase, rho, single_support           beginCycle                      observe, detectTouchdown, distributeWrench,
+  //                                                                        footAdmittance, comAdmittance
+  //   early_contact                        beginCycle, detectTouchdown     observe, distributeWrench, footAdmittance,
+  //                                                                        comAdmittance, recordDiagnostics
+  //   com_ref, comd_ref, comdd_ref         updatePattern                   observe (comdd), dcmFeedback, comAdmittance,
+  //                                                                        recordDiagnostics (com)
+  //   zmp_ref, dcm_ref, surface_z          updatePattern                   observe (surface_z), dcmFeedback,
+  //                                                                        distributeWrench (zmp), recordDiagnostics
+  //   left_contact, right_contact,         observe                         detectTouchdown, distributeWrench (poses),
+  //   X_W_left, X_W_right                                                  footAdmittance
+  //   measured, zmp_valid                  observe                         detectTouchdown, dcmFeedback, footAdmittance,
+  //                                                                        comAdmittance, recordDiagnostics
+  //   zmp_cmd, desired                     dcmFeedback                     distributeWrench (desired), recordDiagnostics
+  // solveIk reads the tasks the admittance stages set on ik_, not the cycle.
   struct Cycle {
     GaitPhase phase;
     double rho = 0.5;
