@@ -25,6 +25,7 @@
 #include "runner/sim/ClosedLoop.h"
 #include "runner/config/ClosedLoopMetrics.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/RunQueries.h"
 
 namespace stairlab {
 namespace {
@@ -56,27 +57,12 @@ std::string rootedConfigJson(const std::string& stored) {
   return json;
 }
 
-struct StoredRun {
-  std::string experiment, status, config_json, git_commit, binary_sha256, assets_json;
-};
+using StoredRun = StoredRunRow;
 
-StoredRun readRun(ResultsDatabase& db, int64_t run_id) {
-  const QueryResult r = db.query(
-      "SELECT e.name, r.status, r.config_json, COALESCE(r.git_commit, 'unknown'), COALESCE(r.binary_sha256, ''), "
-      "COALESCE(r.assets_json, '{}') FROM runs r JOIN experiments e ON e.id = r.experiment_id WHERE r.id = " +
-      std::to_string(run_id));
-  if (r.rows.empty()) throw std::invalid_argument(db.path() + ": run " + std::to_string(run_id) + ": no such run (see stairlab runs)");
-  const auto& row = r.rows[0];
-  return {row[0].text, row[1].text, row[2].text, row[3].text, row[4].text, row[5].text};
-}
+StoredRun readRun(ResultsDatabase& db, int64_t run_id) { return storedRunRow(db, run_id); }
 
-// Stored metrics: name -> (real or NaN, text).
 std::map<std::string, std::pair<double, std::string>> storedMetrics(ResultsDatabase& db, int64_t run_id) {
-  std::map<std::string, std::pair<double, std::string>> out;
-  for (const auto& row : db.query("SELECT name, value_real, value_text FROM metrics WHERE run_id = " + std::to_string(run_id)).rows)
-    out[row[0].text] = {row[1].type == QueryCell::Type::kNull ? std::nan("") : std::strtod(row[1].text.c_str(), nullptr),
-                        row[2].text};
-  return out;
+  return storedRunMetrics(db, run_id);
 }
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }

@@ -18,6 +18,7 @@
 #include "runner/common/ExitCode.h"
 #include "runner/common/OutputFile.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/RunQueries.h"
 #include "runner/sweep/RunPlan.h"
 
 namespace stairlab {
@@ -158,8 +159,7 @@ int checkOutcome(const SlurmLayout& layout, const std::string& db_path) {
     return kExitSomeRunsFailed;
   }
   ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
-  std::map<std::string, std::string> status_of;
-  for (const auto& row : db.query("SELECT config_hash, status FROM runs").rows) status_of[row[0].text] = row[1].text;
+  const std::map<std::string, std::string> status_of = runStatusByHash(db);
   int done = 0, failed = 0, other = 0, missing = 0;
   for (const std::string& hash : layout.config_hashes) {
     const auto found = status_of.find(hash);

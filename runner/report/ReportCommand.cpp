@@ -13,6 +13,7 @@
 #include "runner/common/OutputFile.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/RunQueries.h"
 
 namespace stairlab {
 namespace {
@@ -36,9 +37,9 @@ int runReportCommand(const ReportOptions& options) {
     if (!options.experiment.empty()) {
       std::string names;
       bool found = false;
-      for (const auto& row : db.query("SELECT DISTINCT name FROM experiments ORDER BY name").rows) {
-        found = found || row[0].text == options.experiment;
-        names += (names.empty() ? "" : ", ") + row[0].text;
+      for (const std::string& name : experimentNames(db)) {
+        found = found || name == options.experiment;
+        names += (names.empty() ? "" : ", ") + name;
       }
       if (!found) {
         std::fprintf(stderr, "stairlab report: command line: option '--experiment': %s holds no experiment '%s' (it holds: %s)\n",

@@ -42,7 +42,7 @@
 //   result_columns  the results view's columns, one per parameter key and metric name ever seen
 //     source TEXT ('parameter' | 'metric'), key TEXT, column_name TEXT UNIQUE COLLATE NOCASE;
 //     PRIMARY KEY(source, key)
-//   tunings      one row per `stairlab tune` tuning (runner/tune/TuningStore.h), created on the
+//   tunings      one row per `stairlab tune` tuning (runner/store/TuningStore.h), created on the
 //                first tuning (a database without the two tuning tables is a valid version-2 file)
 //     id INTEGER PRIMARY KEY, experiment TEXT (name), spec_hash TEXT UNIQUE (SHA-256 of the spec
 //     without its budget, the resolved base config and the model files), algorithm TEXT,

@@ -131,6 +131,7 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
   };
   const SweepSpec spec = expandSweep(base, args, experiment_path, add_run);
   plan.mode = spec.mode;
+  plan.fixed_overrides = spec.fixed_overrides;
   return plan;
 }
 

@@ -27,6 +27,7 @@ struct PlannedRun {
 struct RunPlan {
   std::string name;  // the experiment's
   std::string mode;  // the sweep mode
+  std::vector<std::string> fixed_overrides;  // key=value words every run gets (the command line's)
   // kConfigs and kHashes: every planned run; kCount: the first kCountedRunsKept, descriptions only.
   std::vector<PlannedRun> runs;
   int duplicates = 0;  // points that resolved to an earlier point's config (run once); kCount: not looked for

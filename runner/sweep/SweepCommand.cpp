@@ -25,6 +25,7 @@
 #include "runner/common/ExitCode.h"
 #include "runner/common/FileBytes.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/RunQueries.h"
 #include "runner/store/StorageReserve.h"
 #include "runner/sweep/ChildPool.h"
 #include "runner/sweep/RunPlan.h"
@@ -144,17 +145,13 @@ std::string failureReason(const FinishedChild& c) {
 
 // Done runs of this experiment made by another build than this sweep's: printed, never re-run.
 void warnAboutOtherBuilds(ResultsDatabase& db, int64_t experiment, const Provenance& p) {
-  const QueryResult other = db.query(
-      "SELECT COALESCE(git_commit, 'unknown'), COALESCE(binary_sha256, ''), COUNT(*) FROM runs WHERE experiment_id = " +
-      std::to_string(experiment) + " AND status = 'done' AND (COALESCE(git_commit, 'unknown') != " +
-      sqlStringLiteral(p.git_commit) + " OR COALESCE(binary_sha256, '') != " + sqlStringLiteral(p.binary_sha256) +
-      ") GROUP BY 1, 2");
-  for (const auto& row : other.rows)
+  for (const OtherBuildRuns& other : doneRunsOfOtherBuilds(db, experiment, p))
     std::fprintf(stderr,
-                 "sweep: %s done runs of this experiment were made by git %s, binary %s (this sweep: git %s, binary %s);"
+                 "sweep: %lld done runs of this experiment were made by git %s, binary %s (this sweep: git %s, binary %s);"
                  " they count as done: `stairlab runs %s` lists them\n",
-                 row[2].text.c_str(), row[0].text.substr(0, 12).c_str(),
-                 row[1].text.empty() ? "unknown" : row[1].text.substr(0, 12).c_str(), p.git_commit.substr(0, 12).c_str(),
+                 static_cast<long long>(other.count), other.git_commit.substr(0, 12).c_str(),
+                 other.binary_sha256.empty() ? "unknown" : other.binary_sha256.substr(0, 12).c_str(),
+                 p.git_commit.substr(0, 12).c_str(),
                  p.binary_sha256.empty() ? "unknown" : p.binary_sha256.substr(0, 12).c_str(), db.path().c_str());
 }
 
@@ -162,10 +159,7 @@ void warnAboutOtherBuilds(ResultsDatabase& db, int64_t experiment, const Provena
 // task, so they are an earlier attempt of that task on another node (or the user said so with
 // --reclaim-other-hosts). They are marked interrupted and run again.
 void interruptOtherHostsRuns(ResultsDatabase& db, int64_t experiment, const std::string& host) {
-  const QueryResult stale = db.query("SELECT id FROM runs WHERE experiment_id = " + std::to_string(experiment) +
-                                     " AND status = 'running' AND COALESCE(host, '') != " + sqlStringLiteral(host));
-  std::vector<int64_t> ids;
-  for (const auto& row : stale.rows) ids.push_back(std::stoll(row[0].text));
+  const std::vector<int64_t> ids = runningRunsOfOtherHosts(db, experiment, host);
   if (ids.empty()) return;
   db.interruptRuns(ids);
   std::fprintf(stderr, "sweep: %zu runs left running by another host in this database are run again\n", ids.size());
@@ -173,12 +167,10 @@ void interruptOtherHostsRuns(ResultsDatabase& db, int64_t experiment, const std:
 
 // Once, when points wait for `running` rows of other hosts: which hosts, and the way out.
 void explainOtherHostsWait(ResultsDatabase& db, int64_t experiment, const std::string& host) {
-  const QueryResult held = db.query("SELECT COALESCE(host, ''), COUNT(*) FROM runs WHERE experiment_id = " +
-                                    std::to_string(experiment) + " AND status = 'running' AND COALESCE(host, '') != " +
-                                    sqlStringLiteral(host) + " GROUP BY 1 ORDER BY 1");
-  if (held.rows.empty()) return;
+  const auto held = otherHostsHoldingRuns(db, experiment, host);
+  if (held.empty()) return;
   std::string hosts;
-  for (const auto& row : held.rows) hosts += (hosts.empty() ? "" : ", ") + row[0].text + " (" + row[1].text + ")";
+  for (const auto& [name, count] : held) hosts += (hosts.empty() ? "" : ", ") + name + " (" + std::to_string(count) + ")";
   std::fprintf(stderr,
                "sweep: waiting for runs another host holds as running: %s; if that sweep is gone, rerun with "
                "--reclaim-other-hosts\n",
@@ -188,8 +180,8 @@ void explainOtherHostsWait(ResultsDatabase& db, int64_t experiment, const std::s
 // The summary line and the exit code.
 int summarise(const std::string& name, SweepSummary& s, bool interrupted, int waiting) {
   const int elsewhere = waiting;
-  std::fprintf(stderr, "%s: %d runs: %d done (%d now, %d earlier), %d failed, %d interrupted, %d not started", name.c_str(),
-               s.total, s.done, s.executed, s.done - s.executed, s.failed, s.interrupted, s.not_started);
+  std::fprintf(stderr, "%s: %d runs: %d done (%d now, %d earlier; %d of those now fell), %d failed, %d interrupted, %d not started",
+               name.c_str(), s.total, s.done, s.executed, s.done - s.executed, s.fell, s.failed, s.interrupted, s.not_started);
   if (elsewhere > 0) std::fprintf(stderr, ", %d running elsewhere", elsewhere);
   if (s.timed_out > 0) std::fprintf(stderr, ", %d timed out", s.timed_out);
   std::fprintf(stderr, "; %.2f s, database %.3f s (%.1f%%)\n", s.wall_s, s.database_s,
@@ -346,8 +338,10 @@ class SweepExecution {
     if (error.empty()) {
       ++s_.done;
       ++s_.executed;
+      const std::string outcome = runOutcomeText(c.out);
+      if (outcome != "done") ++s_.fell;
       progress_.runFinished();
-      progress_.update(s_, inFlight(), waiting(), run.description + ": done");
+      progress_.update(s_, inFlight(), waiting(), run.description + ": " + outcome);
     } else if (c.stopped) {
       ++s_.interrupted;
       progress_.update(s_, inFlight(), waiting(), run.description + ": interrupted");
@@ -420,9 +414,16 @@ void checkOptions(const SweepOptions& options) {
   if (!options.dry_run && options.db_path.empty()) throw std::invalid_argument("sweep: --db: expected a results database path");
 }
 
+std::string joinWords(const std::vector<std::string>& words) {
+  std::string text;
+  for (const std::string& w : words) text += (text.empty() ? "" : " ") + w;
+  return text;
+}
+
 void printDryRun(const RunPlan& plan) {
   const size_t shown = std::min<size_t>(plan.runs.size(), kCountedRunsKept);
   std::printf("%s: %d runs (%s)\n", plan.name.c_str(), plan.planned, plan.mode.c_str());
+  if (!plan.fixed_overrides.empty()) std::printf("  every run: %s\n", joinWords(plan.fixed_overrides).c_str());
   for (size_t i = 0; i < shown; ++i) std::printf("  %s\n", plan.runs[i].description.c_str());
   if (static_cast<size_t>(plan.planned) > shown) std::printf("  ... and %zu more\n", plan.planned - shown);
   std::fflush(stdout);
@@ -447,6 +448,8 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
     printDryRun(plan);
     return kExitDone;
   }
+  if (!plan.fixed_overrides.empty())
+    std::fprintf(stderr, "sweep: every run: %s\n", joinWords(plan.fixed_overrides).c_str());
 
   const std::string executable = sweepExecutable(options);
   ExperimentInfo info;

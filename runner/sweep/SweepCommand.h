@@ -32,6 +32,7 @@ struct SweepSummary {
   int total = 0;
   int done = 0;         // status done at the end (executed + skipped as already done)
   int executed = 0;     // completed by this invocation
+  int fell = 0;         // of the executed: runs whose result is a fall (a result, not a failure)
   int skipped = 0;      // not run now: already done, failed earlier without --retry-failed, or run by
                         // another sweep while this one waited for it
   int failed = 0;       // status error at the end (now or earlier)

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include <yaml-cpp/yaml.h>
+
 namespace stairlab {
 namespace {
 
@@ -29,8 +31,8 @@ void SweepProgress::update(const SweepSummary& s, int running, int waiting, cons
   if (runs_finished_ > 0 && started_)
     eta = std::chrono::duration<double>(now - first_start_).count() / runs_finished_ * (total_ - finished);
   char line[320];
-  int n = std::snprintf(line, sizeof line, "[%d/%d] done %d failed %d interrupted %d skipped %d running %d", finished, total_,
-                        s.done, s.failed, s.interrupted, s.skipped, running);
+  int n = std::snprintf(line, sizeof line, "[%d/%d] done %d (fell %d) failed %d interrupted %d skipped %d running %d",
+                        finished, total_, s.done, s.fell, s.failed, s.interrupted, s.skipped, running);
   if (waiting > 0 && n > 0 && n < static_cast<int>(sizeof line))
     n += std::snprintf(line + n, sizeof line - n, " waiting %d", waiting);
   if (n > 0 && n < static_cast<int>(sizeof line)) std::snprintf(line + n, sizeof line - n, " ETA %s", formatDuration(eta).c_str());
@@ -61,6 +63,20 @@ void SweepProgress::end(const SweepSummary& s) {
   if (!tty_ || !drawn_) return;
   update(s, 0, 0, "", true);
   std::fputc('\n', stderr);
+}
+
+std::string runOutcomeText(const std::string& out) {
+  try {
+    const YAML::Node metrics = YAML::Load(out)["metrics"];
+    if (!metrics["fell"] || metrics["fell"].as<double>() < 0.5) return "done";
+    char text[200];
+    std::snprintf(text, sizeof text, "fell (%s at %.2f s)",
+                  metrics["fall_reason"] ? metrics["fall_reason"].as<std::string>().c_str() : "?",
+                  metrics["fall_time_s"] ? metrics["fall_time_s"].as<double>() : 0.0);
+    return text;
+  } catch (const YAML::Exception&) {
+    return "done";
+  }
 }
 
 }  // namespace stairlab

@@ -33,4 +33,8 @@ class SweepProgress {
   std::set<std::string> reasons_shown_;
 };
 
+// "fell (base_tilt at 2.24 s)" for a `stairlab run --json` result whose metrics say it fell, else
+// "done": a fall is a result, and the progress line says which it was.
+std::string runOutcomeText(const std::string& run_json);
+
 }  // namespace stairlab

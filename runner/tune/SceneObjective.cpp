@@ -8,6 +8,7 @@
 
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/store/RunQueries.h"
 
 namespace stairlab {
 namespace {
@@ -29,10 +30,6 @@ std::string sceneLabel(const SceneObjectiveSetup& setup, const std::string& conf
   for (const std::string& key : keys)
     label += (label.empty() ? "" : " ") + key + "=" + (config[key] ? config[key].Scalar() : std::string("?"));
   return label;
-}
-
-double realOrNan(const QueryCell& cell) {
-  return cell.type == QueryCell::Type::kNull ? std::numeric_limits<double>::quiet_NaN() : std::stod(cell.text);
 }
 
 }  // namespace
@@ -64,17 +61,14 @@ int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>
   out.evaluation.values = values;
   std::vector<double> contributions;
   for (const PlannedRun& run : plan.runs) {
-    const QueryResult row = db.query(
-        "SELECT r.id, (SELECT value_real FROM metrics WHERE run_id = r.id AND name = 'fell'), "
-        "(SELECT value_real FROM metrics WHERE run_id = r.id AND name = " +
-        sqlStringLiteral(setup.spec.objective.metric) + ") FROM runs r WHERE r.status = 'done' AND r.experiment_id = " +
-        std::to_string(experiment) + " AND r.config_hash = " + sqlStringLiteral(run.config_hash));
-    if (row.rows.empty()) return kExitSomeRunsFailed;  // done a moment ago: cannot happen but by a concurrent edit
+    DoneRunMetric stored;
+    if (!doneRunMetric(db, experiment, run.config_hash, setup.spec.objective.metric, stored))
+      return kExitSomeRunsFailed;  // done a moment ago: cannot happen but by a concurrent edit
     SceneRun s;
     s.scene = sceneLabel(setup, run.config_json);
-    s.run_id = std::stoll(row.rows[0][0].text);
-    s.fell = realOrNan(row.rows[0][1]) == 1.0 ? 1 : 0;
-    s.metric = realOrNan(row.rows[0][2]);
+    s.run_id = stored.run_id;
+    s.fell = stored.fell == 1.0 ? 1 : 0;
+    s.metric = stored.metric;
     s.value = runValue(s.metric, s.fell != 0, setup.spec.fall_penalty);
     contributions.push_back(s.value);
     out.evaluation.falls += s.fell;

@@ -14,7 +14,7 @@
 #include "runner/sweep/SweepCommand.h"
 #include "runner/tune/SceneObjective.h"
 #include "runner/tune/TuneDriver.h"
-#include "runner/tune/TuningStore.h"
+#include "runner/store/TuningStore.h"
 
 namespace stairlab {
 namespace {

@@ -31,7 +31,7 @@
 #include "runner/sweep/Shard.h"
 #include "runner/sweep/SweepCommand.h"
 #include "runner/tune/TuneCommand.h"
-#include "runner/tune/TuningStore.h"
+#include "runner/store/TuningStore.h"
 
 namespace stairlab {
 namespace {

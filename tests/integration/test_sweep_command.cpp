@@ -39,6 +39,7 @@
 #include "runner/sweep/RunPlan.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/SweepCommand.h"
+#include "runner/sweep/SweepProgress.h"
 
 namespace stairlab {
 namespace {
@@ -239,6 +240,14 @@ TEST_F(SweepCommandTest, GridCompletesAndResumeRunsNothingTwice) {
   EXPECT_EQ(larger.done, 6);
 }
 
+// A fall is a result: the progress line names it, with its reason and time, instead of "done".
+TEST(SweepProgressText, AFallSaysSo) {
+  EXPECT_EQ(runOutcomeText(R"({"status": "done", "metrics": {"fell": 0, "fall_reason": ""}})"), "done");
+  EXPECT_EQ(runOutcomeText(R"({"status": "done", "metrics": {"fell": 1, "fall_reason": "base_tilt", "fall_time_s": 2.24}})"),
+            "fell (base_tilt at 2.24 s)");
+  EXPECT_EQ(runOutcomeText("not json {"), "done");  // checkResult refuses it before; never a crash here
+}
+
 TEST_F(SweepCommandTest, DryRunPrintsThePointsAndCreatesNoFile) {
   SweepOptions o = options("dry.db", grid("4,5"));
   o.dry_run = true;
@@ -247,6 +256,7 @@ TEST_F(SweepCommandTest, DryRunPrintsThePointsAndCreatesNoFile) {
   const std::string out = testing::internal::GetCapturedStdout();
   EXPECT_EQ(code, 0);
   EXPECT_NE(out.find(": 4 runs (grid)"), std::string::npos) << out;
+  EXPECT_NE(out.find("  every run: stabilizer.admittance.com_y=10"), std::string::npos) << out;  // the fixed words
   // The file's axis (com_x) comes first, the new one (kp) after it.
   for (const char* point : {"#0 stabilizer.admittance.com_x=0 stabilizer.dcm.kp=4", "#1 stabilizer.admittance.com_x=0 stabilizer.dcm.kp=5",
                             "#2 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=4", "#3 stabilizer.admittance.com_x=20 stabilizer.dcm.kp=5"})

@@ -30,7 +30,7 @@
 #include "runner/tune/TuneCommand.h"
 #include "runner/tune/TuneDriver.h"
 #include "runner/tune/TuneSpec.h"
-#include "runner/tune/TuningStore.h"
+#include "runner/store/TuningStore.h"
 
 namespace stairlab {
 namespace {

@@ -5,8 +5,9 @@
 
 ROOMS_TXT (written by CMake from its stairlab_room() calls) has one line per room,
 "room: below1;below2;...", the rooms it may include. Also: the engines' headers only in sim/,
-SQLite only in store/, NLopt only in tune/, CLI11 only in cli/, and nothing of runner/ or of an
-engine, SQLite or YAML in stabilizer/. Prints one line per violation and exits 1 on any."""
+SQLite and every SQL statement (a string literal opening with SELECT, INSERT, UPDATE, DELETE,
+CREATE, DROP, ALTER, WITH, PRAGMA or ATTACH) only in store/, NLopt only in tune/, CLI11 only in
+cli/, and nothing of runner/ or of an engine, SQLite or YAML in stabilizer/. Prints one line per violation and exits 1 on any."""
 import pathlib
 import re
 import sys
@@ -17,6 +18,7 @@ EXTERNAL = [("btBulletDynamicsCommon", {"sim"}), ("BulletDynamics/", {"sim"}), (
 STABILIZER_FORBIDDEN = ("runner/", "btBulletDynamicsCommon", "BulletDynamics/", "LinearMath/", "mujoco/",
                         "sqlite3.h", "yaml-cpp/")
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
+SQL = re.compile(r'(?<![\\\w])"\s*(SELECT|INSERT|UPDATE|DELETE|CREATE|DROP|ALTER|WITH|PRAGMA|ATTACH)\s')
 
 
 def main(source, rooms_txt):
@@ -35,6 +37,8 @@ def main(source, rooms_txt):
             bad.append(f"{path.relative_to(root)}: folder runner/{room}/ is no room of CMakeLists.txt")
             continue
         for n, line in enumerate(path.read_text().splitlines(), 1):
+            if room != "store" and SQL.search(line):
+                bad.append(f"{path.relative_to(root)}:{n}: an SQL statement outside runner/store/ (add a query there)")
             m = INCLUDE.match(line)
             if not m:
                 continue

@@ -1,4 +1,4 @@
-#include "runner/tune/TuningStore.h"
+#include "runner/store/TuningStore.h"
 
 #include <cmath>
 
