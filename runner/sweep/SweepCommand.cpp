@@ -448,8 +448,6 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
     printDryRun(plan);
     return kExitDone;
   }
-  if (!plan.fixed_overrides.empty())
-    std::fprintf(stderr, "sweep: every run: %s\n", joinWords(plan.fixed_overrides).c_str());
 
   const std::string executable = sweepExecutable(options);
   ExperimentInfo info;
@@ -470,6 +468,8 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
     return id;
   });
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  if (!plan.fixed_overrides.empty())  // once the database is open: bad input stays one line
+    std::fprintf(stderr, "sweep: every run: %s\n", joinWords(plan.fixed_overrides).c_str());
   SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, s);
   return execution.run(t0);
 }
