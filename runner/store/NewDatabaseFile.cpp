@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -21,6 +22,9 @@ void removeWithSidecars(const std::string& path) {
   std::error_code ec;
   for (const char* suffix : kSidecars) fs::remove(path + suffix, ec);
 }
+
+// "<target>.tmp.<pid>": the database is built there and renamed over the target when complete.
+std::string temporaryPathBeside(const std::string& target) { return target + ".tmp." + std::to_string(::getpid()); }
 
 bool absentOrEmpty(const std::string& path) {
   std::error_code ec;
