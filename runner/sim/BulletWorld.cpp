@@ -1,13 +1,10 @@
 #include "runner/sim/BulletWorld.h"
-#include "runner/sim/DelayLine.h"
-#include "runner/sim/RealisticSensorChain.h"
 
 #include "runner/sim/AnkleBush.h"
+#include "runner/sim/ContactSums.h"
 #include "runner/sim/PdServoMotor.h"
+#include "runner/sim/SceneGeometry.h"
 #include "stabilizer/Pendulum.h"
-
-#include <algorithm>
-#include <cmath>
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
@@ -55,12 +52,46 @@ PrincipalFrame principalFrame(const RobotModel::Body& body) {
   return f;
 }
 
+// The wrench an ankle sensor reads: the ground's wrench on the foot below it (`contact_W`, about the
+// sole origin `sole_W`, in W) minus the foot's inertial force m a at its CoM (the static weight
+// removed, as a calibrated sensor does; the foot's rotational inertia neglected), about the sensor
+// origin, in the sensor frame.
+Vector6d wrenchAcrossSensor(const Vector6d& contact_W, const Eigen::Vector3d& sole_W, const Eigen::Vector3d& com_W,
+                            double mass, const Eigen::Vector3d& accel, const Eigen::Isometry3d& X_W_sensor) {
+  const Eigen::Vector3d s = X_W_sensor.translation();
+  const Eigen::Vector3d force_W = contact_W.tail<3>() - mass * accel;
+  const Eigen::Vector3d torque_W = contact_W.head<3>() + (sole_W - s).cross(contact_W.tail<3>()) -
+                                   (com_W - s).cross(mass * accel);
+  Vector6d wrench;
+  wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
+  wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
+  return wrench;
+}
+
 }  // namespace
 
 struct BulletWorld::Impl {
   explicit Impl(const RobotModel& model)
       : configuration(model), kinematics(model), velocity(Eigen::VectorXd::Zero(model.numVelocities())),
         point_jacobian(3, model.numVelocities()) {}
+  ~Impl() {
+    for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
+    for (auto& l : limits) world.removeMultiBodyConstraint(l.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    for (auto& s : statics) world.removeCollisionObject(s.get());
+    if (body) world.removeMultiBody(body.get());
+  }
+
+  // The constructor's steps, in the order that fixes the solver's (and so the runs') numbers.
+  void configureSolver(const SceneConfig& scene, double dt);
+  void addStaticBoxes(const std::vector<SceneBox>& boxes);
+  void buildMultiBody(const RobotModel& model, const SimFrames& frames, bool flexible_ankles);
+  void addColliders(const RobotModel& model, const SceneConfig& scene);
+  void addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle);
+  // `realistic_servo` null: the ideal plant's per-step gains of `ideal_servo`.
+  void addServosAndLimits(const RobotModel& model, const ServoModelConfig* realistic_servo, const ServoConfig& ideal_servo,
+                          double dt);
+
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
@@ -72,141 +103,105 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // per sim body (0 = base)
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;        // per joint
   std::vector<PdServoMotor*> pd_motors;                              // per joint, realistic plant's pd law
+  double position_gain = 0.0;                                        // of the other motors, per step
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::vector<PrincipalFrame> principal;  // per sim body
   std::vector<int> joint_link;            // joint index -> Bullet link index
-  Configuration configuration;  // of the last refresh, preallocated
-  KinematicsData kinematics;
-  Eigen::VectorXd velocity;
-  Eigen::MatrixXd point_jacobian;
-  Eigen::Vector3d previous_left_foot_velocity_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d previous_right_foot_velocity_W = Eigen::Vector3d::Zero();
-  int left_foot_body = -1, right_foot_body = -1;
-  int left_sole_frame = -1, right_sole_frame = -1;
-  int left_sensor_frame = -1, right_sensor_frame = -1;
-  int imu_frame = -1;
-  Eigen::Vector3d previous_imu_velocity_W = Eigen::Vector3d::Zero();
-  bool has_previous_velocity = false;
+  std::vector<AnkleBush> bushes;          // [left, right] when the ankles are flexible
+  std::vector<int> bush_foot_body;        // sim body of each bush's foot
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
 
-  // Realistic plant.
-  std::vector<AnkleBush> bushes;                               // [left, right] when the ankles are flexible
-  std::vector<int> bush_foot_body;                            // sim body of each bush's foot
-  Eigen::VectorXd commanded_targets;                          // last setJointTargets, clamped
-  DelayLine<Eigen::VectorXd> target_delay;                   // targets of the last physics steps
-  RealisticSensorChain sensor_chain;                          // filters, offsets, noise, latency
-  SensorReadings fresh;                                       // this step's true reading, then noisy
-  Eigen::Vector3d previous_left_foot_com_W = Eigen::Vector3d::Zero(), previous_right_foot_com_W = Eigen::Vector3d::Zero();
-
-  ~Impl() {
-    for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
-    for (auto& l : limits) world.removeMultiBodyConstraint(l.get());
-    for (auto& c : colliders) world.removeCollisionObject(c.get());
-    for (auto& s : statics) world.removeCollisionObject(s.get());
-    if (body) world.removeMultiBody(body.get());
-  }
+  // Sensor state: finite differences need the last step's values.
+  struct FootHistory {
+    Eigen::Vector3d previous_velocity_W = Eigen::Vector3d::Zero();  // of the foot's CoM
+    Eigen::Vector3d previous_com_W = Eigen::Vector3d::Zero();       // realistic plant
+  };
+  FootHistory feet[2];  // [left, right]
+  Eigen::Vector3d previous_imu_velocity_W = Eigen::Vector3d::Zero();
+  bool has_previous_velocity = false;
+  Configuration configuration;  // of the last refresh, preallocated (ideal plant's ankle sensors)
+  KinematicsData kinematics;
+  Eigen::VectorXd velocity;
+  Eigen::MatrixXd point_jacobian;
 };
 
-BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
-                         const ServoConfig& servo, const std::vector<std::pair<std::string, double>>& locked_joints,
-                         const PlantConfig& plant)
-    : scene_(scene),
-      noise_(noise),
-      servo_(servo),
-      plant_(plant),
-      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}, locked_joints})),
-      dt_(1.0 / scene.physics_rate_hz),
-      rng_(noise.noise_seed),
-      impl_(std::make_unique<Impl>(sim_model_)) {
-  Impl& w = *impl_;
-  w.left_foot_body = sim_model_.bodyIndex("l_foot");
-  w.right_foot_body = sim_model_.bodyIndex("r_foot");
-  w.left_sole_frame = sim_model_.requireFrame("l_sole");
-  w.right_sole_frame = sim_model_.requireFrame("r_sole");
-  w.left_sensor_frame = sim_model_.requireFrame("LeftFootForceSensor");
-  w.right_sensor_frame = sim_model_.requireFrame("RightFootForceSensor");
-  w.imu_frame = sim_model_.requireFrame("imu");
-  if (w.left_foot_body < 0 || w.right_foot_body < 0)
-    throw std::runtime_error(urdf_path + ": missing foot links 'l_foot'/'r_foot' below the ankle sensors");
-
-  btContactSolverInfo& info = w.world.getSolverInfo();
+void BulletWorld::Impl::configureSolver(const SceneConfig& scene, double dt) {
+  btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = scene.solver_iterations;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_SIMD;
-  info.m_timeStep = dt_;
-  w.world.setGravity(btVector3(0, 0, -kGravity_mps2));
+  info.m_timeStep = dt;
+  world.setGravity(btVector3(0, 0, -kGravity_mps2));
+}
 
-  // Static world: ground slab and one block per step, each from the ground up to its tread.
-  auto addStaticBox = [&](const Eigen::Vector3d& half_extents, const Eigen::Vector3d& centre) {
-    auto shape = std::make_unique<btBoxShape>(toBt(half_extents));
+void BulletWorld::Impl::addStaticBoxes(const std::vector<SceneBox>& boxes) {
+  for (const SceneBox& box : boxes) {
+    auto shape = std::make_unique<btBoxShape>(toBt(box.half_extents_m));
     auto object = std::make_unique<btCollisionObject>();
     object->setCollisionShape(shape.get());
     btTransform T;
     T.setIdentity();
-    T.setOrigin(toBt(centre));
+    T.setOrigin(toBt(box.centre_W));
     object->setWorldTransform(T);
     object->setFriction(1.0);  // Bullet multiplies coefficients: the robot's colliders carry `friction`
     object->setRollingFriction(0.0);
-    w.world.addCollisionObject(object.get(), btBroadphaseProxy::StaticFilter,
-                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    w.shapes.push_back(std::move(shape));
-    w.statics.push_back(std::move(object));
-  };
-  addStaticBox({20.0, 20.0, 0.5}, {0.0, 0.0, -0.5});
-  for (int k = 1; k <= scene.num_steps; ++k) {
-    const double x0 = riserX(scene, k);
-    const double depth = k == scene.num_steps ? scene.landing_length_m : scene.step_length_m;
-    const double height = k * scene.step_height_m;
-    if (height <= 0.0) continue;  // a zero rise leaves flat ground
-    addStaticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
+    world.addCollisionObject(object.get(), btBroadphaseProxy::StaticFilter,
+                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    shapes.push_back(std::move(shape));
+    statics.push_back(std::move(object));
   }
+}
 
-  // The multibody: bodies in the model's parent-first order; body b > 0 is Bullet link b - 1.
-  const int num_links = static_cast<int>(sim_model_.bodies.size()) - 1;
-  for (const auto& b : sim_model_.bodies) w.principal.push_back(principalFrame(b));
-  const auto& root = sim_model_.bodies[0];
-  w.body = std::make_unique<btMultiBody>(num_links, root.mass_kg, toBt(w.principal[0].inertia_diagonal), false, false);
-  w.joint_link.assign(sim_model_.numJoints(), -1);
+// Bodies in the model's parent-first order; body b > 0 is Bullet link b - 1. A flexible ankle's
+// foot hangs on a spherical joint (its bush), a jointed body on a revolute one.
+void BulletWorld::Impl::buildMultiBody(const RobotModel& model, const SimFrames& frames, bool flexible_ankles) {
+  const int num_links = static_cast<int>(model.bodies.size()) - 1;
+  for (const auto& b : model.bodies) principal.push_back(principalFrame(b));
+  const auto& root = model.bodies[0];
+  body = std::make_unique<btMultiBody>(num_links, root.mass_kg, toBt(principal[0].inertia_diagonal), false, false);
+  joint_link.assign(model.numJoints(), -1);
   for (int b = 1; b <= num_links; ++b) {
-    const auto& body = sim_model_.bodies[b];
-    const PrincipalFrame& pc = w.principal[body.parent];
-    const PrincipalFrame& cc = w.principal[b];
+    const auto& link = model.bodies[b];
+    const PrincipalFrame& pc = principal[link.parent];
+    const PrincipalFrame& cc = principal[b];
     // Child CoM frame in the parent CoM frame at q = 0.
-    const Eigen::Matrix3d R_pc = pc.X_body_com.linear().transpose() * body.X_parent_body.linear() * cc.X_body_com.linear();
+    const Eigen::Matrix3d R_pc = pc.X_body_com.linear().transpose() * link.X_parent_body.linear() * cc.X_body_com.linear();
     const btQuaternion rot_parent_to_this = toBt(Eigen::Quaterniond(R_pc.transpose()));
     const Eigen::Vector3d parent_com_to_pivot = pc.X_body_com.linear().transpose() *
-                                                (body.X_parent_body.translation() - pc.X_body_com.translation());
+                                                (link.X_parent_body.translation() - pc.X_body_com.translation());
     const Eigen::Vector3d pivot_to_com = cc.X_body_com.linear().transpose() * cc.X_body_com.translation();
-    const bool flexible_foot = realistic() && plant_.ankle.ankle_flexibility &&
-                               (b == w.left_foot_body || b == w.right_foot_body);
+    const bool flexible_foot = flexible_ankles && (b == frames.left_foot_body || b == frames.right_foot_body);
     if (flexible_foot) {
-      w.body->setupSpherical(b - 1, body.mass_kg, toBt(cc.inertia_diagonal), body.parent - 1, rot_parent_to_this,
-                             toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
-    } else if (body.joint >= 0) {
-      const Eigen::Vector3d axis = cc.X_body_com.linear().transpose() * body.axis;
-      w.body->setupRevolute(b - 1, body.mass_kg, toBt(cc.inertia_diagonal), body.parent - 1, rot_parent_to_this,
-                            toBt(axis), toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
-      w.joint_link[body.joint] = b - 1;
+      body->setupSpherical(b - 1, link.mass_kg, toBt(cc.inertia_diagonal), link.parent - 1, rot_parent_to_this,
+                           toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+    } else if (link.joint >= 0) {
+      const Eigen::Vector3d axis = cc.X_body_com.linear().transpose() * link.axis;
+      body->setupRevolute(b - 1, link.mass_kg, toBt(cc.inertia_diagonal), link.parent - 1, rot_parent_to_this,
+                          toBt(axis), toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+      joint_link[link.joint] = b - 1;
     } else {
-      w.body->setupFixed(b - 1, body.mass_kg, toBt(cc.inertia_diagonal), body.parent - 1, rot_parent_to_this,
-                         toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+      body->setupFixed(b - 1, link.mass_kg, toBt(cc.inertia_diagonal), link.parent - 1, rot_parent_to_this,
+                       toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
     }
-    w.body->getLink(b - 1).m_linkName = body.name.c_str();
+    body->getLink(b - 1).m_linkName = link.name.c_str();
   }
-  w.body->finalizeMultiDof();
-  w.body->setLinearDamping(0.0);
-  w.body->setAngularDamping(0.0);
-  w.body->setHasSelfCollision(false);
-  w.body->setCanSleep(false);
-  w.world.addMultiBody(w.body.get());
+  body->finalizeMultiDof();
+  body->setLinearDamping(0.0);
+  body->setAngularDamping(0.0);
+  body->setHasSelfCollision(false);
+  body->setCanSleep(false);
+  world.addMultiBody(body.get());
+}
 
-  // Colliders: one per body (Bullet solves a link's motor only if it has a collider), shapes
-  // expressed in the CoM frame; bodies without geometry collide with nothing.
-  for (int b = 0; b <= num_links; ++b) {
+// One collider per body (Bullet solves a link's motor only if it has a collider), shapes expressed
+// in the CoM frame; bodies without geometry collide with nothing.
+void BulletWorld::Impl::addColliders(const RobotModel& model, const SceneConfig& scene) {
+  const int num_bodies = static_cast<int>(model.bodies.size());
+  for (int b = 0; b < num_bodies; ++b) {
     auto compound = std::make_unique<btCompoundShape>();
-    const Eigen::Isometry3d X_com_body = w.principal[b].X_body_com.inverse();
+    const Eigen::Isometry3d X_com_body = principal[b].X_body_com.inverse();
     bool is_sole = false;
-    for (const auto& c : sim_model_.collisions) {
+    for (const auto& c : model.collisions) {
       if (c.body != b) continue;
       std::unique_ptr<btCollisionShape> shape;
       switch (c.type) {
@@ -223,67 +218,72 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
       }
       shape->setMargin(0.001);
       compound->addChildShape(toBt(X_com_body * c.X_body_shape), shape.get());
-      w.shapes.push_back(std::move(shape));
+      shapes.push_back(std::move(shape));
     }
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(w.body.get(), b - 1);
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), b - 1);
     collider->setCollisionShape(compound.get());
     collider->setFriction(scene.friction);
     collider->setRollingFriction(0.0);
     const bool has_shape = compound->getNumChildShapes() > 0;
     if (has_shape) collider->setContactStiffnessAndDamping(scene.contact_stiffness, scene.contact_damping);
     if (is_sole) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
-    w.world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
-                               has_shape ? int(btBroadphaseProxy::StaticFilter) : 0);
-    if (b == 0) w.body->setBaseCollider(collider.get());
-    else w.body->getLink(b - 1).m_collider = collider.get();
-    w.shapes.push_back(std::move(compound));
-    w.colliders.push_back(std::move(collider));
+    world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
+                             has_shape ? int(btBroadphaseProxy::StaticFilter) : 0);
+    if (b == 0) body->setBaseCollider(collider.get());
+    else body->getLink(b - 1).m_collider = collider.get();
+    shapes.push_back(std::move(compound));
+    colliders.push_back(std::move(collider));
   }
+}
 
-  // Ankle bushes: rows along the sole axes, which are the foot body's axes.
-  if (realistic() && plant_.ankle.ankle_flexibility) {
-    for (int foot : {w.left_foot_body, w.right_foot_body}) {
-      const Eigen::Matrix3d R_sole_dof = w.principal[foot].X_body_com.linear();
-      w.bushes.emplace_back(w.body.get(), foot - 1, R_sole_dof, plant_.ankle);
-      w.bush_foot_body.push_back(foot);
-    }
+// Rows along the sole axes, which are the foot body's axes.
+void BulletWorld::Impl::addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle) {
+  for (int foot : {frames.left_foot_body, frames.right_foot_body}) {
+    const Eigen::Matrix3d R_sole_dof = principal[foot].X_body_com.linear();
+    bushes.emplace_back(body.get(), foot - 1, R_sole_dof, ankle);
+    bush_foot_body.push_back(foot);
   }
+}
 
-  // Position servos and joint limits.
-  const MotorStepGains realistic_gains = motorStepGains(plant_.servo, dt_);
-  const double position_gain = realistic() ? realistic_gains.kp : servo_.servo_position_gain;
-  const double velocity_gain = realistic() ? realistic_gains.kd : servo_.servo_velocity_gain;
-  for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    const auto& joint = sim_model_.joints[j];
+// Per joint, a position servo (the torque-level PD or Bullet's motor with per-step gains) bounded
+// by the URDF effort, then its limit constraint.
+void BulletWorld::Impl::addServosAndLimits(const RobotModel& model, const ServoModelConfig* realistic_servo,
+                                           const ServoConfig& ideal_servo, double dt) {
+  const bool pd_law = realistic_servo != nullptr && realistic_servo->servo_law == ServoLaw::kTorquePd;
+  const MotorStepGains realistic_gains = realistic_servo != nullptr ? motorStepGains(*realistic_servo, dt) : MotorStepGains{};
+  position_gain = realistic_servo != nullptr ? realistic_gains.kp : ideal_servo.servo_position_gain;
+  const double velocity_gain = realistic_servo != nullptr ? realistic_gains.kd : ideal_servo.servo_velocity_gain;
+  for (int j = 0; j < model.numJoints(); ++j) {
+    const auto& joint = model.joints[j];
     std::unique_ptr<btMultiBodyJointMotor> motor;
-    if (realistic() && plant_.servo.servo_law == ServoLaw::kTorquePd) {
-      auto pd = std::make_unique<PdServoMotor>(w.body.get(), w.joint_link[j],
-                                               pdServoGains(plant_.servo, joint.effort_limit_nm), dt_);
-      w.pd_motors.push_back(pd.get());
+    if (pd_law) {
+      auto pd = std::make_unique<PdServoMotor>(body.get(), joint_link[j], pdServoGains(*realistic_servo, joint.effort_limit_nm), dt);
+      pd_motors.push_back(pd.get());
       motor = std::move(pd);
     } else {
-      motor = std::make_unique<btMultiBodyJointMotor>(w.body.get(), w.joint_link[j], 0.0, joint.effort_limit_nm * dt_);
+      motor = std::make_unique<btMultiBodyJointMotor>(body.get(), joint_link[j], 0.0, joint.effort_limit_nm * dt);
       motor->setPositionTarget(0.0, position_gain);
       motor->setVelocityTarget(0.0, velocity_gain);
     }
-    w.world.addMultiBodyConstraint(motor.get());
-    w.motors.push_back(std::move(motor));
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.body.get(), w.joint_link[j], joint.lower_rad,
-                                                                   joint.upper_rad);
-    w.world.addMultiBodyConstraint(limit.get());
-    w.limits.push_back(std::move(limit));
+    world.addMultiBodyConstraint(motor.get());
+    motors.push_back(std::move(motor));
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), joint_link[j], joint.lower_rad, joint.upper_rad);
+    world.addMultiBodyConstraint(limit.get());
+    limits.push_back(std::move(limit));
   }
-  sensors_.joint_positions_rad = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  sensors_.joint_velocities_rad_s = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  truth_.joint_torques_nm = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  if (realistic()) {
-    const int n = sim_model_.numJoints();
-    w.commanded_targets = Eigen::VectorXd::Zero(n);
-    w.target_delay.start(plant_.servo.command_latency_s, dt_, Eigen::VectorXd::Zero(n));
-    w.fresh = sensors_;
-    // Per-run constant offsets, drawn once from the seeded generator.
-    w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
-  }
+}
+
+BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
+                         const ServoConfig& servo, const std::vector<std::pair<std::string, double>>& locked_joints,
+                         const PlantConfig& plant)
+    : SimWorldBase(urdf_path, scene, noise, servo, locked_joints, plant), impl_(std::make_unique<Impl>(sim_model_)) {
+  Impl& w = *impl_;
+  w.configureSolver(scene_, dt_);
+  w.addStaticBoxes(sceneBoxes(scene_));
+  w.buildMultiBody(sim_model_, frames_, flexibleAnkles());
+  w.addColliders(sim_model_, scene_);
+  if (flexibleAnkles()) w.addAnkleBushes(frames_, plant_.ankle);
+  w.addServosAndLimits(sim_model_, realistic() ? &plant_.servo : nullptr, servo_, dt_);
   reset(Configuration(sim_model_));
 }
 
@@ -312,80 +312,28 @@ void BulletWorld::setConfiguration(const Configuration& q) {
   w.body->updateCollisionObjectWorldTransforms(w.scratch_q, w.scratch_m);
 }
 
-void BulletWorld::reset(const Configuration& q) {
-  Impl& w = *impl_;
-  setConfiguration(q);
-  setJointTargets(q.joints_rad);
-  if (realistic()) {
-    w.target_delay.fill(w.commanded_targets);
-    applyMotorTargets(w.commanded_targets);
-    w.sensor_chain.restart();
-  }
-  time_s_ = 0.0;
-  w.has_previous_velocity = false;
-  w.world.getBroadphase()->resetPool(&w.dispatcher);
-  refresh();
+void BulletWorld::restartEngine() {
+  impl_->has_previous_velocity = false;
+  impl_->world.getBroadphase()->resetPool(&impl_->dispatcher);
 }
 
-void BulletWorld::applyMotorTargets(const Eigen::VectorXd& targets_rad) {
-  if (!impl_->pd_motors.empty()) {
-    for (int j = 0; j < sim_model_.numJoints(); ++j) impl_->pd_motors[j]->setTarget(targets_rad[j]);
+void BulletWorld::applyServoTargets(const Eigen::VectorXd& targets_rad) {
+  Impl& w = *impl_;
+  if (!w.pd_motors.empty()) {
+    for (int j = 0; j < sim_model_.numJoints(); ++j) w.pd_motors[j]->setTarget(targets_rad[j]);
     return;
   }
-  const double kp = motorStepGains(plant_.servo, dt_).kp;
-  for (int j = 0; j < sim_model_.numJoints(); ++j) impl_->motors[j]->setPositionTarget(targets_rad[j], kp);
+  for (int j = 0; j < sim_model_.numJoints(); ++j) w.motors[j]->setPositionTarget(targets_rad[j], w.position_gain);
 }
 
-void BulletWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
-  if (realistic()) {
-    clampToJointLimits(sim_model_, targets_rad, impl_->commanded_targets);
-    return;
-  }
-  for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    const auto& joint = sim_model_.joints[j];
-    impl_->motors[j]->setPositionTarget(std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad),
-                                        servo_.servo_position_gain);
-  }
-}
-
-void BulletWorld::step() {
+void BulletWorld::advance() {
   Impl& w = *impl_;
-  if (realistic()) {
-    // The servos get the targets commanded command_latency_s ago (whole physics steps).
-    applyMotorTargets(w.target_delay.push(w.commanded_targets));
-    for (auto& bush : w.bushes) bush.apply();
-  }
-  for (size_t i = 0; i < pushes_.size(); ++i) {
-    const Push& p = pushes_[i];
-    if (!p.activeAt(time_s_)) continue;
-    const int b = push_bodies_[i];
+  for (auto& bush : w.bushes) bush.apply();
+  forEachActivePush([&](const Push& p, int b) {
     if (b == 0) w.body->addBaseForce(toBt(p.force_W()));
     else w.body->addLinkForce(b - 1, toBt(p.force_W()));
-  }
+  });
   w.world.stepSimulation(dt_, 0, dt_);
-  time_s_ += dt_;
-  refresh();
-}
-
-void BulletWorld::setPushes(const std::vector<Push>& pushes) {
-  push_bodies_ = pushBodies(sim_model_, pushes);
-  pushes_ = pushes;
-}
-
-void BulletWorld::updateAnkleDeflections() {
-  Impl& w = *impl_;
-  for (size_t i = 0; i < w.bushes.size(); ++i) {
-    const int foot = w.bush_foot_body[i];
-    const auto& body = sim_model_.bodies[foot];
-    const Eigen::Matrix3d R_rest = bodyPose(body.parent).linear() * body.X_parent_body.linear();
-    const Eigen::AngleAxisd relative(R_rest.transpose() * bodyPose(foot).linear());
-    w.bushes[i].setDeflection(relative.angle() * relative.axis());
-  }
-}
-
-Eigen::Vector3d BulletWorld::calibratedGyroBias(double reading_period_s) const {
-  if (!realistic()) return Eigen::Vector3d::Zero();
-  return impl_->sensor_chain.gyroCalibration(noise_.noise_seed, reading_period_s);
 }
 
 Eigen::Vector3d BulletWorld::ankleDeflection(bool left) const {
@@ -398,12 +346,6 @@ Eigen::Vector3d BulletWorld::ankleBushTorque(bool left) const {
   const Impl& w = *impl_;
   if (w.bushes.empty()) return Eigen::Vector3d::Zero();
   return w.bushes[left ? 0 : 1].torque();
-}
-
-Configuration BulletWorld::configuration() const {
-  Configuration q(sim_model_);
-  readConfiguration(q);
-  return q;
 }
 
 void BulletWorld::readConfiguration(Configuration& q) const {
@@ -438,18 +380,25 @@ Eigen::Vector3d BulletWorld::engineCom_W() const {
 }
 
 void BulletWorld::refresh() {
+  Impl& w = *impl_;
   refreshTruth();
   if (realistic()) {
-    updateAnkleDeflections();
-    refreshRealisticSensors();
+    for (size_t i = 0; i < w.bushes.size(); ++i) w.bushes[i].setDeflection(footRotationFromRest(w.bush_foot_body[i]));
+    readJoints(fresh_);
+    readRealisticAnkles(fresh_);
+    readImu(fresh_);
+    publishRealisticReadings();
   } else {
-    refreshIdealSensors();
+    readJoints(sensors_);
+    readIdealAnkles(sensors_);
+    readImu(sensors_);
+    publishIdealReadings();
   }
 }
 
+// Base state, and the contact wrenches from the manifolds' impulses over the last step.
 void BulletWorld::refreshTruth() {
   Impl& w = *impl_;
-  // Ground truth: base state and contact wrenches from the manifolds.
   const Eigen::Isometry3d X_W_root = bodyPose(0);
   truth_.base_position_W = X_W_root.translation();
   truth_.base_orientation_W = Eigen::Quaterniond(X_W_root.linear());
@@ -459,14 +408,9 @@ void BulletWorld::refreshTruth() {
   truth_.base_angular_velocity_W = omega_W;
   truth_.base_velocity_W = com_velocity_W + omega_W.cross(X_W_root.translation() - base_com_W);
 
-  const Eigen::Isometry3d X_W_lsole = bodyPose(sim_model_.frames[w.left_sole_frame].body) *
-                                      sim_model_.frames[w.left_sole_frame].X_body_frame;
-  const Eigen::Isometry3d X_W_rsole = bodyPose(sim_model_.frames[w.right_sole_frame].body) *
-                                      sim_model_.frames[w.right_sole_frame].X_body_frame;
-  truth_.left_contact_wrench_W.setZero();
-  truth_.right_contact_wrench_W.setZero();
-  truth_.left_contact_points = truth_.right_contact_points = 0;
-  truth_.non_foot_contact.clear();
+  const Eigen::Vector3d left_sole_W = framePose(frames_.left_sole_frame).translation();
+  const Eigen::Vector3d right_sole_W = framePose(frames_.right_sole_frame).translation();
+  clearContacts(truth_);
   const int num_manifolds = w.dispatcher.getNumManifolds();
   for (int m = 0; m < num_manifolds; ++m) {
     const btPersistentManifold* manifold = w.dispatcher.getManifoldByIndexInternal(m);
@@ -486,17 +430,7 @@ void BulletWorld::refreshTruth() {
       if (!robot_is_a) impulse = -impulse;
       const Eigen::Vector3d force = impulse / dt_;
       const Eigen::Vector3d point = toEigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
-      if (sim_body == w.left_foot_body || sim_body == w.right_foot_body) {
-        const bool left = sim_body == w.left_foot_body;
-        Vector6d& wrench = left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W;
-        const Eigen::Vector3d origin = (left ? X_W_lsole : X_W_rsole).translation();
-        wrench.head<3>() += (point - origin).cross(force);
-        wrench.tail<3>() += force;
-        (left ? truth_.left_contact_points : truth_.right_contact_points)++;
-      } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
-        truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
-        truth_.non_foot_contact_point_W = point;
-      }
+      addContact(truth_, sim_model_, frames_, left_sole_W, right_sole_W, sim_body, point, force);
     }
   }
 
@@ -505,141 +439,78 @@ void BulletWorld::refreshTruth() {
     truth_.joint_torques_nm[j] = time_s_ > 0.0 ? w.motors[j]->getAppliedImpulse(0) / dt_ : 0.0;
 }
 
-void BulletWorld::refreshIdealSensors() {
-  Impl& w = *impl_;
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  auto noisy = [&](double sigma) { return sigma > 0.0 ? sigma * gauss(rng_) : 0.0; };
-  const Eigen::Isometry3d X_W_root = bodyPose(0);
-  const Eigen::Vector3d omega_W = toEigen(w.body->getBaseOmega());
-  const Eigen::Vector3d com_velocity_W = toEigen(w.body->getBaseVel());
-  const Eigen::Vector3d base_com_W = toEigen(w.body->getBaseWorldTransform().getOrigin());
-  const Eigen::Isometry3d X_W_lsole = bodyPose(sim_model_.frames[w.left_sole_frame].body) *
-                                      sim_model_.frames[w.left_sole_frame].X_body_frame;
-  const Eigen::Isometry3d X_W_rsole = bodyPose(sim_model_.frames[w.right_sole_frame].body) *
-                                      sim_model_.frames[w.right_sole_frame].X_body_frame;
-
-  // Encoders.
-  for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    sensors_.joint_positions_rad[j] = w.body->getJointPos(w.joint_link[j]) + noisy(noise_.encoder_noise_rad);
-    sensors_.joint_velocities_rad_s[j] = w.body->getJointVel(w.joint_link[j]);
-  }
-
-  // Ankle force sensors. Bullet's joint feedback on the ankle-to-foot joint was measured to agree
-  // with the manifolds at rest but to drift by up to 100 N while walking, so the sensor is modelled
-  // from the foot's own Newton equation: what crosses the sensor is the ground's wrench on the foot
-  // minus the foot's inertial force m a (its static weight removed, as a calibrated sensor does);
-  // the foot's rotational inertia (< 0.05 N m at the accelerations seen) is neglected.
-  readConfiguration(w.configuration);
-  forwardKinematics(sim_model_, w.configuration, w.kinematics);
-  w.velocity.head<3>() = omega_W;
-  w.velocity.segment<3>(3) = truth_.base_velocity_W;
-  for (int j = 0; j < sim_model_.numJoints(); ++j) w.velocity[6 + j] = w.body->getJointVel(w.joint_link[j]);
-  auto ankleWrench = [&](int foot_body, int sensor_frame, const Vector6d& contact_W, const Eigen::Vector3d& sole_W,
-                         Eigen::Vector3d& previous_velocity) {
-    const Eigen::Vector3d com_W = w.kinematics.com_W[foot_body];
-    pointJacobian(sim_model_, w.kinematics, foot_body, com_W, w.point_jacobian);
-    const Eigen::Vector3d velocity = w.point_jacobian * w.velocity;
-    const Eigen::Vector3d accel = w.has_previous_velocity ? Eigen::Vector3d((velocity - previous_velocity) / dt_)
-                                                          : Eigen::Vector3d::Zero();
-    previous_velocity = velocity;
-    const double mass = sim_model_.bodies[foot_body].mass_kg;
-    const Eigen::Isometry3d X_W_sensor = w.kinematics.X_W_body[foot_body] * sim_model_.frames[sensor_frame].X_body_frame;
-    const Eigen::Vector3d s = X_W_sensor.translation();
-    const Eigen::Vector3d force_W = contact_W.tail<3>() - mass * accel;
-    const Eigen::Vector3d torque_W = contact_W.head<3>() + (sole_W - s).cross(contact_W.tail<3>()) -
-                                     (com_W - s).cross(mass * accel);
-    Vector6d wrench;
-    wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
-    wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
-    for (int i = 0; i < 3; ++i) {
-      wrench[i] += noisy(noise_.torque_noise_nm);
-      wrench[3 + i] += noisy(noise_.force_noise_n);
-    }
-    return wrench;
-  };
-  sensors_.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, truth_.left_contact_wrench_W,
-                                           X_W_lsole.translation(), w.previous_left_foot_velocity_W);
-  sensors_.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, truth_.right_contact_wrench_W,
-                                            X_W_rsole.translation(), w.previous_right_foot_velocity_W);
-
-  // IMU on the root body: orientation, angular velocity and proper acceleration in its frame.
-  const Eigen::Isometry3d X_W_imu = X_W_root * sim_model_.frames[w.imu_frame].X_body_frame;
-  const Eigen::Vector3d imu_velocity_W = com_velocity_W + omega_W.cross(X_W_imu.translation() - base_com_W);
-  const Eigen::Vector3d accel_W = w.has_previous_velocity ? Eigen::Vector3d((imu_velocity_W - w.previous_imu_velocity_W) / dt_)
-                                                          : Eigen::Vector3d::Zero();
-  w.previous_imu_velocity_W = imu_velocity_W;
-  w.has_previous_velocity = true;
-  const Eigen::Matrix3d R_imu_W = X_W_imu.linear().transpose();
-  sensors_.imu_angular_velocity = R_imu_W * omega_W;
-  sensors_.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
-  Eigen::Quaterniond orientation(X_W_imu.linear());
-  for (int i = 0; i < 3; ++i) {
-    sensors_.imu_angular_velocity[i] += noisy(noise_.gyro_noise_rad_s);
-    sensors_.imu_linear_acceleration[i] += noisy(noise_.accelerometer_noise_m_s2);
-  }
-  if (noise_.imu_orientation_noise_rad > 0.0) {
-    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
-                            noisy(noise_.imu_orientation_noise_rad));
-    orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.norm() > 0 ? Eigen::Vector3d(e.normalized()) : Eigen::Vector3d::UnitZ())) * orientation;
-  }
-  sensors_.imu_orientation_W = orientation;
-  sensors_.time_s = time_s_;
-}
-
-// The realistic plant's sensors. The ankle sensor sits above the bush, on the ankle link: it reads
-// the wrench that crosses it, the ground's wrench on the foot minus the foot's inertial force, in
-// the ankle link's frame (where the controller's model puts it). The foot's acceleration is the
-// second difference of its CoM position, which Bullet integrates exactly from the step's
-// velocities. Raw readings pass the F/T and accelerometer low-passes (continuous-time cut-offs),
-// then get bias and white noise (drawn per reading time, gaussianAt), then wait sensor_latency_s
-// in a ring of physics steps.
-void BulletWorld::refreshRealisticSensors() {
-  Impl& w = *impl_;
-  SensorReadings& r = w.fresh;
-
+void BulletWorld::readJoints(SensorReadings& r) const {
+  const Impl& w = *impl_;
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
     r.joint_positions_rad[j] = w.body->getJointPos(w.joint_link[j]);
     r.joint_velocities_rad_s[j] = w.body->getJointVel(w.joint_link[j]);
   }
+}
 
-  auto ankleWrench = [&](int foot_body, int sensor_frame, int sole_frame, const Vector6d& contact_W,
-                         Eigen::Vector3d& previous_com_W) {
+// The ideal plant's ankle sensors. Bullet's joint feedback on the ankle-to-foot joint was measured
+// to agree with the manifolds at rest but to drift by up to 100 N while walking, so the sensor is
+// modelled from the foot's own Newton equation (wrenchAcrossSensor), the foot's CoM velocity from
+// the controller's kinematics on the engine's state, its acceleration the difference of two steps.
+void BulletWorld::readIdealAnkles(SensorReadings& r) {
+  Impl& w = *impl_;
+  readConfiguration(w.configuration);
+  forwardKinematics(sim_model_, w.configuration, w.kinematics);
+  w.velocity.head<3>() = toEigen(w.body->getBaseOmega());
+  w.velocity.segment<3>(3) = truth_.base_velocity_W;
+  for (int j = 0; j < sim_model_.numJoints(); ++j) w.velocity[6 + j] = w.body->getJointVel(w.joint_link[j]);
+  for (const bool left : {true, false}) {
+    const int foot_body = frames_.footBody(left);
+    const Eigen::Vector3d com_W = w.kinematics.com_W[foot_body];
+    pointJacobian(sim_model_, w.kinematics, foot_body, com_W, w.point_jacobian);
+    const Eigen::Vector3d velocity = w.point_jacobian * w.velocity;
+    Eigen::Vector3d& previous_velocity = w.feet[left ? 0 : 1].previous_velocity_W;
+    const Eigen::Vector3d accel = w.has_previous_velocity ? Eigen::Vector3d((velocity - previous_velocity) / dt_)
+                                                          : Eigen::Vector3d::Zero();
+    previous_velocity = velocity;
+    const Eigen::Isometry3d X_W_sensor = w.kinematics.X_W_body[foot_body] * sim_model_.frames[frames_.sensorFrame(left)].X_body_frame;
+    const Eigen::Vector3d sole_W = framePose(frames_.soleFrame(left)).translation();
+    (left ? r.left_ankle_wrench : r.right_ankle_wrench) =
+        wrenchAcrossSensor(left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W, sole_W, com_W,
+                           sim_model_.bodies[foot_body].mass_kg, accel, X_W_sensor);
+  }
+}
+
+// The realistic plant's ankle sensors. The sensor sits above the bush, on the ankle link: it reads
+// the wrench that crosses it (wrenchAcrossSensor) in the ankle link's frame (where the controller's
+// model puts it). The foot's acceleration is the second difference of its CoM position, which
+// Bullet integrates exactly from the step's velocities.
+void BulletWorld::readRealisticAnkles(SensorReadings& r) {
+  Impl& w = *impl_;
+  for (const bool left : {true, false}) {
+    const int foot_body = frames_.footBody(left);
+    Impl::FootHistory& history = w.feet[left ? 0 : 1];
     const Eigen::Isometry3d X_W_foot = bodyPose(foot_body);
     const Eigen::Vector3d com_W = X_W_foot * sim_model_.bodies[foot_body].com_B;
-    const Eigen::Vector3d previous_velocity = w.has_previous_velocity
-                                                  ? (foot_body == w.left_foot_body ? w.previous_left_foot_velocity_W
-                                                                                   : w.previous_right_foot_velocity_W)
-                                                  : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d velocity = w.has_previous_velocity ? Eigen::Vector3d((com_W - previous_com_W) / dt_)
+    const Eigen::Vector3d previous_velocity = w.has_previous_velocity ? history.previous_velocity_W : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d velocity = w.has_previous_velocity ? Eigen::Vector3d((com_W - history.previous_com_W) / dt_)
                                                              : Eigen::Vector3d::Zero();
     const Eigen::Vector3d accel = w.has_previous_velocity ? Eigen::Vector3d((velocity - previous_velocity) / dt_)
                                                           : Eigen::Vector3d::Zero();
-    previous_com_W = com_W;
-    (foot_body == w.left_foot_body ? w.previous_left_foot_velocity_W : w.previous_right_foot_velocity_W) = velocity;
+    history.previous_com_W = com_W;
+    history.previous_velocity_W = velocity;
     const auto& foot = sim_model_.bodies[foot_body];
     const Eigen::Isometry3d X_W_sensor = bodyPose(foot.parent) * foot.X_parent_body *
-                                         sim_model_.frames[sensor_frame].X_body_frame;
-    const Eigen::Vector3d s = X_W_sensor.translation();
-    const Eigen::Vector3d sole_W = (X_W_foot * sim_model_.frames[sole_frame].X_body_frame).translation();
-    const double mass = foot.mass_kg;
-    const Eigen::Vector3d force_W = contact_W.tail<3>() - mass * accel;
-    const Eigen::Vector3d torque_W = contact_W.head<3>() + (sole_W - s).cross(contact_W.tail<3>()) -
-                                     (com_W - s).cross(mass * accel);
-    Vector6d wrench;
-    wrench.head<3>() = X_W_sensor.linear().transpose() * torque_W;
-    wrench.tail<3>() = X_W_sensor.linear().transpose() * force_W;
-    return wrench;
-  };
-  r.left_ankle_wrench = ankleWrench(w.left_foot_body, w.left_sensor_frame, w.left_sole_frame,
-                                     truth_.left_contact_wrench_W, w.previous_left_foot_com_W);
-  r.right_ankle_wrench = ankleWrench(w.right_foot_body, w.right_sensor_frame, w.right_sole_frame,
-                                      truth_.right_contact_wrench_W, w.previous_right_foot_com_W);
+                                         sim_model_.frames[frames_.sensorFrame(left)].X_body_frame;
+    const Eigen::Vector3d sole_W = (X_W_foot * sim_model_.frames[frames_.soleFrame(left)].X_body_frame).translation();
+    (left ? r.left_ankle_wrench : r.right_ankle_wrench) =
+        wrenchAcrossSensor(left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W, sole_W, com_W,
+                           foot.mass_kg, accel, X_W_sensor);
+  }
+}
 
-  const Eigen::Isometry3d X_W_root = bodyPose(0);
+// The IMU on the root body: orientation, angular velocity and proper acceleration (the difference
+// of two steps' velocities) in its frame. Read after the ankles (it closes the step's differences).
+void BulletWorld::readImu(SensorReadings& r) {
+  Impl& w = *impl_;
+  const Eigen::Isometry3d X_W_imu = framePose(frames_.imu_frame);
   const Eigen::Vector3d omega_W = toEigen(w.body->getBaseOmega());
   const Eigen::Vector3d com_velocity_W = toEigen(w.body->getBaseVel());
   const Eigen::Vector3d base_com_W = toEigen(w.body->getBaseWorldTransform().getOrigin());
-  const Eigen::Isometry3d X_W_imu = X_W_root * sim_model_.frames[w.imu_frame].X_body_frame;
   const Eigen::Vector3d imu_velocity_W = com_velocity_W + omega_W.cross(X_W_imu.translation() - base_com_W);
   const Eigen::Vector3d accel_W = w.has_previous_velocity
                                       ? Eigen::Vector3d((imu_velocity_W - w.previous_imu_velocity_W) / dt_)
@@ -647,10 +518,9 @@ void BulletWorld::refreshRealisticSensors() {
   w.previous_imu_velocity_W = imu_velocity_W;
   w.has_previous_velocity = true;
   const Eigen::Matrix3d R_imu_W = X_W_imu.linear().transpose();
-  r.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
   r.imu_angular_velocity = R_imu_W * omega_W;
+  r.imu_linear_acceleration = R_imu_W * (accel_W + Eigen::Vector3d(0, 0, kGravity_mps2));
   r.imu_orientation_W = Eigen::Quaterniond(X_W_imu.linear());
-  sensors_ = w.sensor_chain.update(r, time_s_, noise_);
 }
 
 }  // namespace stairlab

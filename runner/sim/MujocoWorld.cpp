@@ -1,6 +1,4 @@
 #include "runner/sim/MujocoWorld.h"
-#include "runner/sim/DelayLine.h"
-#include "runner/sim/RealisticSensorChain.h"
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +9,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "runner/config/SensorModel.h"
+#include "runner/sim/ContactSums.h"
+#include "runner/sim/SceneGeometry.h"
 #include "stabilizer/Pendulum.h"
 
 namespace stairlab {
@@ -33,8 +32,6 @@ std::string pose(const Eigen::Isometry3d& X) {
   return "pos=\"" + vec(X.translation()) + "\" quat=\"" + quat(X.linear()) + "\"";
 }
 
-// The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
-// (contype 1, conaffinity 0; the world's are the reverse).
 // How the MJCF's servos and feet are built: the servo's stiffness-to-damping ratio [1/s] and, for
 // the realistic plant's flexible ankles, the bush (nullptr: rigid feet).
 struct MjcfPlant {
@@ -43,6 +40,8 @@ struct MjcfPlant {
   const AnkleFlexibilityConfig* bush = nullptr;
 };
 
+// The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
+// (contype 1, conaffinity 0; the world's are the reverse).
 void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const MjcfPlant& plant, std::string& xml) {
   const RobotModel::Body& body = model.bodies[b];
   xml += "<body name=\"" + body.name + "\" " + pose(b == 0 ? Eigen::Isometry3d::Identity() : body.X_parent_body) + ">\n";
@@ -103,18 +102,9 @@ std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const M
   xml += "<size njmax=\"1000\" nconmax=\"200\"/>\n";
   xml += "<default><geom solref=\"" + num(scene.mujoco_contact_time_constant_s) + " 1\"/></default>\n";
   xml += "<worldbody>\n";
-  auto staticBox = [&](const Eigen::Vector3d& half_extents, const Eigen::Vector3d& centre) {
-    xml += "<geom type=\"box\" size=\"" + vec(half_extents) + "\" pos=\"" + vec(centre) +
+  for (const SceneBox& box : sceneBoxes(scene))
+    xml += "<geom type=\"box\" size=\"" + vec(box.half_extents_m) + "\" pos=\"" + vec(box.centre_W) +
            "\" contype=\"0\" conaffinity=\"1\" friction=\"" + num(scene.friction) + " 0 0\"/>\n";
-  };
-  staticBox({20.0, 20.0, 0.5}, {0.0, 0.0, -0.5});
-  for (int k = 1; k <= scene.num_steps; ++k) {
-    const double x0 = riserX(scene, k);
-    const double depth = k == scene.num_steps ? scene.landing_length_m : scene.step_length_m;
-    const double height = k * scene.step_height_m;
-    if (height <= 0.0) continue;
-    staticBox({0.5 * depth, 0.5 * scene.step_width_m, 0.5 * height}, {x0 + 0.5 * depth, 0.0, 0.5 * height});
-  }
   writeBody(model, 0, scene, plant, xml);
   xml += "</worldbody>\n<actuator>\n";
   for (const RobotModel::Joint& joint : model.joints) {
@@ -141,9 +131,48 @@ Eigen::Isometry3d poseOf(const mjtNum* xpos, const mjtNum* xmat) {
   return X;
 }
 
+// The servos and feet of `plant` as the MJCF builds them.
+MjcfPlant mjcfPlant(const SceneConfig& scene, const PlantConfig& plant, const ServoConfig& ideal_servo, double dt) {
+  const bool realistic = plant.model == PlantModel::kRealistic;
+  MjcfPlant p;
+  p.servo_stiffness_per_effort_1_rad = scene.mujoco_servo_stiffness;
+  p.servo_ratio_1_s = realistic ? plant.servo.servo_position_gain_1_s : ideal_servo.servo_position_gain / dt;
+  if (realistic && plant.servo.servo_law == ServoLaw::kTorquePd) {
+    // The realistic plant's torque-level PD (ServoModel.h): K = effort / saturation error, D = K T_d,
+    // as MuJoCo's position actuator (spring) and the joint's damping (implicit).
+    p.servo_stiffness_per_effort_1_rad = 1.0 / plant.servo.pd_saturation_error_rad;
+    p.servo_ratio_1_s = 1.0 / plant.servo.pd_damping_time_s;
+  }
+  if (realistic && plant.ankle.ankle_flexibility) p.bush = &plant.ankle;
+  return p;
+}
+
+// MuJoCo's compiled model of `mjcf`, through its virtual file system. Throws std::runtime_error
+// naming `urdf_path` when MuJoCo refuses it.
+mjModel* compileMjcf(const std::string& mjcf, const std::string& urdf_path) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* file = "stairlab.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(mjcf.size())) != 0)
+    throw std::runtime_error(urdf_path + ": cannot hold the generated MJCF in MuJoCo's virtual file system");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], mjcf.data(), mjcf.size());
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(file, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) throw std::runtime_error(urdf_path + ": MuJoCo refused the generated model: " + error);
+  return m;
+}
+
 }  // namespace
 
 struct MujocoWorld::Impl {
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+  // The ids and addresses below, looked up by the names the MJCF gave them.
+  void findIds(const RobotModel& model, bool has_bush);
+
   mjModel* m = nullptr;
   mjData* d = nullptr;
   std::vector<int> body_id;        // sim body -> MuJoCo body
@@ -151,118 +180,55 @@ struct MujocoWorld::Impl {
   std::vector<int> joint_qpos;     // joint -> qpos address
   std::vector<int> joint_dof;      // joint -> dof address
   std::vector<int> actuator;       // joint -> actuator id
-  int left_foot_body = -1, right_foot_body = -1;
-  int left_sole_frame = -1, right_sole_frame = -1;
-  int left_sensor_frame = -1, right_sensor_frame = -1;
-  int imu_frame = -1;
   int left_force_adr = -1, left_torque_adr = -1, right_force_adr = -1, right_torque_adr = -1;
   int gyro_adr = -1, accel_adr = -1;
+  int bush_qpos[2][3] = {}, bush_dof[2][3] = {};  // realistic plant's bush hinges [left, right][roll, pitch, yaw]
   bool diverged = false;
-
-  // Realistic plant (as BulletWorld's): bush hinges [left, right][roll, pitch, yaw], command and
-  // sensor latency rings, sensor filters and per-run offsets.
-  bool has_bush = false;
-  int bush_qpos[2][3] = {}, bush_dof[2][3] = {};
-  Eigen::VectorXd commanded_targets;
-  DelayLine<Eigen::VectorXd> target_delay;  // targets of the last physics steps
-  RealisticSensorChain sensor_chain;  // filters, offsets, noise, latency (shared with Bullet)
-  SensorReadings fresh;               // this step's true reading, then noisy
-
-  ~Impl() {
-    if (d) mj_deleteData(d);
-    if (m) mj_deleteModel(m);
-  }
 };
+
+void MujocoWorld::Impl::findIds(const RobotModel& model, bool has_bush) {
+  const int num_bodies = static_cast<int>(model.bodies.size());
+  sim_body_of.assign(m->nbody, -1);
+  for (int b = 0; b < num_bodies; ++b) {
+    const int id = mj_name2id(m, mjOBJ_BODY, model.bodies[b].name.c_str());
+    body_id.push_back(id);
+    sim_body_of[id] = b;
+  }
+  for (const auto& joint : model.joints) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, joint.name.c_str());
+    joint_qpos.push_back(m->jnt_qposadr[id]);
+    joint_dof.push_back(m->jnt_dofadr[id]);
+    actuator.push_back(mj_name2id(m, mjOBJ_ACTUATOR, joint.name.c_str()));
+  }
+  auto sensorAdr = [&](const char* name) { return m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, name)]; };
+  left_force_adr = sensorAdr("LeftFootForceSensor_force");
+  left_torque_adr = sensorAdr("LeftFootForceSensor_torque");
+  right_force_adr = sensorAdr("RightFootForceSensor_force");
+  right_torque_adr = sensorAdr("RightFootForceSensor_torque");
+  gyro_adr = sensorAdr("imu_gyro");
+  accel_adr = sensorAdr("imu_accel");
+  if (!has_bush) return;
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < 3; ++i) {
+      const std::string name = std::string(side == 0 ? "l_foot" : "r_foot") + "_bush_" + std::to_string(i);
+      const int id = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+      bush_qpos[side][i] = m->jnt_qposadr[id];
+      bush_dof[side][i] = m->jnt_dofadr[id];
+    }
+}
 
 MujocoWorld::MujocoWorld(const std::string& urdf_path, const SceneConfig& scene, const SensorNoiseConfig& noise,
                          const ServoConfig& servo, const std::vector<std::pair<std::string, double>>& locked_joints,
                          const PlantConfig& plant)
-    : scene_(scene),
-      noise_(noise),
-      servo_(servo),
-      plant_(plant),
-      sim_model_(loadRobotModel(urdf_path, RobotModelOptions{{"l_foot", "r_foot"}, locked_joints})),
-      dt_(1.0 / scene.physics_rate_hz),
-      rng_(noise.noise_seed),
-      impl_(std::make_unique<Impl>()) {
+    : SimWorldBase(urdf_path, scene, noise, servo, locked_joints, plant), impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
-  w.left_foot_body = sim_model_.bodyIndex("l_foot");
-  w.right_foot_body = sim_model_.bodyIndex("r_foot");
-  w.left_sole_frame = sim_model_.requireFrame("l_sole");
-  w.right_sole_frame = sim_model_.requireFrame("r_sole");
-  w.left_sensor_frame = sim_model_.requireFrame("LeftFootForceSensor");
-  w.right_sensor_frame = sim_model_.requireFrame("RightFootForceSensor");
-  w.imu_frame = sim_model_.requireFrame("imu");
-  if (w.left_foot_body < 0 || w.right_foot_body < 0)
-    throw std::runtime_error(urdf_path + ": missing foot links 'l_foot'/'r_foot' below the ankle sensors");
   for (const auto& b : sim_model_.bodies)
     if (!(b.mass_kg > 0.0) || !std::isfinite(b.mass_kg))
       throw std::runtime_error(urdf_path + ": link '" + b.name + "': expected a positive mass");
-
-  MjcfPlant mjcf_plant;
-  mjcf_plant.servo_stiffness_per_effort_1_rad = scene_.mujoco_servo_stiffness;
-  mjcf_plant.servo_ratio_1_s = realistic() ? plant_.servo.servo_position_gain_1_s : servo_.servo_position_gain / dt_;
-  if (realistic() && plant_.servo.servo_law == ServoLaw::kTorquePd) {
-    // The realistic plant's torque-level PD (ServoModel.h): K = effort / saturation error, D = K T_d,
-    // as MuJoCo's position actuator (spring) and the joint's damping (implicit).
-    mjcf_plant.servo_stiffness_per_effort_1_rad = 1.0 / plant_.servo.pd_saturation_error_rad;
-    mjcf_plant.servo_ratio_1_s = 1.0 / plant_.servo.pd_damping_time_s;
-  }
-  if (realistic() && plant_.ankle.ankle_flexibility) mjcf_plant.bush = &plant_.ankle;
-  mjcf_ = buildMjcf(sim_model_, scene_, mjcf_plant, dt_);
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* file = "stairlab.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(mjcf_.size())) != 0)
-    throw std::runtime_error(urdf_path + ": cannot hold the generated MJCF in MuJoCo's virtual file system");
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], mjcf_.data(), mjcf_.size());
-  char error[1000] = "";
-  w.m = mj_loadXML(file, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (w.m == nullptr) throw std::runtime_error(urdf_path + ": MuJoCo refused the generated model: " + error);
+  mjcf_ = buildMjcf(sim_model_, scene_, mjcfPlant(scene_, plant_, servo_, dt_), dt_);
+  w.m = compileMjcf(mjcf_, urdf_path);
   w.d = mj_makeData(w.m);
-
-  const int num_bodies = static_cast<int>(sim_model_.bodies.size());
-  w.sim_body_of.assign(w.m->nbody, -1);
-  for (int b = 0; b < num_bodies; ++b) {
-    const int id = mj_name2id(w.m, mjOBJ_BODY, sim_model_.bodies[b].name.c_str());
-    w.body_id.push_back(id);
-    w.sim_body_of[id] = b;
-  }
-  for (const auto& joint : sim_model_.joints) {
-    const int id = mj_name2id(w.m, mjOBJ_JOINT, joint.name.c_str());
-    w.joint_qpos.push_back(w.m->jnt_qposadr[id]);
-    w.joint_dof.push_back(w.m->jnt_dofadr[id]);
-    w.actuator.push_back(mj_name2id(w.m, mjOBJ_ACTUATOR, joint.name.c_str()));
-  }
-  auto sensorAdr = [&](const char* name) { return w.m->sensor_adr[mj_name2id(w.m, mjOBJ_SENSOR, name)]; };
-  w.left_force_adr = sensorAdr("LeftFootForceSensor_force");
-  w.left_torque_adr = sensorAdr("LeftFootForceSensor_torque");
-  w.right_force_adr = sensorAdr("RightFootForceSensor_force");
-  w.right_torque_adr = sensorAdr("RightFootForceSensor_torque");
-  w.gyro_adr = sensorAdr("imu_gyro");
-  w.accel_adr = sensorAdr("imu_accel");
-
-  sensors_.joint_positions_rad = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  sensors_.joint_velocities_rad_s = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  truth_.joint_torques_nm = Eigen::VectorXd::Zero(sim_model_.numJoints());
-  if (mjcf_plant.bush != nullptr) {
-    w.has_bush = true;
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < 3; ++i) {
-        const std::string name = std::string(side == 0 ? "l_foot" : "r_foot") + "_bush_" + std::to_string(i);
-        const int id = mj_name2id(w.m, mjOBJ_JOINT, name.c_str());
-        w.bush_qpos[side][i] = w.m->jnt_qposadr[id];
-        w.bush_dof[side][i] = w.m->jnt_dofadr[id];
-      }
-  }
-  if (realistic()) {
-    const int n = sim_model_.numJoints();
-    w.commanded_targets = Eigen::VectorXd::Zero(n);
-    w.target_delay.start(plant_.servo.command_latency_s, dt_, Eigen::VectorXd::Zero(n));
-    w.fresh = sensors_;
-    w.sensor_chain.start(plant_.sensors, dt_, sensors_, rng_);
-  }
+  w.findIds(sim_model_, flexibleAnkles());
   reset(Configuration(sim_model_));
 }
 
@@ -282,90 +248,45 @@ void MujocoWorld::setConfiguration(const Configuration& q) {
   mj_forward(w.m, w.d);
 }
 
-void MujocoWorld::reset(const Configuration& q) {
-  Impl& w = *impl_;
-  mj_resetData(w.m, w.d);
-  setJointTargets(q.joints_rad);
-  if (realistic()) {
-    w.target_delay.fill(w.commanded_targets);
-    for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = w.commanded_targets[j];
-    w.sensor_chain.restart();
-  }
-  setConfiguration(q);
-  time_s_ = 0.0;
-  w.diverged = false;
-  refresh();
+// MuJoCo's state back to the model's defaults (the configuration and the targets follow).
+void MujocoWorld::restartEngine() {
+  mj_resetData(impl_->m, impl_->d);
+  impl_->diverged = false;
 }
 
-void MujocoWorld::setJointTargets(const Eigen::VectorXd& targets_rad) {
+void MujocoWorld::applyServoTargets(const Eigen::VectorXd& targets_rad) {
   Impl& w = *impl_;
-  if (realistic()) {
-    clampToJointLimits(sim_model_, targets_rad, w.commanded_targets);
-    return;
-  }
-  for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    const auto& joint = sim_model_.joints[j];
-    w.d->ctrl[w.actuator[j]] = std::clamp(targets_rad[j], joint.lower_rad, joint.upper_rad);
-  }
+  for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = targets_rad[j];
 }
 
-void MujocoWorld::setPushes(const std::vector<Push>& pushes) {
-  push_bodies_ = pushBodies(sim_model_, pushes);
-  pushes_ = pushes;
-}
-
-void MujocoWorld::step() {
+void MujocoWorld::advance() {
   Impl& w = *impl_;
-  if (realistic()) {
-    // The servos get the targets commanded command_latency_s ago (whole physics steps).
-    const Eigen::VectorXd& delayed = w.target_delay.push(w.commanded_targets);
-    for (int j = 0; j < sim_model_.numJoints(); ++j) w.d->ctrl[w.actuator[j]] = delayed[j];
-  }
   mju_zero(w.d->xfrc_applied, 6 * w.m->nbody);
-  for (size_t i = 0; i < pushes_.size(); ++i) {
-    const Push& p = pushes_[i];
-    if (!p.activeAt(time_s_)) continue;
-    mjtNum* f = w.d->xfrc_applied + 6 * w.body_id[push_bodies_[i]];
+  forEachActivePush([&](const Push& p, int b) {
+    mjtNum* f = w.d->xfrc_applied + 6 * w.body_id[b];
     f[0] += p.force_x_n;
     f[1] += p.force_y_n;
     f[2] += p.force_z_n;
-  }
+  });
   const int bad_before = w.d->warning[mjWARN_BADQACC].number;
   mj_step(w.m, w.d);
   // MuJoCo resets the state of a diverged simulation; the run reports it as a divergence instead.
   if (w.d->warning[mjWARN_BADQACC].number != bad_before) w.diverged = true;
-  time_s_ += dt_;
-  refresh();
 }
 
 // As BulletWorld's: the foot's rotation from its rest pose on the ankle, as a rotation vector.
-Eigen::Vector3d MujocoWorld::calibratedGyroBias(double reading_period_s) const {
-  if (!realistic()) return Eigen::Vector3d::Zero();
-  return impl_->sensor_chain.gyroCalibration(noise_.noise_seed, reading_period_s);
-}
-
 Eigen::Vector3d MujocoWorld::ankleDeflection(bool left) const {
-  if (!impl_->has_bush) return Eigen::Vector3d::Zero();
-  const int foot = left ? impl_->left_foot_body : impl_->right_foot_body;
-  const auto& body = sim_model_.bodies[foot];
-  const Eigen::Matrix3d R_rest = bodyPose(body.parent).linear() * body.X_parent_body.linear();
-  const Eigen::AngleAxisd relative(R_rest.transpose() * bodyPose(foot).linear());
-  return relative.angle() * relative.axis();
+  if (!flexibleAnkles()) return Eigen::Vector3d::Zero();
+  return footRotationFromRest(frames_.footBody(left));
 }
 
 // The hinges' spring and damper torques, −K θ − D θ̇ per axis, as MuJoCo applied them.
 Eigen::Vector3d MujocoWorld::ankleBushTorque(bool left) const {
-  if (!impl_->has_bush) return Eigen::Vector3d::Zero();
+  if (!flexibleAnkles()) return Eigen::Vector3d::Zero();
   const int side = left ? 0 : 1;
   Eigen::Vector3d torque;
   for (int i = 0; i < 3; ++i) torque[i] = impl_->d->qfrc_passive[impl_->bush_dof[side][i]];
   return torque;
-}
-
-Configuration MujocoWorld::configuration() const {
-  Configuration q(sim_model_);
-  readConfiguration(q);
-  return q;
 }
 
 void MujocoWorld::readConfiguration(Configuration& q) const {
@@ -396,7 +317,16 @@ Eigen::Vector3d MujocoWorld::engineCom_W() const {
 
 void MujocoWorld::refresh() {
   refreshTruth();
-  refreshSensors();
+  if (realistic()) {
+    readSensors(fresh_);
+    publishRealisticReadings();
+    return;
+  }
+  readSensors(sensors_);
+  publishIdealReadings();
+  // The ideal plant's accelerometer at time 0 reads gravity without its noise (as it always has:
+  // the stored ideal-plant runs with simulation.accelerometer_noise_m_s2 depend on it).
+  if (time_s_ <= 0.0) sensors_.imu_linear_acceleration = restingImuAcceleration();
 }
 
 // Contacts, sensors and accelerations after mj_step are those of the step's start (its
@@ -412,14 +342,9 @@ void MujocoWorld::refreshTruth() {
   truth_.base_velocity_W = Eigen::Vector3d(d->qvel[0], d->qvel[1], d->qvel[2]);
   truth_.base_angular_velocity_W = X_W_root.linear() * Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
 
-  const Eigen::Vector3d lsole = (bodyPose(sim_model_.frames[w.left_sole_frame].body) *
-                                 sim_model_.frames[w.left_sole_frame].X_body_frame).translation();
-  const Eigen::Vector3d rsole = (bodyPose(sim_model_.frames[w.right_sole_frame].body) *
-                                 sim_model_.frames[w.right_sole_frame].X_body_frame).translation();
-  truth_.left_contact_wrench_W.setZero();
-  truth_.right_contact_wrench_W.setZero();
-  truth_.left_contact_points = truth_.right_contact_points = 0;
-  truth_.non_foot_contact.clear();
+  const Eigen::Vector3d left_sole_W = framePose(frames_.left_sole_frame).translation();
+  const Eigen::Vector3d right_sole_W = framePose(frames_.right_sole_frame).translation();
+  clearContacts(truth_);
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     const int body1 = w.sim_body_of[m->geom_bodyid[c.geom1]];
@@ -434,17 +359,8 @@ void MujocoWorld::refreshTruth() {
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(c.frame);
     Eigen::Vector3d force = frame.transpose() * Eigen::Vector3d(f[0], f[1], f[2]);
     if (!robot_is_2) force = -force;
-    const Eigen::Vector3d point(c.pos[0], c.pos[1], c.pos[2]);
-    if (sim_body == w.left_foot_body || sim_body == w.right_foot_body) {
-      const bool left = sim_body == w.left_foot_body;
-      Vector6d& wrench = left ? truth_.left_contact_wrench_W : truth_.right_contact_wrench_W;
-      wrench.head<3>() += (point - (left ? lsole : rsole)).cross(force);
-      wrench.tail<3>() += force;
-      (left ? truth_.left_contact_points : truth_.right_contact_points)++;
-    } else if (force.norm() > 0.0 && truth_.non_foot_contact.empty()) {
-      truth_.non_foot_contact = sim_model_.bodies[sim_body].name;
-      truth_.non_foot_contact_point_W = point;
-    }
+    addContact(truth_, sim_model_, frames_, left_sole_W, right_sole_W, sim_body, Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]),
+               force);
   }
   // The servo's torque is its spring (the actuator) plus its damper (the joint's damping).
   for (int j = 0; j < sim_model_.numJoints(); ++j)
@@ -460,8 +376,8 @@ void MujocoWorld::refreshTruth() {
 Vector6d MujocoWorld::ankleReading(bool left) const {
   const Impl& w = *impl_;
   const mjData* d = w.d;
-  const int foot_body = left ? w.left_foot_body : w.right_foot_body;
-  const int sensor_frame = left ? w.left_sensor_frame : w.right_sensor_frame;
+  const int foot_body = frames_.footBody(left);
+  const int sensor_frame = frames_.sensorFrame(left);
   const int force_adr = left ? w.left_force_adr : w.right_force_adr;
   const int torque_adr = left ? w.left_torque_adr : w.right_torque_adr;
   const auto& foot = sim_model_.bodies[foot_body];
@@ -483,63 +399,27 @@ Vector6d MujocoWorld::ankleReading(bool left) const {
   return wrench;
 }
 
-void MujocoWorld::refreshSensors() {
-  if (realistic()) refreshRealisticSensors();
-  else refreshIdealSensors();
+// Gravity's proper acceleration in the IMU frame: what the accelerometer reads at rest.
+Eigen::Vector3d MujocoWorld::restingImuAcceleration() const {
+  return framePose(frames_.imu_frame).linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2);
 }
 
-void MujocoWorld::refreshIdealSensors() {
-  Impl& w = *impl_;
+// Encoders, ankle sensors (ankleReading) and MuJoCo's gyro and accelerometer at the IMU site; at
+// time 0, before any step, the accelerometer reads the robot at rest.
+void MujocoWorld::readSensors(SensorReadings& r) const {
+  const Impl& w = *impl_;
   const mjData* d = w.d;
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  auto noisy = [&](double sigma) { return sigma > 0.0 ? sigma * gauss(rng_) : 0.0; };
-  for (int j = 0; j < sim_model_.numJoints(); ++j) {
-    sensors_.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]] + noisy(noise_.encoder_noise_rad);
-    sensors_.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
-  }
-  sensors_.left_ankle_wrench = ankleReading(true);
-  sensors_.right_ankle_wrench = ankleReading(false);
-  for (Vector6d* wrench : {&sensors_.left_ankle_wrench, &sensors_.right_ankle_wrench})
-    for (int i = 0; i < 3; ++i) {
-      (*wrench)[i] += noisy(noise_.torque_noise_nm);
-      (*wrench)[3 + i] += noisy(noise_.force_noise_n);
-    }
-  const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
-  for (int i = 0; i < 3; ++i) {
-    sensors_.imu_angular_velocity[i] = d->sensordata[w.gyro_adr + i] + noisy(noise_.gyro_noise_rad_s);
-    sensors_.imu_linear_acceleration[i] = d->sensordata[w.accel_adr + i] + noisy(noise_.accelerometer_noise_m_s2);
-  }
-  if (time_s_ <= 0.0) sensors_.imu_linear_acceleration = X_W_imu.linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2);
-  Eigen::Quaterniond orientation(X_W_imu.linear());
-  if (noise_.imu_orientation_noise_rad > 0.0) {
-    const Eigen::Vector3d e(noisy(noise_.imu_orientation_noise_rad), noisy(noise_.imu_orientation_noise_rad),
-                            noisy(noise_.imu_orientation_noise_rad));
-    if (e.norm() > 0) orientation = Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized())) * orientation;
-  }
-  sensors_.imu_orientation_W = orientation;
-  sensors_.time_s = time_s_;
-}
-
-// The realistic plant's sensors, with BulletWorld's pipeline and the shared models of
-// runner/config/SensorModel.h: F/T and accelerometer low-passes (lowPassWeight), per-run offsets,
-// white noise drawn per reading time (gaussianAt), then sensor_latency_s in a ring of physics steps.
-void MujocoWorld::refreshRealisticSensors() {
-  Impl& w = *impl_;
-  const mjData* d = w.d;
-  SensorReadings& r = w.fresh;
   for (int j = 0; j < sim_model_.numJoints(); ++j) {
     r.joint_positions_rad[j] = d->qpos[w.joint_qpos[j]];
     r.joint_velocities_rad_s[j] = d->qvel[w.joint_dof[j]];
   }
   r.left_ankle_wrench = ankleReading(true);
   r.right_ankle_wrench = ankleReading(false);
-  const Eigen::Isometry3d X_W_imu = bodyPose(0) * sim_model_.frames[w.imu_frame].X_body_frame;
-  r.imu_linear_acceleration =
-      time_s_ <= 0.0 ? Eigen::Vector3d(X_W_imu.linear().transpose() * Eigen::Vector3d(0, 0, kGravity_mps2))
-                     : Eigen::Vector3d(d->sensordata[w.accel_adr], d->sensordata[w.accel_adr + 1], d->sensordata[w.accel_adr + 2]);
+  r.imu_linear_acceleration = time_s_ <= 0.0 ? restingImuAcceleration()
+                                             : Eigen::Vector3d(d->sensordata[w.accel_adr], d->sensordata[w.accel_adr + 1],
+                                                               d->sensordata[w.accel_adr + 2]);
   r.imu_angular_velocity = Eigen::Vector3d(d->sensordata[w.gyro_adr], d->sensordata[w.gyro_adr + 1], d->sensordata[w.gyro_adr + 2]);
-  r.imu_orientation_W = Eigen::Quaterniond(X_W_imu.linear());
-  sensors_ = w.sensor_chain.update(r, time_s_, noise_);
+  r.imu_orientation_W = Eigen::Quaterniond(framePose(frames_.imu_frame).linear());
 }
 
 }  // namespace stairlab

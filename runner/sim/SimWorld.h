@@ -1,7 +1,8 @@
 // The simulated world as the closed loop, the stand and the metrics see it, whatever engine runs
 // it (`scene.engine`: Bullet or MuJoCo): HRP-4 position-controlled on a scene, the sensors its
 // controller has (encoders, IMU, 6-axis ankle force sensors) and, apart, the ground truth used
-// only for metrics. Each engine's implementation is the only file that includes that engine.
+// only for metrics. Each engine's implementation is the only file that includes that engine; what
+// the two share is written once in SimWorldBase.h.
 #pragma once
 
 #include <algorithm>
@@ -103,12 +104,6 @@ class SimWorld {
   virtual double engineMass_kg() const = 0;
   virtual Eigen::Vector3d engineCom_W() const = 0;
 };
-
-// Shared by the engines. The body index in `sim_model` of each push's link; throws
-// std::invalid_argument naming a link that is not a body.
-std::vector<int> pushBodies(const RobotModel& sim_model, const std::vector<Push>& pushes);
-// `targets_rad` clamped to the joints' limits, into `out` (sized to the joints). Allocates nothing.
-void clampToJointLimits(const RobotModel& sim_model, const Eigen::VectorXd& targets_rad, Eigen::VectorXd& out);
 
 // The world of `scene.engine` ("bullet" or "mujoco"), with the arguments of BulletWorld's
 // constructor. Throws std::invalid_argument for another engine name.

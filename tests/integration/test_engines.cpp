@@ -1,10 +1,14 @@
 // The engine-neutral claims, checked on both engines (scene.engine: bullet, mujoco): the standing
 // robot's force balance, the ankle sensors against the contact truth, the engine's forward
 // kinematics, mass and CoM against the controller's model, the paper staircase climbed with the
-// paper's tuning; and a sweep over scene.engine storing both in one database.
+// paper's tuning, the shared parts of SimWorldBase (ideal sensor noise, scene geometry) giving the
+// same in both; and a sweep over scene.engine storing both in one database.
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -15,7 +19,9 @@
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/HalfSitting.h"
 #include "runner/sim/ClosedLoop.h"
+#include "runner/sim/IdealSensors.h"
 #include "runner/sim/MujocoWorld.h"
+#include "runner/sim/SceneGeometry.h"
 #include "runner/config/ServoModel.h"
 #include "runner/sim/SimWorld.h"
 #include "runner/sim/Stand.h"
@@ -170,6 +176,79 @@ TEST_P(Engines, SameExperimentGivesBitIdenticalMetrics) {
   EXPECT_EQ(a.foot_slip_max_m, b.foot_slip_max_m);
 }
 
+// The ideal plant's sensor noise is IdealSensors.h's in either engine, drawn in its order from the
+// seed: a world with every simulation.*_noise_* channel on and one without, driven alike (without a
+// controller the noise never reaches the physics), differ by exactly what addIdealSensorNoise
+// draws from a generator of the same seed, one reading per refresh (construction, reset, each
+// step). Compared after each step (MuJoCo's ideal accelerometer reads gravity without noise at
+// time 0). Tolerance 1e-9: the rounding of (x + n) − x, against noise of 1e-3 and more.
+TEST_P(Engines, IdealSensorNoiseIsTheSharedSequence) {
+  PlantConfig ideal;
+  ideal.model = PlantModel::kIdeal;
+  SensorNoiseConfig noise;
+  noise.encoder_noise_rad = 0.001;
+  noise.force_noise_n = 2.0;
+  noise.torque_noise_nm = 0.1;
+  noise.gyro_noise_rad_s = 0.01;
+  noise.accelerometer_noise_m_s2 = 0.05;
+  noise.imu_orientation_noise_rad = 0.005;
+  noise.noise_seed = 11;
+  const std::unique_ptr<SimWorld> noisy = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()), noise, {}, {}, ideal);
+  const std::unique_ptr<SimWorld> clean = makeSimWorld(defaultUrdfPath(), flatScene(GetParam()), {}, {}, {}, ideal);
+  const RobotModel model = loadRobotModel(defaultUrdfPath());
+  const Configuration q0 = halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath()));
+
+  std::mt19937 rng(noise.noise_seed);
+  SensorReadings expected;  // the noise alone: added to a zero reading
+  auto drawReading = [&] {
+    expected = SensorReadings{};
+    expected.joint_positions_rad = Eigen::VectorXd::Zero(model.numJoints());
+    expected.joint_velocities_rad_s = Eigen::VectorXd::Zero(model.numJoints());
+    addIdealSensorNoise(noise, rng, expected);
+  };
+  drawReading();  // the constructor's reset
+  noisy->reset(q0);
+  clean->reset(q0);
+  drawReading();
+  constexpr double kTolerance = 1e-9;
+  for (int k = 0; k < 5; ++k) {
+    for (SimWorld* world : {noisy.get(), clean.get()}) {
+      world->setJointTargets(q0.joints_rad);
+      world->step();
+    }
+    drawReading();
+    const SensorReadings& a = noisy->sensors();
+    const SensorReadings& b = clean->sensors();
+    ASSERT_GT(expected.joint_positions_rad.cwiseAbs().minCoeff(), 0.0);
+    EXPECT_LT((a.joint_positions_rad - b.joint_positions_rad - expected.joint_positions_rad).cwiseAbs().maxCoeff(), kTolerance);
+    EXPECT_EQ(a.joint_velocities_rad_s, b.joint_velocities_rad_s);
+    EXPECT_LT((a.left_ankle_wrench - b.left_ankle_wrench - expected.left_ankle_wrench).cwiseAbs().maxCoeff(), kTolerance);
+    EXPECT_LT((a.right_ankle_wrench - b.right_ankle_wrench - expected.right_ankle_wrench).cwiseAbs().maxCoeff(), kTolerance);
+    EXPECT_LT((a.imu_angular_velocity - b.imu_angular_velocity - expected.imu_angular_velocity).cwiseAbs().maxCoeff(), kTolerance);
+    EXPECT_LT((a.imu_linear_acceleration - b.imu_linear_acceleration - expected.imu_linear_acceleration).cwiseAbs().maxCoeff(),
+              kTolerance);
+    EXPECT_LT((a.imu_orientation_W * b.imu_orientation_W.inverse()).angularDistance(expected.imu_orientation_W), kTolerance);
+    EXPECT_EQ(a.time_s, b.time_s);
+  }
+}
+
+// Both engines build their world from the shared scene boxes: the robot set down at half-sitting
+// on the paper staircase's landing (SceneGeometry.h, at treadHeight) stands there, its weight on
+// its soles within 1 %, its root link within 5 mm of where it was put.
+TEST_P(Engines, StandsOnTheLandingOfTheSharedStaircase) {
+  SceneConfig scene;
+  scene.engine = GetParam();
+  const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), scene);
+  const RobotModel model = loadRobotModel(defaultUrdfPath());
+  Configuration q = halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath()),
+                                        riserX(scene, scene.num_steps) + 0.5 * scene.landing_length_m);
+  q.base_position_W.z() += treadHeight(scene, scene.num_steps);
+  const StandResult r = runStand(*world, q, 1.0);
+  EXPECT_NEAR(r.truth_force_ratio, 1.0, 0.01);
+  EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
+  EXPECT_LT(r.base_drift_m, 0.005);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothEngines, Engines, testing::Values("bullet", "mujoco"),
                          [](const testing::TestParamInfo<std::string>& info) { return info.param; });
 
@@ -189,6 +268,45 @@ TEST(MujocoWorld, GeneratedModelHasFreeRootServosAndSensorSites) {
   size_t boxes = 0;
   for (size_t at = 0; (at = xml.find("contype=\"0\" conaffinity=\"1\"", at)) != std::string::npos; ++at) ++boxes;
   EXPECT_EQ(boxes, 1u + static_cast<size_t>(SceneConfig{}.num_steps));
+}
+
+// The scene's boxes are the staircase the plan and the metrics assume (stabilizer/FootstepPlan.h):
+// across the stairs and beyond, the top of the highest box under x is surfaceHeightAt(x); a zero
+// rise leaves the ground slab alone; the MJCF holds each box at its size and centre.
+TEST(SceneGeometry, BoxesAreTheStaircaseOfThePlan) {
+  const SceneConfig scene;
+  const std::vector<SceneBox> boxes = sceneBoxes(scene);
+  ASSERT_EQ(boxes.size(), 1u + static_cast<size_t>(scene.num_steps));
+  EXPECT_DOUBLE_EQ(boxes[0].centre_W.z() + boxes[0].half_extents_m.z(), 0.0);
+  for (double x = -1.0; x < 3.0; x += 0.013) {
+    double top = -1.0;
+    for (const SceneBox& b : boxes)
+      if (std::abs(x - b.centre_W.x()) < b.half_extents_m.x()) top = std::max(top, b.centre_W.z() + b.half_extents_m.z());
+    EXPECT_NEAR(top, surfaceHeightAt(scene, x), 1e-12) << "x = " << x;
+  }
+  for (int k = 1; k <= scene.num_steps; ++k) {
+    EXPECT_NEAR(boxes[k].centre_W.x() - boxes[k].half_extents_m.x(), riserX(scene, k), 1e-12) << k;
+    EXPECT_NEAR(boxes[k].centre_W.z() - boxes[k].half_extents_m.z(), 0.0, 1e-12) << k;  // from the ground up
+    EXPECT_DOUBLE_EQ(2.0 * boxes[k].half_extents_m.y(), scene.step_width_m);
+  }
+  SceneConfig flat = scene;
+  flat.step_height_m = 0.0;
+  EXPECT_EQ(sceneBoxes(flat).size(), 1u);
+
+  const MujocoWorld world(defaultUrdfPath(), scene);
+  auto text = [](const Eigen::Vector3d& v) {  // shortest round-trip text, as the MJCF writes numbers
+    std::string out;
+    for (int i = 0; i < 3; ++i) {
+      char buffer[32];
+      if (i > 0) out += ' ';
+      out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, v[i]).ptr);
+    }
+    return out;
+  };
+  for (const SceneBox& b : boxes) {
+    const std::string geom = "size=\"" + text(b.half_extents_m) + "\" pos=\"" + text(b.centre_W) + "\"";
+    EXPECT_NE(world.mjcf().find(geom), std::string::npos) << geom;
+  }
 }
 
 // A push on the root moves the robot the same way in both engines' frame conventions: the CoM
