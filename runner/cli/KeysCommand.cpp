@@ -10,6 +10,8 @@
 #include "runner/common/ExitCode.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
+#include "runner/sweep/SweepSpec.h"
+#include "runner/tune/TuneSpec.h"
 
 namespace stairlab {
 namespace {
@@ -18,10 +20,9 @@ struct KeyRow {
   std::string key, type, unit, domain, default_value, doc;
 };
 
-std::vector<KeyRow> keyRows() {
-  ExperimentConfig defaults;
-  std::vector<KeyRow> rows;
-  visitLeaves(defaults, "", [&](const std::string& key, const auto& value, const FieldInfo& info) {
+template <class Config>
+void addRows(Config& defaults, const std::string& prefix, std::vector<KeyRow>& rows) {
+  visitLeaves(defaults, prefix, [&](const std::string& key, const auto& value, const FieldInfo& info) {
     using T = std::decay_t<decltype(value)>;
     std::string domain = describeDomain(info.domain);
     if constexpr (NamedEnum<T>) domain = yaml_detail::expectedForm<T>().substr(std::string("one of ").size());
@@ -31,6 +32,17 @@ std::vector<KeyRow> keyRows() {
       shown = shown.substr(root.size());
     rows.push_back({key, fieldTypeName<T>(), info.unit, domain, shown, info.doc});
   });
+}
+
+// The parameters of a run, then the sections of `stairlab sweep` and `stairlab tune`.
+std::vector<KeyRow> keyRows() {
+  std::vector<KeyRow> rows;
+  ExperimentConfig experiment;
+  addRows(experiment, "", rows);
+  SweepSection sweep;
+  addRows(sweep, "sweep", rows);
+  TuneSection tune;
+  addRows(tune, "tune", rows);
   return rows;
 }
 

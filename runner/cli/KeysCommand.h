@@ -1,5 +1,6 @@
 // `stairlab keys`: every experiment key with its type, unit, domain, default and doc, read from the
-// config field lists (docs/keys.md's tables are its --markdown output).
+// config field lists, then the keys of the `sweep:` and `tune:` sections (SweepSection, TuneSection)
+// (docs/keys.md's tables are its --markdown output).
 #pragma once
 
 #include <string>

@@ -14,10 +14,17 @@
 
 namespace stairlab {
 
-// A leaf's value as text: numbers shortest round-trip, enums by name, lists as [a, "b c"].
+// A leaf's value as text: numbers shortest round-trip, enums by name, lists as [a, "b c"], maps
+// in YAML's flow style ({} when empty).
 template <class T>
 std::string fieldText(const T& value) {
   if constexpr (std::is_same_v<T, bool>) return value ? "true" : "false";
+  else if constexpr (std::is_same_v<T, YamlMap>) {
+    if (!value.node || value.node.IsNull() || value.node.size() == 0) return "{}";
+    YAML::Emitter emitter;
+    emitter << YAML::Flow << value.node;
+    return emitter.c_str();
+  }
   else if constexpr (std::is_integral_v<T>) return std::to_string(value);
   else if constexpr (std::is_floating_point_v<T>) return jsonNumber(value);
   else if constexpr (NamedEnum<T>) return toString(value);
@@ -28,10 +35,11 @@ std::string fieldText(const T& value) {
   } else return value;
 }
 
-// The type name of a leaf for key tables: number, integer, bool, name, text, list.
+// The type name of a leaf for key tables: number, integer, bool, name, text, list, map.
 template <class T>
 const char* fieldTypeName() {
   if constexpr (std::is_same_v<T, bool>) return "bool";
+  else if constexpr (std::is_same_v<T, YamlMap>) return "map";
   else if constexpr (std::is_integral_v<T>) return "integer";
   else if constexpr (std::is_floating_point_v<T>) return "number";
   else if constexpr (NamedEnum<T>) return "name";

@@ -25,6 +25,13 @@ class YamlConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A key whose value is an open-ended map read by the section that owns it (sweep.parameters,
+// tune.variables, tune.objective.scenes): readYaml keeps the map as written (nothing or a map,
+// else an error), the owner checks its entries, and key tables give it one row.
+struct YamlMap {
+  YAML::Node node;  // null when absent
+};
+
 namespace yaml_detail {
 
 struct NoopVisitor {
@@ -84,6 +91,7 @@ std::string expectedForm() {
     const std::string names = enumNames<T>();
     return names.empty() ? "a name such as '" + std::string(toString(T{})) + "'" : "one of " + names;
   } else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings such as [a, b]";
+  else if constexpr (std::is_same_v<T, YamlMap>) return "a map";
   else return "a string";
 }
 
@@ -101,7 +109,11 @@ template <class T>
 // Parses one leaf field of type T from `node`; `key` is the full dotted key for messages.
 template <class T>
 void parseScalar(const YAML::Node& node, T& out, const std::string& source, const std::string& key) {
-  if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+  if constexpr (std::is_same_v<T, YamlMap>) {
+    if (node.IsNull()) out.node = YAML::Node();
+    else if (node.IsMap()) out.node = YAML::Clone(node);
+    else failParse<T>(node, source, key);
+  } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
     if (!node.IsSequence()) failParse<T>(node, source, key);
     std::vector<std::string> items;
     for (const auto& item : node) {

@@ -1,7 +1,6 @@
 #include "runner/sweep/SweepSpec.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "runner/experiment/ExperimentValidation.h"
+#include "runner/experiment/FieldDomains.h"
 
 #include "runner/common/Json.h"
 #include "runner/experiment/YamlConfig.h"
@@ -28,9 +28,6 @@ namespace {
 constexpr const char* kCommandLine = "command line";
 constexpr size_t kMaxValues = 100000;   // per axis
 constexpr size_t kMaxPoints = 1000000;  // per sweep, before replicates
-constexpr long long kMaxReplicates = 10000;
-const char* const kModes[] = {"grid", "zip", "random", "lhs"};
-const char* const kSectionKeys[] = {"mode", "parameters", "samples", "seed", "replicates"};
 
 [[noreturn]] void fail(const std::string& origin, const std::string& message) {
   throw YamlConfigError(origin + ": " + message);
@@ -73,17 +70,6 @@ bool parseNumber(const std::string& text, double& out) {
   char* end = nullptr;
   const double value = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size() || !std::isfinite(value)) return false;
-  out = value;
-  return true;
-}
-
-bool parseInteger(const std::string& text, long long& out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long value = std::strtoll(t.c_str(), &end, 10);
-  if (end != t.c_str() + t.size() || errno != 0) return false;
   out = value;
   return true;
 }
@@ -223,48 +209,20 @@ std::vector<std::string> axisValues(const std::string& key, const std::string& o
   return values;
 }
 
+// The section's options and who set the ones whose absence matters ("": nobody).
 struct Options {
-  std::string mode = "grid";
+  SweepSection section;
   std::string mode_origin;
-  long long samples = -1;  // unset
   std::string samples_origin;
-  uint64_t seed = 0;
-  long long replicates = 1;
 };
 
-void setOption(Options& o, const std::string& name, const std::string& text, const std::string& origin) {
-  const std::string key = "sweep." + name;
-  const std::string where = origin + ": key '" + key + "': ";
-  long long n = 0;
-  if (name == "mode") {
-    if (std::find(std::begin(kModes), std::end(kModes), trim(text)) == std::end(kModes))
-      throw YamlConfigError(where + "expected one of grid, zip, random, lhs, got '" + trim(text) + "'");
-    o.mode = trim(text);
-    o.mode_origin = origin;
-  } else if (name == "samples") {
-    if (!parseInteger(text, n) || n < 0 || n > static_cast<long long>(kMaxPoints))
-      throw YamlConfigError(where + "expected a positive integer (points of mode random or lhs), got '" + trim(text) +
-                            "'");
-    if (n == 0) throw YamlConfigError(where + "empty sweep: expected a positive integer, got 0");
-    o.samples = n;
-    o.samples_origin = origin;
-  } else if (name == "seed") {
-    const std::string t = trim(text);
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long seed = t.empty() || t.front() == '-' ? 0 : std::strtoull(t.c_str(), &end, 10);
-    if (t.empty() || t.front() == '-' || end != t.c_str() + t.size() || errno != 0)
-      throw YamlConfigError(where + "expected a non-negative integer (sampling seed), got '" + t + "'");
-    o.seed = seed;
-  } else if (name == "replicates") {
-    if (!parseInteger(text, n) || n < 1 || n > kMaxReplicates)
-      throw YamlConfigError(where + "expected an integer in [1, " + std::to_string(kMaxReplicates) + "], got '" +
-                            trim(text) + "'");
-    o.replicates = n;
-  } else {
-    throw YamlConfigError(origin + ": unknown key '" + key + "' (expected one of: " + join({std::begin(kSectionKeys),
-                          std::end(kSectionKeys)}, ", ") + ")");
-  }
+// Reads `node` (a map of sweep keys, from the file or from one command-line word) through
+// SweepSection's field list: unknown keys, types and domains, `origin` naming the source.
+void readOptions(Options& o, const YAML::Node& node, const std::string& origin) {
+  readYaml(node, o.section, origin, "sweep");
+  checkDomains(o.section, "sweep", [&](const std::string&) { return origin; });
+  if (node["mode"]) o.mode_origin = origin;
+  if (node["samples"]) o.samples_origin = origin;
 }
 
 // A sampled axis from {low: a, high: b, log: bool}.
@@ -369,9 +327,9 @@ class Expander {
     checkMode();
     prepareValidation();
     SweepSpec spec;
-    spec.mode = options_.mode;
+    spec.mode = options_.section.mode;
     spec.fixed_overrides = fixed_;
-    spec.replicates = static_cast<int>(options_.replicates);
+    spec.replicates = options_.section.replicates;
     if (spec.replicates > 1)  // each point's own simulation.seed override carries the fixed one's
       spec.fixed_overrides.erase(std::remove_if(spec.fixed_overrides.begin(), spec.fixed_overrides.end(),
                                                 [](const std::string& w) { return keyOf(w) == "simulation.seed"; }),
@@ -410,20 +368,9 @@ class Expander {
   void readSection() {
     const YAML::Node& sweep = base_.sweep;
     if (!sweep || sweep.IsNull()) return;
-    for (const auto& item : sweep) {
-      const std::string name = item.first.as<std::string>();
-      if (name == "parameters") continue;
-      if (std::find(std::begin(kSectionKeys), std::end(kSectionKeys), name) == std::end(kSectionKeys))
-        setOption(options_, name, "", source_);  // reports the unknown key
-      if (!item.second.IsScalar())
-        fail(source_, "key 'sweep." + name + "': expected a scalar, got " + yaml_detail::describeNode(item.second));
-      setOption(options_, name, item.second.Scalar(), source_);
-    }
-    const YAML::Node parameters = sweep["parameters"];
+    readOptions(options_, sweep, source_);
+    const YAML::Node& parameters = options_.section.parameters.node;
     if (!parameters || parameters.IsNull()) return;
-    if (!parameters.IsMap())
-      fail(source_, "key 'sweep.parameters': expected a map of dotted keys to values, got " +
-                        yaml_detail::describeNode(parameters));
     for (const auto& item : parameters) {
       const std::string key = item.first.as<std::string>();
       requireKnown(key, source_);
@@ -461,7 +408,7 @@ class Expander {
       const size_t equals = word.find('=');
       const std::string key = keyOf(word);
       if (equals != std::string::npos && key.rfind("sweep.", 0) == 0) {
-        setOption(options_, key.substr(6), word.substr(equals + 1), kCommandLine);
+        readOptionWord(key, word.substr(equals + 1));
         continue;
       }
       const auto drop_fixed = [&] {
@@ -484,31 +431,46 @@ class Expander {
     }
   }
 
+  // "sweep.mode=zip": the value parsed as a YAML scalar, like an override, then read as the section's.
+  void readOptionWord(const std::string& key, const std::string& text) {
+    const std::string name = key.substr(6);
+    if (name == "parameters")
+      fail(kCommandLine, "key 'sweep.parameters': expected axes as words key=values (stabilizer.dcm.kp=1,3,5)");
+    YAML::Node node(YAML::NodeType::Map);
+    try {
+      node[name] = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      fail(kCommandLine, "key '" + key + "': malformed value '" + text + "' (" + e.msg + ")");
+    }
+    readOptions(options_, node, kCommandLine);
+  }
+
   std::string modeOrigin() const { return options_.mode_origin.empty() ? source_ : options_.mode_origin; }
 
   void checkMode() const {
-    const bool sampling = options_.mode == "random" || options_.mode == "lhs";
+    const std::string& mode = options_.section.mode;
+    const bool given = !options_.samples_origin.empty();
+    if (given && options_.section.samples == 0)
+      fail(options_.samples_origin, "key 'sweep.samples': empty sweep: expected a positive integer, got 0");
+    const bool sampling = mode == "random" || mode == "lhs";
     if (!sampling) {
       for (const auto& a : axes_)
         if (a.sampled)
-          fail(a.origin, parameterLabel(a.key) + ": {low, high} needs mode random or lhs (mode is " + options_.mode +
+          fail(a.origin, parameterLabel(a.key) + ": {low, high} needs mode random or lhs (mode is " + mode +
                              "): expected a list, range(start, stop, step), linspace(start, stop, n) or "
                              "logspace(a, b, n)");
-      if (options_.samples >= 0)
-        fail(options_.samples_origin, "key 'sweep.samples': expected only with mode random or lhs (mode is " +
-                                          options_.mode + ")");
+      if (given)
+        fail(options_.samples_origin, "key 'sweep.samples': expected only with mode random or lhs (mode is " + mode + ")");
       return;
     }
-    if (options_.samples < 0)
-      fail(modeOrigin(), "key 'sweep.samples': expected a positive integer for mode " + options_.mode + ", got nothing");
-    if (axes_.empty())
-      fail(modeOrigin(), "key 'sweep.parameters': expected at least one parameter for mode " + options_.mode);
+    if (!given) fail(modeOrigin(), "key 'sweep.samples': expected a positive integer for mode " + mode + ", got nothing");
+    if (axes_.empty()) fail(modeOrigin(), "key 'sweep.parameters': expected at least one parameter for mode " + mode);
   }
 
   // Calls point(values) for each design point in order, values[d] being axis d's value text.
   template <class F>
   void forEachDesign(F&& point) const {
-    const std::string& mode = options_.mode;
+    const std::string& mode = options_.section.mode;
     std::vector<std::string> values(axes_.size());
     if (mode == "grid") {
       size_t total = 1;
@@ -537,8 +499,8 @@ class Expander {
         point(values);
       }
     } else {
-      std::mt19937_64 rng(options_.seed);
-      const auto n = static_cast<size_t>(options_.samples);
+      std::mt19937_64 rng(options_.section.seed);
+      const auto n = static_cast<size_t>(options_.section.samples);
       std::vector<std::vector<size_t>> strata(axes_.size());
       if (mode == "lhs")
         for (auto& perm : strata) {
@@ -595,7 +557,7 @@ class Expander {
       }
       setters_.push_back(std::move(setters));
     }
-    if (options_.replicates > 1)
+    if (options_.section.replicates > 1)
       for (const auto& a : axes_)
         if (a.key == "simulation.seed")
           fail(a.origin, parameterLabel(a.key) +

@@ -2,7 +2,8 @@
 // runs of a parameter sweep (Hydra-style). Points are deterministic: the same inputs give the same
 // runs, with the same override text, so identical points hash to identical configs.
 //
-// Section format (every key optional):
+// Section format (every key optional; the fixed keys are SweepSection's field list below, shown by
+// `stairlab keys sweep.`):
 //   sweep:
 //     mode: grid              # grid (default) | zip | random | lhs
 //     parameters:             # dotted experiment keys (experimentKeys()), in axis order
@@ -49,7 +50,8 @@
 //   - a value with a comma, a range/linspace/logspace call, or a [list] is an axis; it replaces a
 //     section axis of the same key in place, or is appended as a new axis;
 //   - any other value is a fixed override applied to every run, and removes an axis of that key;
-//   - sweep.mode, sweep.samples, sweep.seed and sweep.replicates set the section's options.
+//   - sweep.mode, sweep.samples, sweep.seed and sweep.replicates set the section's options (read
+//     through SweepSection's field list like the file's, "command line" naming them in errors).
 //   List-of-strings keys (robot.locked_joints) take their value as one fixed override.
 //
 // Validation: every error is one line "SOURCE: ..." naming the experiment file (section problems)
@@ -61,13 +63,45 @@
 // fixed simulation.seed word is dropped from fixed_overrides: every point's seed override carries it.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/experiment/YamlConfig.h"
+#include "stabilizer/FieldInfo.h"
 
 namespace stairlab {
+
+// The `sweep:` section's keys. Its field list is the section's only description: expandSweep reads
+// the file's section and the command line's sweep.* words through it (unknown keys, types and
+// domains as for every experiment key), and `stairlab keys` prints it. `parameters` stays an open
+// map (dotted experiment key -> axis), checked entry by entry by expandSweep. These keys are no
+// parameters of a run: they are not in resolved configs or hashes.
+struct SweepSection {
+  std::string mode = "grid";
+  YamlMap parameters;
+  int samples = 0;  // 0: not given (random and lhs require it, grid and zip refuse it)
+  uint64_t seed = 0;
+  int replicates = 1;
+};
+
+template <class V>
+void visitFields(SweepSection& c, V&& v) {
+  v("mode", c.mode,
+    FieldInfo{"", oneOf("grid|zip|random|lhs"),
+              "how axes make points: cartesian product, lists side by side, uniform samples, Latin hypercube"});
+  v("parameters", c.parameters,
+    FieldInfo{"", anyValue(),
+              "axes: dotted experiment key -> [values], \"range(a, b, step)\", \"linspace(a, b, n)\", "
+              "\"logspace(a, b, n)\" or {low, high, log} (random, lhs)"});
+  v("samples", c.samples,
+    FieldInfo{"1", nonNegative(1000000), "points of mode random or lhs (required there, refused by grid and zip)"});
+  v("seed", c.seed, FieldInfo{"1", anyValue(), "sampling seed of modes random and lhs"});
+  v("replicates", c.replicates,
+    FieldInfo{"1", interval(1, 10000), "runs per point; replicate r > 0 gets a seed derived from simulation.seed"});
+}
 
 struct SweepPoint {
   std::vector<std::string> overrides;  // "a.b=value", canonical text, in axis order (+ simulation.seed)

@@ -5,26 +5,42 @@
 #include <type_traits>
 
 #include "runner/common/Json.h"
+#include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
 #include "runner/config/ClosedLoopMetrics.h"
 
 namespace stairlab {
 
-const char* const kTuneAlgorithms[] = {"LN_BOBYQA", "LN_SBPLX", "LN_COBYLA", "LN_NELDERMEAD",
-                                       "GN_DIRECT_L", "GN_CRS2_LM", "G_MLSL_LDS", nullptr};
-
-bool isTuneAlgorithm(const std::string& name) {
-  for (const char* const* a = kTuneAlgorithms; *a; ++a)
-    if (name == *a) return true;
-  return false;
-}
+bool isTuneAlgorithm(const std::string& name) { return inDomain(name, oneOf(kTuneAlgorithms)); }
 
 namespace {
 
 std::string algorithmList() {
-  std::string list;
-  for (const char* const* a = kTuneAlgorithms; *a; ++a) list += (list.empty() ? "" : ", ") + std::string(*a);
+  std::string list = kTuneAlgorithms;
+  for (size_t bar; (bar = list.find('|')) != std::string::npos;) list.replace(bar, 1, ", ");
   return list;
+}
+
+// The section's field description of `key` ("budget", "objective.metric").
+FieldInfo sectionInfo(const std::string& key) {
+  TuneSection section;
+  FieldInfo found;
+  visitLeaves(section, "", [&](const std::string& k, const auto&, const FieldInfo& info) {
+    if (k == key) found = info;
+  });
+  return found;
+}
+
+// The section a spec was read from (its open maps aside), for the field list's domain checks.
+TuneSection sectionOf(const TuneSpec& spec) {
+  TuneSection section;
+  section.objective.metric = spec.objective.metric;
+  section.objective.aggregate = spec.objective.aggregate;
+  section.fall_penalty = spec.fall_penalty;
+  section.algorithm = spec.algorithm;
+  section.budget = spec.budget;
+  section.seed = spec.seed;
+  return section;
 }
 
 // The numeric (double) leaves of the config with their domains.
@@ -133,45 +149,26 @@ std::vector<TuneVariable> defaultTuneVariables() {
 }
 
 TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source, const TuneCommandLine& command_line) {
+  TuneSection section;
+  readYaml(base.tune, section, source, "tune");
   TuneSpec spec;
-  const auto applyCommandLine = [&] {
-    if (!command_line.algorithm.empty()) spec.algorithm = command_line.algorithm;
-    if (command_line.budget) spec.budget = *command_line.budget;
-  };
-  const YAML::Node& section = base.tune;
-  if (!section || section.IsNull()) {
-    spec.variables = defaultTuneVariables();
-    applyCommandLine();
-    checkTuneSpec(spec, source, command_line);
-    return spec;
-  }
-  checkKeys(section, source, "tune", {"variables", "objective", "fall_penalty", "algorithm", "budget", "seed"});
-  if (const YAML::Node vars = section["variables"]) {
-    if (!vars.IsMap() || vars.size() == 0)
-      fail(source, "tune.variables", "expected a map key -> {low, high, log}, got " + yaml_detail::describeNode(vars));
+  spec.objective.metric = section.objective.metric;
+  spec.objective.aggregate = section.objective.aggregate;
+  spec.fall_penalty = section.fall_penalty;
+  spec.algorithm = command_line.algorithm.empty() ? section.algorithm : command_line.algorithm;
+  spec.budget = command_line.budget.value_or(section.budget);
+  spec.seed = section.seed;
+  if (const YAML::Node& vars = section.variables.node; vars && !vars.IsNull()) {
+    if (vars.size() == 0) fail(source, "tune.variables", "expected a map key -> {low, high, log}, got an empty map");
     for (const auto& item : vars) spec.variables.push_back(parseVariable(item.first.as<std::string>(), item.second, source));
   } else {
     spec.variables = defaultTuneVariables();
   }
-  if (const YAML::Node obj = section["objective"]) {
-    if (!obj.IsMap()) fail(source, "tune.objective", "expected a map {metric, aggregate, scenes}, got " + yaml_detail::describeNode(obj));
-    checkKeys(obj, source, "tune.objective", {"metric", "aggregate", "scenes"});
-    readScalar(obj, "metric", spec.objective.metric, source, "tune.objective");
-    readScalar(obj, "aggregate", spec.objective.aggregate, source, "tune.objective");
-    if (const YAML::Node scenes = obj["scenes"]) {
-      if (!scenes.IsMap())
-        fail(source, "tune.objective.scenes", "expected a map key -> [values], got " + yaml_detail::describeNode(scenes));
-      for (const auto& item : scenes) {
-        const std::string key = item.first.as<std::string>();
-        spec.objective.scenes.emplace_back(key, sceneValues(key, item.second, source));
-      }
+  if (const YAML::Node& scenes = section.objective.scenes.node; scenes && !scenes.IsNull())
+    for (const auto& item : scenes) {
+      const std::string key = item.first.as<std::string>();
+      spec.objective.scenes.emplace_back(key, sceneValues(key, item.second, source));
     }
-  }
-  readScalar(section, "fall_penalty", spec.fall_penalty, source, "tune");
-  readScalar(section, "algorithm", spec.algorithm, source, "tune");
-  readScalar(section, "budget", spec.budget, source, "tune");
-  readScalar(section, "seed", spec.seed, source, "tune");
-  applyCommandLine();
   checkTuneSpec(spec, source, command_line);
   // Keys against the config's leaves.
   const std::vector<NumericLeaf> leaves = numericLeaves(base);
@@ -188,20 +185,18 @@ TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source, 
 
 void checkTuneSpec(const TuneSpec& spec, const std::string& source, const TuneCommandLine& command_line) {
   const bool algorithm_given = !command_line.algorithm.empty(), budget_given = command_line.budget.has_value();
+  // The command line's values first, naming the option; then every value against the field list.
+  if (algorithm_given && !isTuneAlgorithm(spec.algorithm))
+    failAt(true, "--algorithm", source, "tune.algorithm", "expected one of " + algorithmList() + ", got '" + spec.algorithm + "'");
+  if (const Domain budget = sectionInfo("budget").domain; budget_given && !inDomain(spec.budget, budget))
+    failAt(true, "--budget", source, "tune.budget",
+           "expected a number of evaluations in " + describeDomain(budget) + ", got " + std::to_string(spec.budget));
+  TuneSection section = sectionOf(spec);
+  checkDomains(section, "tune", [&](const std::string&) { return source; });
   const std::vector<std::string> metrics = metricNames();
   if (std::find(metrics.begin(), metrics.end(), spec.objective.metric) == metrics.end())
     fail(source, "tune.objective.metric",
          "expected a numeric run metric that is not a timing (" + joined(metrics) + "), got '" + spec.objective.metric + "'");
-  if (spec.objective.aggregate != "mean" && spec.objective.aggregate != "max")
-    fail(source, "tune.objective.aggregate", "expected mean or max, got '" + spec.objective.aggregate + "'");
-  if (!std::isfinite(spec.fall_penalty) || spec.fall_penalty < 0.0)
-    fail(source, "tune.fall_penalty", "expected a finite number >= 0, got " + jsonNumber(spec.fall_penalty));
-  if (!isTuneAlgorithm(spec.algorithm))
-    failAt(algorithm_given, "--algorithm", source, "tune.algorithm",
-           "expected one of " + algorithmList() + ", got '" + spec.algorithm + "'");
-  if (spec.budget < 1 || spec.budget > 100000)
-    failAt(budget_given, "--budget", source, "tune.budget",
-           "expected a number of evaluations in [1, 100000], got " + std::to_string(spec.budget));
   if (spec.algorithm == "LN_BOBYQA" && spec.variables.size() < 2)
     failAt(algorithm_given, "--algorithm", source, "tune.algorithm",
            "expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA needs 2 or more)");

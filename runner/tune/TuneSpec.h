@@ -2,7 +2,8 @@
 // objective (a run metric aggregated over a set of scenes, a fall's penalty), the NLopt algorithm,
 // the budget and the seed; parsed once from the experiment's `tune:` section, or the defaults.
 //
-// Section format (every key optional; absent: the defaults in parentheses):
+// Section format (every key optional; absent: the defaults in parentheses; the fixed keys are
+// TuneSection's field list below, shown by `stairlab keys tune.`):
 //   tune:
 //     variables:                       # (kp, ki, kz within kDefaultVariables, log scale)
 //       stabilizer.dcm.kp: {low: 1, high: 30, log: true}
@@ -30,8 +31,60 @@
 #include <yaml-cpp/yaml.h>
 
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/experiment/YamlConfig.h"
+#include "stabilizer/FieldInfo.h"
 
 namespace stairlab {
+
+// The algorithms accepted (NLopt names): local LN_BOBYQA (>= 2 variables), LN_SBPLX, LN_COBYLA,
+// LN_NELDERMEAD; global GN_DIRECT_L (deterministic), GN_CRS2_LM (seeded), G_MLSL_LDS (seeded
+// multi-start of LN_BOBYQA from a low-discrepancy sequence).
+constexpr const char* kTuneAlgorithms = "LN_BOBYQA|LN_SBPLX|LN_COBYLA|LN_NELDERMEAD|GN_DIRECT_L|GN_CRS2_LM|G_MLSL_LDS";
+bool isTuneAlgorithm(const std::string& name);
+
+// The `tune:` section's keys as written. Its field list is the section's only description:
+// parseTuneSpec reads the section through it (unknown keys, types and domains as for every
+// experiment key) and `stairlab keys` prints it. `variables` and `objective.scenes` stay open maps
+// (dotted experiment key -> bounds, or -> values), checked entry by entry by parseTuneSpec. These
+// keys are no parameters of a run: they are not in resolved configs or hashes.
+struct TuneObjectiveSection {
+  std::string metric = "dcm_error_rms_m";
+  std::string aggregate = "mean";
+  YamlMap scenes;
+};
+
+template <class V>
+void visitFields(TuneObjectiveSection& c, V&& v) {
+  v("metric", c.metric,
+    FieldInfo{"", anyValue(), "the run metric minimised: a numeric metric of `stairlab outputs` that is no timing"});
+  v("aggregate", c.aggregate, FieldInfo{"", oneOf("mean|max"), "how the metric of the scenes combines"});
+  v("scenes", c.scenes,
+    FieldInfo{"", anyValue(),
+              "scenes of each evaluation: experiment key -> [values] or \"range(...)\", a grid (absent: the file's scene)"});
+}
+
+struct TuneSection {
+  YamlMap variables;
+  TuneObjectiveSection objective;
+  double fall_penalty = 1.0;
+  std::string algorithm = "LN_BOBYQA";
+  int budget = 40;
+  unsigned seed = 0;
+};
+
+template <class V>
+void visitFields(TuneSection& c, V&& v) {
+  v("variables", c.variables,
+    FieldInfo{"", anyValue(),
+              "tuned keys: numeric experiment key -> {low, high, log} (absent: stabilizer.dcm.kp in [1, 30], ki in [1, 60], "
+              "kz in [0.1, 20], log scale)"});
+  v("objective", c.objective);
+  v("fall_penalty", c.fall_penalty,
+    FieldInfo{"", nonNegative(1e6), "added to a fallen run's metric, in the metric's unit"});
+  v("algorithm", c.algorithm, FieldInfo{"", oneOf(kTuneAlgorithms), "the NLopt algorithm (LN_BOBYQA needs 2 variables or more)"});
+  v("budget", c.budget, FieldInfo{"1", interval(1, 100000), "objective evaluations at most"});
+  v("seed", c.seed, FieldInfo{"1", anyValue(), "NLopt's seed, for the stochastic algorithms"});
+}
 
 struct TuneVariable {
   std::string key;  // dotted experiment key of a numeric leaf ("stabilizer.dcm.kp")
@@ -54,12 +107,6 @@ struct TuneSpec {
   int budget = 40;
   unsigned seed = 0;
 };
-
-// The algorithms accepted (NLopt names): local LN_BOBYQA (>= 2 variables), LN_SBPLX, LN_COBYLA,
-// LN_NELDERMEAD; global GN_DIRECT_L (deterministic), GN_CRS2_LM (seeded), G_MLSL_LDS (seeded
-// multi-start of LN_BOBYQA from a low-discrepancy sequence).
-extern const char* const kTuneAlgorithms[];
-bool isTuneAlgorithm(const std::string& name);
 
 // The variables tuned without a `variables:` key: kp in [1, 30], ki in [1, 60], kz in [0.1, 20], 1/s,
 // each on a log scale (the paper's 5, 20, 2 inside).

@@ -15,6 +15,8 @@
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
+#include "runner/sweep/SweepSpec.h"
+#include "runner/tune/TuneSpec.h"
 #include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
@@ -502,7 +504,16 @@ TEST(ExperimentConfig, DocKeyTablesAreTheFieldLists) {
   EXPECT_NE(doc.find(tables), std::string::npos) << "docs/keys.md: regenerate with scripts/doc_tables.py";
   size_t rows = 0;
   for (size_t at = tables.find("\n| `"); at != std::string::npos; at = tables.find("\n| `", at + 1)) ++rows;
-  EXPECT_EQ(rows + 1, experimentKeys().size());  // + scene.file
+  // Every parameter (scene.file aside), then every key of the sweep: and tune: sections.
+  size_t section_keys = 0;
+  SweepSection sweep;
+  visitLeaves(sweep, "sweep", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
+  TuneSection tune;
+  visitLeaves(tune, "tune", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
+  EXPECT_EQ(section_keys, 13u);
+  EXPECT_EQ(rows + 1, experimentKeys().size() + section_keys);  // + scene.file
+  for (const char* key : {"`sweep.*`", "| `mode` |", "| `replicates` |", "`tune.*`", "| `objective.metric` |", "| `budget` |"})
+    EXPECT_NE(tables.find(key), std::string::npos) << key;
 }
 
 }  // namespace

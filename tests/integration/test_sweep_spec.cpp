@@ -318,7 +318,30 @@ TEST(SweepSpec, UnknownParameterIsNamed) {
   EXPECT_EQ(expandError(writeExperiment(""), {"dcm.kp=1,2"}),
             "command line: unknown sweep parameter 'dcm.kp' (did you mean 'stabilizer.dcm.kp'?)");
   EXPECT_EQ(expandError(writeExperiment(""), {"sweep.sample=3"}),
-            "command line: unknown key 'sweep.sample' (expected one of: mode, parameters, samples, seed, replicates)");
+            "command line: unknown key 'sweep.sample' (expected one of: mode, parameters, replicates, samples, seed)");
+}
+
+// The section's fixed keys are SweepSection's field list: types and domains as for every experiment
+// key, from the file or from a sweep.* word.
+TEST(SweepSpec, SectionKeysAreCheckedByTheirFieldList) {
+  const std::string typed = writeExperiment("sweep:\n  samples: many\n");
+  EXPECT_EQ(expandError(typed), typed + ": key 'sweep.samples': expected an integer, got 'many'");
+  const std::string listed = writeExperiment("sweep:\n  mode: [grid]\n");
+  EXPECT_EQ(expandError(listed), listed + ": key 'sweep.mode': expected a string, got a list");
+  const std::string parameters = writeExperiment("sweep:\n  parameters: [1, 2]\n");
+  EXPECT_EQ(expandError(parameters), parameters + ": key 'sweep.parameters': expected a map, got a list");
+  EXPECT_EQ(expandError(writeExperiment(""), {"sweep.replicates=1.5"}),
+            "command line: key 'sweep.replicates': expected an integer, got '1.5'");
+  EXPECT_EQ(expandError(writeExperiment(""), {"sweep.samples=2000000"}),
+            "command line: key 'sweep.samples': expected an integer in [0, 1e+06], got 2000000");
+  EXPECT_EQ(expandError(writeExperiment(""), {"sweep.seed=-1"}),
+            "command line: key 'sweep.seed': expected a non-negative integer, got '-1'");
+  EXPECT_EQ(expandError(writeExperiment(""), {"sweep.parameters={a: 1}"}),
+            "command line: key 'sweep.parameters': expected axes as words key=values (stabilizer.dcm.kp=1,3,5)");
+  const SweepSpec seeded = expand(writeExperiment("sweep:\n  mode: random\n  samples: 2\n  parameters:\n    " + kKp +
+                                                  ": {low: 1, high: 2}\n"),
+                                  {"sweep.seed=18446744073709551615"});
+  EXPECT_EQ(seeded.points.size(), 2u);
 }
 
 TEST(SweepSpec, MalformedCallsAreRejected) {
@@ -426,7 +449,7 @@ TEST(SweepSpec, EmptySweepsAreRejected) {
 
 TEST(SweepSpec, ModeAndSamplingErrors) {
   const std::string mode = writeExperiment("sweep:\n  mode: sobol\n");
-  EXPECT_EQ(expandError(mode), mode + ": key 'sweep.mode': expected one of grid, zip, random, lhs, got 'sobol'");
+  EXPECT_EQ(expandError(mode), mode + ": key 'sweep.mode': expected 'grid', 'zip', 'random' or 'lhs', got sobol");
   const std::string no_high = writeExperiment("sweep:\n  mode: lhs\n  samples: 4\n  parameters:\n    " + kKp +
                                               ": {low: 1}\n");
   EXPECT_EQ(expandError(no_high), no_high + ": sweep parameter 'stabilizer.dcm.kp': missing 'high': expected {low: a, "
@@ -447,9 +470,8 @@ TEST(SweepSpec, ModeAndSamplingErrors) {
             interval_in_grid + ": sweep parameter 'stabilizer.dcm.kp': {low, high} needs mode random or lhs (mode is "
                                "grid): expected a list, range(start, stop, step), linspace(start, stop, n) or "
                                "logspace(a, b, n)");
-  EXPECT_EQ(expandError(writeExperiment("sweep:\n  replicates: 0\n")).find(": key 'sweep.replicates': expected an "
-                                                                           "integer in [1, 10000], got '0'") != std::string::npos,
-            true);
+  const std::string zero_replicates = writeExperiment("sweep:\n  replicates: 0\n");
+  EXPECT_EQ(expandError(zero_replicates), zero_replicates + ": key 'sweep.replicates': expected an integer in [1, 10000], got 0");
   EXPECT_EQ(expandError(writeExperiment("sweep:\n  replicates: 2\n"), {"simulation.seed=1,2"}),
             "command line: sweep parameter 'simulation.seed': expected no seed axis with sweep.replicates > 1 "
             "(replicates set simulation.seed)");

@@ -148,8 +148,8 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
   EXPECT_EQ(d.algorithm, "LN_BOBYQA");
   const std::string f = path("e.yaml");
   EXPECT_EQ(specError("tune: {budgt: 3}\n"),
-            f + ": unknown key 'tune.budgt' (expected one of: variables, objective, fall_penalty, algorithm, budget, seed)");
-  EXPECT_EQ(specError("tune: {algorithm: LN_FOO}\n").rfind(f + ": key 'tune.algorithm': expected one of LN_BOBYQA, LN_SBPLX", 0), 0u);
+            f + ": unknown key 'tune.budgt' (expected one of: algorithm, budget, fall_penalty, objective, seed, variables)");
+  EXPECT_EQ(specError("tune: {algorithm: LN_FOO}\n").rfind(f + ": key 'tune.algorithm': expected 'LN_BOBYQA', 'LN_SBPLX'", 0), 0u);
   EXPECT_EQ(specError("tune: {variables: {stabilizer.dcm.kp: {low: 0, high: 10, log: true}}, algorithm: LN_SBPLX}\n"),
             f + ": key 'tune.variables.stabilizer.dcm.kp': expected low > 0 with log: true, got 0");
   EXPECT_EQ(specError("tune: {variables: {stabilizer.dcm.kp: {low: -1, high: 10}}, algorithm: LN_SBPLX}\n").rfind(
@@ -160,10 +160,15 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
   EXPECT_EQ(specError("tune: {variables: {stabilizer.dcm.kp: {low: 1, high: 10}}}\n"),
             f + ": key 'tune.algorithm': expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA needs 2 or more)");
   EXPECT_EQ(specError("tune: {objective: {metric: wall_time_s}}\n").rfind(f + ": key 'tune.objective.metric': expected a numeric run metric that is not a timing", 0), 0u);
-  EXPECT_EQ(specError("tune: {objective: {aggregate: median}}\n"), f + ": key 'tune.objective.aggregate': expected mean or max, got 'median'");
+  EXPECT_EQ(specError("tune: {objective: {aggregate: median}}\n"), f + ": key 'tune.objective.aggregate': expected 'mean' or 'max', got median");
   EXPECT_EQ(specError("tune: {objective: {scenes: {scene.step_hieght_m: [0.1]}}}\n"),
             f + ": key 'tune.objective.scenes.scene.step_hieght_m': expected an experiment key such as scene.step_height_m");
-  EXPECT_EQ(specError("tune: {budget: 0}\n"), f + ": key 'tune.budget': expected a number of evaluations in [1, 100000], got 0");
+  EXPECT_EQ(specError("tune: {budget: 0}\n"), f + ": key 'tune.budget': expected an integer in [1, 100000], got 0");
+  EXPECT_EQ(specError("tune: {budget: forty}\n"), f + ": key 'tune.budget': expected an integer, got 'forty'");
+  EXPECT_EQ(specError("tune: {objective: {metrc: x}}\n"),
+            f + ": unknown key 'tune.objective.metrc' (expected one of: aggregate, metric, scenes)");
+  EXPECT_EQ(specError("tune: {fall_penalty: -1}\n"), f + ": key 'tune.fall_penalty': expected a number in [0, 1e+06], got -1");
+  EXPECT_EQ(specError("tune: {variables: [stabilizer.dcm.kp]}\n"), f + ": key 'tune.variables': expected a map, got a list");
 
   // Command line: an axis or a tune variable is refused before the database exists.
   TuneOptions o;
@@ -202,7 +207,7 @@ TEST_F(TuneTest, CommandLineAlgorithmAndBudgetAreTheValuesChecked) {
             "needs 2 or more)");
   EXPECT_EQ(error({"LN_SBPLX", 0}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got 0");
   EXPECT_EQ(error({"LN_SBPLX", -4}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got -4");
-  EXPECT_EQ(error({"LN_SBPLX", std::nullopt}), file + ": key 'tune.budget': expected a number of evaluations in [1, 100000], got 0");
+  EXPECT_EQ(error({"LN_SBPLX", std::nullopt}), file + ": key 'tune.budget': expected an integer in [1, 100000], got 0");
   EXPECT_EQ(error({"", 3}), file + ": key 'tune.algorithm': expected an algorithm other than LN_BOBYQA for one variable "
                                    "(LN_BOBYQA needs 2 or more)");
   EXPECT_EQ(error({"GN_NOPE", 3}).rfind("command line: option '--algorithm': expected one of LN_BOBYQA, ", 0), 0u);
