@@ -5,12 +5,12 @@ Reads `stairlab run --trace` CSV files and prints one line per file:
   osc  TRACE...  DCM error over the walking part (first single support to the last cycle):
                  rms, rms of its part above 2 Hz (error minus its 0.5 s centred moving average),
                  sign changes per second of that part (x), and the peak of its spectrum (1-25 Hz).
-  push TRACE...  DCM error e_x = dcm_x - dcm_ref_x (minus its pre-push mean) after a push
+  push TRACE...  DCM error e_x = dcm_x_m - dcm_ref_x_m (minus its pre-push mean) after a push
                  starting at --push-time-s: peak within 1 s of it, overshoot (largest opposite-sign excursion after the peak / peak), sign
                  changes after the peak, settling time (from the push's end until |e_x| stays
                  below 10 % of the peak, at least 2 mm).
   tilt TRACE...  per single support: largest root-link tilt from vertical (base_tilt_rad, truth)
-                 and its largest excess over the IK's commanded tilt, and the most heel-ward measured ZMP relative to the pattern ZMP (min zmp_x - zmp_ref_x);
+                 and its largest excess over the IK's commanded tilt, and the most heel-ward measured ZMP relative to the pattern ZMP (min zmp_x_m - zmp_ref_x_m);
                  then the heel tilt of the stance sole (L or R: the foot the wrench QP loads),
                  from its truth pitch (<side>_sole_pitch_rad, > 0 toe down): its largest heel-down
                  pitch (max of -pitch, the toe lifting), in rad, and the time it spends more than
@@ -22,14 +22,22 @@ import argparse
 import cmath
 import csv
 import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "runner", "plot"))
+import trace_format  # noqa: E402
 
 
 def load(path):
+    """{column: [values]} of a trace of either format, under the current column names."""
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    cols = {k: [] for k in rows[0]} if rows else {}
+        reader = csv.reader(f)
+        _, header = trace_format.read_header(reader)
+        rows = [row for row in reader if row]
+    cols = {k: [] for k in header or []}
     for row in rows:
-        for k, v in row.items():
+        for k, v in zip(header, row):
             try:
                 cols[k].append(float(v))
             except ValueError:
@@ -81,8 +89,8 @@ def osc_measures(c):
     t = c["time_s"]
     start = next(i for i, p in enumerate(c["phase"]) if p == "single_support")
     dt = t[1] - t[0]
-    ex = [r - m for r, m in zip(c["dcm_ref_x"][start:], c["dcm_x"][start:])]
-    ey = [r - m for r, m in zip(c["dcm_ref_y"][start:], c["dcm_y"][start:])]
+    ex = [r - m for r, m in zip(c["dcm_ref_x_m"][start:], c["dcm_x_m"][start:])]
+    ey = [r - m for r, m in zip(c["dcm_ref_y_m"][start:], c["dcm_y_m"][start:])]
     half = int(round(0.25 / dt))
     hx = [a - b for a, b in zip(ex, moving_average(ex, half))]
     hy = [a - b for a, b in zip(ey, moving_average(ey, half))]
@@ -106,7 +114,7 @@ def osc(path):
 def push_measures(c, push_time_s, push_duration_s):
     """The `push` measures of one loaded trace, as a dict; settle_s is None when e_x never stays in its band."""
     t = c["time_s"]
-    e = [m - r for r, m in zip(c["dcm_ref_x"], c["dcm_x"])]
+    e = [m - r for r, m in zip(c["dcm_ref_x_m"], c["dcm_x_m"])]
     i0 = next(i for i, v in enumerate(t) if v >= push_time_s)
     base = sum(e[:i0]) / i0 if i0 else 0.0
     e = [v - base for v in e]
@@ -147,7 +155,7 @@ def tilt_measures(c):
             "step": s, "side": "L" if left else "R",
             "tilt_max_rad": max(c["base_tilt_rad"][i] for i in idx),
             "tilt_excess_rad": max(c["base_tilt_rad"][i] - c["commanded_base_tilt_rad"][i] for i in idx),
-            "heel_zmp_m": min(c["zmp_x"][i] - c["zmp_ref_x"][i] for i in idx if c["zmp_valid"][i] > 0.5),
+            "heel_zmp_m": min(c["zmp_x_m"][i] - c["zmp_ref_x_m"][i] for i in idx if c["zmp_valid"][i] > 0.5),
             "heel_down_max_rad": max(-pitch[i] for i in idx),
             "heel_down_s": sum(1 for i in idx if -pitch[i] > HEEL_TILT_RAD) * (c["time_s"][1] - c["time_s"][0])})
     return out
@@ -155,7 +163,7 @@ def tilt_measures(c):
 
 def tilt(path):
     out = [f"SS{m['step']}: tilt_max {m['tilt_max_rad']:.4f} rad (over commanded {m['tilt_excess_rad']:.4f}), "
-           f"min(zmp_x - zmp_ref_x) {m['heel_zmp_m']:.4f} m, {m['side']} sole heel-down max "
+           f"min(zmp_x_m - zmp_ref_x_m) {m['heel_zmp_m']:.4f} m, {m['side']} sole heel-down max "
            f"{m['heel_down_max_rad']:.4f} rad, {m['heel_down_s']:.3f} s beyond {HEEL_TILT_RAD} rad"
            for m in tilt_measures(load(path))]
     print(f"{path}: " + "; ".join(out))

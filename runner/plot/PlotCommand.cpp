@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "runner/common/ChildProcess.h"
+#include "runner/common/TraceFormat.h"
 #include "runner/sim/TraceRow.h"
 
 namespace stairlab {
@@ -21,15 +22,24 @@ const std::string kScript = dataPath("runner/plot/plot_traces.py");
 std::string traceHeaderProblem(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open trace (no such file or not readable)";
-  std::string header;
   constexpr std::streamsize kMaxHeaderBytes = 1 << 20;
-  for (char c; header.size() < kMaxHeaderBytes && in.get(c) && c != '\n';) header += c;
-  if (!header.empty() && header.back() == '\r') header.pop_back();
+  const auto readLine = [&] {
+    std::string line;
+    for (char c; line.size() < kMaxHeaderBytes && in.get(c) && c != '\n';) line += c;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return line;
+  };
+  std::string header = readLine();
   if (header.empty()) return path + ": empty file, expected a trace CSV of `stairlab run --trace`";
+  const int format = traceFormatOf(header);
+  if (format < 1 || format > kTraceFormat)
+    return path + ": '" + header + "': expected trace format 1 to " + std::to_string(kTraceFormat) +
+           " (a trace of a newer stairlab?)";
+  if (format > 1) header = readLine();
   std::set<std::string> present;
   for (size_t begin = 0; begin <= header.size();) {
     const size_t end = std::min(header.find(',', begin), header.size());
-    present.insert(header.substr(begin, end - begin));
+    present.insert(currentTraceColumn(header.substr(begin, end - begin), format));
     begin = end + 1;
   }
   std::vector<std::string> missing;

@@ -16,8 +16,9 @@ namespace stairlab {
 // Returns the script's exit status (0 ok, 2 bad input), 2 with a one-line message on stderr when
 // there is no trace, a file is not a trace (traceHeaderProblem), or there is no script, python3 or
 // matplotlib, and 128 + signal number if the script is killed.
-// "" when `path`'s first line holds every column of the trace field list (other columns may
-// follow), else one line naming the file and what is wrong (missing, empty, not a trace).
+// "" when `path`'s header holds every column of the trace field list (other columns may follow;
+// a format-1 trace's old names count as their new ones: runner/common/TraceFormat.h), else one
+// line naming the file and what is wrong (missing, empty, not a trace, a newer format).
 std::string traceHeaderProblem(const std::string& path);
 
 int runPlotCommand(const std::vector<std::string>& traces, const std::string& out_dir,

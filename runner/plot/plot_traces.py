@@ -4,7 +4,8 @@
 For each trace writes <stem>-dcm.png (DCM reference vs measured, Fig. 5) and <stem>-zmp.png
 (ZMP reference, distributed and measured, Fig. 6); with two or more traces also
 compare-dcm-zmp.png (one block of DCM and ZMP panels per trace, stacked like Fig. 4).
-Columns are looked up by name; extra columns are ignored. Output is byte-for-byte deterministic.
+Columns are looked up by name; extra columns are ignored; traces of both formats load (the format-1
+names are renamed by trace_format.py beside this script). Output is byte-for-byte deterministic.
 
 Usage: plot_traces.py TRACE.csv [TRACE2.csv ...] --out DIR [--labels A,B]
 Exit status: 0 on success, 2 on bad input (missing file, missing column, unparsable value).
@@ -15,6 +16,9 @@ import csv
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import trace_format  # noqa: E402
+
 PROG = "plot_traces.py"
 DPI = 100
 
@@ -23,8 +27,8 @@ DPI = 100
 # direct use of the script.
 REQUIRED_COLUMNS = (
     "time_s", "phase",
-    "dcm_ref_x", "dcm_ref_y", "dcm_x", "dcm_y",
-    "zmp_ref_x", "zmp_ref_y", "zmp_qp_x", "zmp_qp_y", "zmp_x", "zmp_y", "zmp_valid",
+    "dcm_ref_x_m", "dcm_ref_y_m", "dcm_x_m", "dcm_y_m",
+    "zmp_ref_x_m", "zmp_ref_y_m", "zmp_qp_x_m", "zmp_qp_y_m", "zmp_x_m", "zmp_y_m", "zmp_valid",
 )
 NUMERIC_COLUMNS = tuple(c for c in REQUIRED_COLUMNS if c != "phase")
 
@@ -70,17 +74,19 @@ def read_trace(path):
         raise InputError(f"{path}: no such file")
     with open(path, newline="") as f:
         reader = csv.reader(f)
-        header = next(reader, None)
+        try:
+            fmt, header = trace_format.read_header(reader)
+        except trace_format.TraceFormatError as e:
+            raise InputError(f"{path}: {e}") from None
         if header is None:
             raise InputError(f"{path}: empty file (no header row)")
-        header = [h.strip() for h in header]
         index = {name: i for i, name in enumerate(header)}
         missing = [c for c in REQUIRED_COLUMNS if c not in index]
         if missing:
             raise InputError(f"{path}: missing columns: {', '.join(missing)}")
         wanted = list(REQUIRED_COLUMNS) + (["step"] if "step" in index else [])
         columns = {c: [] for c in wanted}
-        for line_no, row in enumerate(reader, start=2):
+        for line_no, row in enumerate(reader, start=2 if fmt < 2 else 3):
             if not row:
                 continue
             if len(row) < len(header):
@@ -148,22 +154,22 @@ def label_steps(ax, trace):
 
 def measured_zmp(trace, axis):
     """Measured ZMP along `axis`, NaN where the measurement is invalid (feet unloaded)."""
-    z = trace[f"zmp_{axis}"].copy()
+    z = trace[f"zmp_{axis}_m"].copy()
     z[trace["zmp_valid"] < 0.5] = np.nan
     return z
 
 
 def plot_dcm_axis(ax, trace, axis):
     t = trace["time_s"]
-    ax.plot(t, trace[f"dcm_ref_{axis}"], label=r"reference $\xi_d$", **REFERENCE_STYLE)
-    ax.plot(t, trace[f"dcm_{axis}"], label=r"measured $\xi_m$", **MEASURED_STYLE)
+    ax.plot(t, trace[f"dcm_ref_{axis}_m"], label=r"reference $\xi_d$", **REFERENCE_STYLE)
+    ax.plot(t, trace[f"dcm_{axis}_m"], label=r"measured $\xi_m$", **MEASURED_STYLE)
     ax.set_ylabel(f"DCM {axis} [m]")
 
 
 def plot_zmp_axis(ax, trace, axis):
     t = trace["time_s"]
-    ax.plot(t, trace[f"zmp_ref_{axis}"], label=r"reference $z_d$", **REFERENCE_STYLE)
-    ax.plot(t, trace[f"zmp_qp_{axis}"], label=r"distributed $z_{qp}$", **DISTRIBUTED_STYLE)
+    ax.plot(t, trace[f"zmp_ref_{axis}_m"], label=r"reference $z_d$", **REFERENCE_STYLE)
+    ax.plot(t, trace[f"zmp_qp_{axis}_m"], label=r"distributed $z_{qp}$", **DISTRIBUTED_STYLE)
     ax.plot(t, measured_zmp(trace, axis), label=r"measured $z_m$", **ZMP_MEASURED_STYLE)
     ax.set_ylabel(f"ZMP {axis} [m]")
 
@@ -230,8 +236,8 @@ def plot_dcm(trace, title, path):
     for ax, axis in zip(axes[:2], "xy"):
         shade_phases(ax, intervals)
         plot_dcm_axis(ax, trace, axis)
-    ex = trace["dcm_x"] - trace["dcm_ref_x"]
-    ey = trace["dcm_y"] - trace["dcm_ref_y"]
+    ex = trace["dcm_x_m"] - trace["dcm_ref_x_m"]
+    ey = trace["dcm_y_m"] - trace["dcm_ref_y_m"]
     shade_phases(axes[2], intervals)
     axes[2].axhline(0.0, color="black", linewidth=0.6)
     axes[2].plot(trace["time_s"], ex, color="#9467bd", linewidth=1.1, label=r"$\xi_{m,x}-\xi_{d,x}$")
@@ -252,8 +258,8 @@ def plot_zmp(trace, title, path):
     for ax, axis in zip(axes[:2], "xy"):
         shade_phases(ax, intervals)
         plot_zmp_axis(ax, trace, axis)
-    ex = measured_zmp(trace, "x") - trace["zmp_qp_x"]
-    ey = measured_zmp(trace, "y") - trace["zmp_qp_y"]
+    ex = measured_zmp(trace, "x") - trace["zmp_qp_x_m"]
+    ey = measured_zmp(trace, "y") - trace["zmp_qp_y_m"]
     shade_phases(axes[2], intervals)
     axes[2].axhline(0.0, color="black", linewidth=0.6)
     axes[2].plot(trace["time_s"], ex, color="#9467bd", linewidth=0.9, label=r"$z_{m,x}-z_{qp,x}$")
@@ -288,9 +294,9 @@ def plot_compare(traces, labels, path):
             plot_dcm_axis(axes[0, col], trace, axis)
             plot_zmp_axis(axes[1, col], trace, axis)
             axes[1, col].set_xlabel("time [s]")
-        dcm_err = np.hypot(trace["dcm_x"] - trace["dcm_ref_x"], trace["dcm_y"] - trace["dcm_ref_y"])
-        zmp_err = np.hypot(measured_zmp(trace, "x") - trace["zmp_qp_x"],
-                           measured_zmp(trace, "y") - trace["zmp_qp_y"])
+        dcm_err = np.hypot(trace["dcm_x_m"] - trace["dcm_ref_x_m"], trace["dcm_y_m"] - trace["dcm_ref_y_m"])
+        zmp_err = np.hypot(measured_zmp(trace, "x") - trace["zmp_qp_x_m"],
+                           measured_zmp(trace, "y") - trace["zmp_qp_y_m"])
         block.suptitle(f"{label}    (DCM error RMS {rms(dcm_err):.4f} m, max {np.max(dcm_err):.4f} m;"
                        f" ZMP measured vs distributed RMS {rms(zmp_err):.4f} m)",
                        fontsize=11, fontweight="bold")

@@ -123,10 +123,10 @@ std::string dataJson(const ReplayRun& run, const std::vector<int>& rows) {
     root.add(q.base_position_W);
     for (const auto& X_W_body : data.X_W_body) origins.add(X_W_body.translation());
     for (const char* axis : {"_x", "_y"}) {
-      dcm_ref.add(tr.column(std::string("dcm_ref") + axis)[r]);
-      dcm.add(tr.column(std::string("dcm") + axis)[r]);
-      zmp_ref.add(tr.column(std::string("zmp_ref") + axis)[r]);
-      zmp.add(tr.column(std::string("zmp") + axis)[r]);
+      dcm_ref.add(tr.column(std::string("dcm_ref") + axis + "_m")[r]);
+      dcm.add(tr.column(std::string("dcm") + axis + "_m")[r]);
+      zmp_ref.add(tr.column(std::string("zmp_ref") + axis + "_m")[r]);
+      zmp.add(tr.column(std::string("zmp") + axis + "_m")[r]);
     }
     zmp_ok.add(tr.column("zmp_valid")[r]);
     std::vector<Eigen::Vector2d> corners;

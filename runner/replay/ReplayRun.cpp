@@ -89,7 +89,8 @@ ReplayRun loadReplayRun(const std::string& trace_path, const std::string& run_js
   const auto locked = halfSittingAngles(experiment.robot.locked_joints, experiment.robot.half_sitting);
   run.model = loadRobotModel(experiment.robot.urdf, RobotModelOptions{{}, locked});
   for (const auto& joint : run.model.joints) run.trace.column("q_" + joint.name);
-  for (const char* c : {"root_x", "root_y", "root_z", "root_roll", "root_pitch", "root_yaw"}) run.trace.column(c);
+  for (const char* c : {"root_x_m", "root_y_m", "root_z_m", "root_roll_rad", "root_pitch_rad", "root_yaw_rad"})
+    run.trace.column(c);
   run.fall = fallOfRun(doc["metrics"], run.model);
   run.left_sole = run.model.requireFrame("l_sole");
   run.right_sole = run.model.requireFrame("r_sole");
@@ -101,10 +102,10 @@ ReplayRun loadReplayRun(const std::string& trace_path, const std::string& run_js
 void shapePoses(const ReplayRun& run, int row, KinematicsData& scratch, Configuration& q,
                 std::vector<Eigen::Isometry3d>& X_W_shape) {
   const TraceTable& t = run.trace;
-  q.base_position_W = {t.column("root_x")[row], t.column("root_y")[row], t.column("root_z")[row]};
-  q.base_orientation_W = Eigen::AngleAxisd(t.column("root_yaw")[row], Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(t.column("root_pitch")[row], Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(t.column("root_roll")[row], Eigen::Vector3d::UnitX());
+  q.base_position_W = {t.column("root_x_m")[row], t.column("root_y_m")[row], t.column("root_z_m")[row]};
+  q.base_orientation_W = Eigen::AngleAxisd(t.column("root_yaw_rad")[row], Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(t.column("root_pitch_rad")[row], Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(t.column("root_roll_rad")[row], Eigen::Vector3d::UnitX());
   q.joints_rad.resize(run.model.numJoints());
   for (int j = 0; j < run.model.numJoints(); ++j) q.joints_rad[j] = t.column("q_" + run.model.joints[j].name)[row];
   forwardKinematics(run.model, q, scratch);

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "runner/common/TraceFormat.h"
+
 namespace stairlab {
 namespace {
 
@@ -46,12 +48,24 @@ TraceTable readTraceTable(const std::string& path) {
   if (!std::getline(in, line) || line.empty())
     throw std::runtime_error(path + ": empty file, expected a trace CSV of `stairlab run --trace`");
   if (line.back() == '\r') line.pop_back();
+  t.format = traceFormatOf(line);
+  if (t.format < 1 || t.format > kTraceFormat)
+    throw std::runtime_error(path + ": '" + line + "': expected trace format 1 to " + std::to_string(kTraceFormat) +
+                             " (a trace of a newer stairlab?)");
+  int line_number = 1;  // of `line`
+  if (t.format > 1) {
+    if (!std::getline(in, line) || line.empty())
+      throw std::runtime_error(path + ": no header after the format line, expected a trace CSV of `stairlab run --trace`");
+    if (line.back() == '\r') line.pop_back();
+    line_number = 2;
+  }
   t.columns = splitLine(line);
+  for (auto& name : t.columns) name = currentTraceColumn(name, t.format);
   const int phase = t.columnIndex("phase");
   if (phase < 0 || t.columnIndex("time_s") < 0)
     throw std::runtime_error(path + ": not a trace of `stairlab run --trace` (no time_s and phase columns)");
   t.values.assign(t.columns.size(), {});
-  for (int row = 1; std::getline(in, line); ++row) {
+  for (int row = line_number; std::getline(in, line); ++row) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     const std::vector<std::string> fields = splitLine(line);

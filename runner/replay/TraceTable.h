@@ -1,5 +1,7 @@
 // A trace CSV of `stairlab run --trace` read back for replay: the numeric columns by name and the
 // gait phase of each row. Only what replay needs is checked: the columns it reads must be there.
+// Both trace formats load (runner/common/TraceFormat.h): a format-1 trace's columns get their
+// current names, so readers ask for "root_x_m" whatever the file's age.
 #pragma once
 
 #include <string>
@@ -9,7 +11,8 @@ namespace stairlab {
 
 struct TraceTable {
   std::string source;                // file path, for error messages
-  std::vector<std::string> columns;  // header, in file order
+  int format = 0;                    // the file's trace format (1 or kTraceFormat)
+  std::vector<std::string> columns;  // header in file order, current names (format 1's renamed)
   std::vector<std::vector<double>> values;  // values[column][row]; NaN for a text column
   std::vector<std::string> phases;   // the "phase" column, one per row
 
@@ -21,7 +24,8 @@ struct TraceTable {
 };
 
 // Reads a trace file. Throws std::runtime_error with one line naming the file and the problem
-// (missing file, empty, no phase column, a row with the wrong number of fields or a bad number).
+// (missing file, empty, a newer format, no phase column, a row with the wrong number of fields or a
+// bad number).
 TraceTable readTraceTable(const std::string& path);
 
 }  // namespace stairlab

@@ -1,5 +1,7 @@
 // One row of the closed loop's trace (`stairlab run --trace`, one per control cycle) and its field
 // list: the single description of the CSV's header, its rows and docs/outputs.md's trace table.
+// Every scalar column carries its unit in its name (trace format 2: runner/common/TraceFormat.h
+// lists format 1's names, which readers still accept).
 // Precision in the CSV follows the unit: m 6 decimals, rad 5, s, N and N·m 3.
 #pragma once
 
@@ -22,16 +24,16 @@ struct TraceRow {
   double time_s = 0.0;
   const char* phase = "";
   int step = 0;
-  double dcm_ref_x = 0.0, dcm_ref_y = 0.0, dcm_x = 0.0, dcm_y = 0.0;
-  double zmp_ref_x = 0.0, zmp_ref_y = 0.0, zmp_cmd_x = 0.0, zmp_cmd_y = 0.0;
-  double zmp_qp_x = 0.0, zmp_qp_y = 0.0, zmp_x = 0.0, zmp_y = 0.0;
+  double dcm_ref_x_m = 0.0, dcm_ref_y_m = 0.0, dcm_x_m = 0.0, dcm_y_m = 0.0;
+  double zmp_ref_x_m = 0.0, zmp_ref_y_m = 0.0, zmp_cmd_x_m = 0.0, zmp_cmd_y_m = 0.0;
+  double zmp_qp_x_m = 0.0, zmp_qp_y_m = 0.0, zmp_x_m = 0.0, zmp_y_m = 0.0;
   int zmp_valid = 0;
-  double com_ref_x = 0.0, com_ref_y = 0.0, com_ref_z = 0.0, com_x = 0.0, com_y = 0.0, com_z = 0.0;
+  double com_ref_x_m = 0.0, com_ref_y_m = 0.0, com_ref_z_m = 0.0, com_x_m = 0.0, com_y_m = 0.0, com_z_m = 0.0;
   double left_fz_target_n = 0.0, right_fz_target_n = 0.0, left_fz_n = 0.0, right_fz_n = 0.0;
   double left_fz_truth_n = 0.0, right_fz_truth_n = 0.0;
   double left_fx_truth_n = 0.0, left_fy_truth_n = 0.0, right_fx_truth_n = 0.0, right_fy_truth_n = 0.0;
   double base_tilt_rad = 0.0, commanded_base_tilt_rad = 0.0;
-  double root_x = 0.0, root_y = 0.0, root_z = 0.0, root_roll = 0.0, root_pitch = 0.0, root_yaw = 0.0;
+  double root_x_m = 0.0, root_y_m = 0.0, root_z_m = 0.0, root_roll_rad = 0.0, root_pitch_rad = 0.0, root_yaw_rad = 0.0;
   double left_sole_roll_rad = 0.0, left_sole_pitch_rad = 0.0, right_sole_roll_rad = 0.0, right_sole_pitch_rad = 0.0;
   double left_sole_x_m = 0.0, left_sole_z_m = 0.0, right_sole_x_m = 0.0, right_sole_z_m = 0.0;
   Eigen::VectorXd tau_nm;  // one column per joint, model order
@@ -45,25 +47,25 @@ void visitFields(R& r, auto&& v) {
   v("time_s", r.time_s, FieldInfo{"s", nonNegative(), "controller time of the cycle"});
   v("phase", r.phase, FieldInfo{"", {}, "gait phase: initial_double_support, single_support, double_support, final_double_support"});
   v("step", r.step, FieldInfo{"1", nonNegative(), "footstep plan step"});
-  v("dcm_ref_x", r.dcm_ref_x, FieldInfo{"m", {}, "pattern DCM ξ_d, x"});
-  v("dcm_ref_y", r.dcm_ref_y, FieldInfo{"m", {}, "pattern DCM ξ_d, y"});
-  v("dcm_x", r.dcm_x, FieldInfo{"m", {}, "observer DCM ξ_m, x"});
-  v("dcm_y", r.dcm_y, FieldInfo{"m", {}, "observer DCM ξ_m, y"});
-  v("zmp_ref_x", r.zmp_ref_x, FieldInfo{"m", {}, "pattern ZMP z_d, x"});
-  v("zmp_ref_y", r.zmp_ref_y, FieldInfo{"m", {}, "pattern ZMP z_d, y"});
-  v("zmp_cmd_x", r.zmp_cmd_x, FieldInfo{"m", {}, "commanded ZMP z of the DCM feedback, x"});
-  v("zmp_cmd_y", r.zmp_cmd_y, FieldInfo{"m", {}, "commanded ZMP z of the DCM feedback, y"});
-  v("zmp_qp_x", r.zmp_qp_x, FieldInfo{"m", {}, "distributed ZMP z_qp, x"});
-  v("zmp_qp_y", r.zmp_qp_y, FieldInfo{"m", {}, "distributed ZMP z_qp, y"});
-  v("zmp_x", r.zmp_x, FieldInfo{"m", {}, "measured ZMP z_m (ankle sensors), x"});
-  v("zmp_y", r.zmp_y, FieldInfo{"m", {}, "measured ZMP z_m (ankle sensors), y"});
+  v("dcm_ref_x_m", r.dcm_ref_x_m, FieldInfo{"m", {}, "pattern DCM ξ_d, x"});
+  v("dcm_ref_y_m", r.dcm_ref_y_m, FieldInfo{"m", {}, "pattern DCM ξ_d, y"});
+  v("dcm_x_m", r.dcm_x_m, FieldInfo{"m", {}, "observer DCM ξ_m, x"});
+  v("dcm_y_m", r.dcm_y_m, FieldInfo{"m", {}, "observer DCM ξ_m, y"});
+  v("zmp_ref_x_m", r.zmp_ref_x_m, FieldInfo{"m", {}, "pattern ZMP z_d, x"});
+  v("zmp_ref_y_m", r.zmp_ref_y_m, FieldInfo{"m", {}, "pattern ZMP z_d, y"});
+  v("zmp_cmd_x_m", r.zmp_cmd_x_m, FieldInfo{"m", {}, "commanded ZMP z of the DCM feedback, x"});
+  v("zmp_cmd_y_m", r.zmp_cmd_y_m, FieldInfo{"m", {}, "commanded ZMP z of the DCM feedback, y"});
+  v("zmp_qp_x_m", r.zmp_qp_x_m, FieldInfo{"m", {}, "distributed ZMP z_qp, x"});
+  v("zmp_qp_y_m", r.zmp_qp_y_m, FieldInfo{"m", {}, "distributed ZMP z_qp, y"});
+  v("zmp_x_m", r.zmp_x_m, FieldInfo{"m", {}, "measured ZMP z_m (ankle sensors), x"});
+  v("zmp_y_m", r.zmp_y_m, FieldInfo{"m", {}, "measured ZMP z_m (ankle sensors), y"});
   v("zmp_valid", r.zmp_valid, FieldInfo{"1", interval(0, 1), "1 when the sensed vertical force defines z_m"});
-  v("com_ref_x", r.com_ref_x, FieldInfo{"m", {}, "CoM target c_d, x"});
-  v("com_ref_y", r.com_ref_y, FieldInfo{"m", {}, "CoM target c_d, y"});
-  v("com_ref_z", r.com_ref_z, FieldInfo{"m", {}, "CoM target c_d, z"});
-  v("com_x", r.com_x, FieldInfo{"m", {}, "measured CoM c_m, x"});
-  v("com_y", r.com_y, FieldInfo{"m", {}, "measured CoM c_m, y"});
-  v("com_z", r.com_z, FieldInfo{"m", {}, "measured CoM c_m, z"});
+  v("com_ref_x_m", r.com_ref_x_m, FieldInfo{"m", {}, "CoM target c_d, x"});
+  v("com_ref_y_m", r.com_ref_y_m, FieldInfo{"m", {}, "CoM target c_d, y"});
+  v("com_ref_z_m", r.com_ref_z_m, FieldInfo{"m", {}, "CoM target c_d, z"});
+  v("com_x_m", r.com_x_m, FieldInfo{"m", {}, "measured CoM c_m, x"});
+  v("com_y_m", r.com_y_m, FieldInfo{"m", {}, "measured CoM c_m, y"});
+  v("com_z_m", r.com_z_m, FieldInfo{"m", {}, "measured CoM c_m, z"});
   v("left_fz_target_n", r.left_fz_target_n, FieldInfo{"N", {}, "left foot vertical force from the wrench QP"});
   v("right_fz_target_n", r.right_fz_target_n, FieldInfo{"N", {}, "right foot vertical force from the wrench QP"});
   v("left_fz_n", r.left_fz_n, FieldInfo{"N", {}, "left foot vertical force, ankle sensor"});
@@ -77,12 +79,12 @@ void visitFields(R& r, auto&& v) {
   v("base_tilt_rad", r.base_tilt_rad, FieldInfo{"rad", interval(0, std::numbers::pi), "root link z axis from vertical (truth)"});
   v("commanded_base_tilt_rad", r.commanded_base_tilt_rad,
     FieldInfo{"rad", interval(0, std::numbers::pi), "the same in the IK's configuration"});
-  v("root_x", r.root_x, FieldInfo{"m", {}, "root link origin, x (truth)"});
-  v("root_y", r.root_y, FieldInfo{"m", {}, "root link origin, y (truth)"});
-  v("root_z", r.root_z, FieldInfo{"m", {}, "root link origin, z (truth)"});
-  v("root_roll", r.root_roll, FieldInfo{"rad", {}, "root link orientation R = Rz(yaw) Ry(pitch) Rx(roll), roll (truth)"});
-  v("root_pitch", r.root_pitch, FieldInfo{"rad", {}, "root link orientation, pitch (truth)"});
-  v("root_yaw", r.root_yaw, FieldInfo{"rad", {}, "root link orientation, yaw (truth)"});
+  v("root_x_m", r.root_x_m, FieldInfo{"m", {}, "root link origin, x (truth)"});
+  v("root_y_m", r.root_y_m, FieldInfo{"m", {}, "root link origin, y (truth)"});
+  v("root_z_m", r.root_z_m, FieldInfo{"m", {}, "root link origin, z (truth)"});
+  v("root_roll_rad", r.root_roll_rad, FieldInfo{"rad", {}, "root link orientation R = Rz(yaw) Ry(pitch) Rx(roll), roll (truth)"});
+  v("root_pitch_rad", r.root_pitch_rad, FieldInfo{"rad", {}, "root link orientation, pitch (truth)"});
+  v("root_yaw_rad", r.root_yaw_rad, FieldInfo{"rad", {}, "root link orientation, yaw (truth)"});
   v("left_sole_roll_rad", r.left_sole_roll_rad,
     FieldInfo{"rad", interval(-std::numbers::pi, std::numbers::pi),
               "left sole frame orientation in W, Rz Ry Rx as root_*, roll (truth; > 0: left edge up)"});

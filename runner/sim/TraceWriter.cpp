@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <type_traits>
 
+#include "runner/common/TraceFormat.h"
+
 namespace stairlab {
 namespace {
 
@@ -17,7 +19,7 @@ int decimalsFor(const char* unit) {
 
 TraceWriter::TraceWriter(const std::string& path, const std::vector<std::string>& joint_names)
     : out_(path, OutputOptions{.what = "trace"}) {
-  out_.write(header(joint_names) + "\n");
+  out_.write(std::string(kTraceFormatLine) + "\n" + header(joint_names) + "\n");
 }
 
 std::string TraceWriter::header(const std::vector<std::string>& joint_names) {

@@ -1,5 +1,6 @@
-// The closed loop's trace CSV, written from the TraceRow field list: the header names every field
-// (`tau_` once per joint), each row holds one control cycle. It is an OutputFile
+// The closed loop's trace CSV, written from the TraceRow field list: a first line naming the format
+// (kTraceFormatLine, runner/common/TraceFormat.h), the header naming every field (`tau_` once per
+// joint), then one row per control cycle. It is an OutputFile
 // (runner/common/OutputFile.h): a file is written beside its target under a temporary name and
 // renamed by commit(); without commit() (an error, an exception) the temporary file is removed
 // and the target left as it was; "-" is stdout, a device or FIFO is written through.
@@ -25,7 +26,8 @@ class TraceWriter {
   // write that failed since the header included).
   void commit();
 
-  // The CSV header of a trace with these joints, without the line end.
+  // The CSV header (the column names, the line after the format line) of a trace with these
+  // joints, without the line end.
   static std::string header(const std::vector<std::string>& joint_names);
 
  private:

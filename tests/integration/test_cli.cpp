@@ -82,7 +82,7 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
       {{"plot", json, "--out", folder},
        "stairlab plot: " + json + ": not a trace of `stairlab run --trace` (its header lacks " +
            std::to_string(scalarTraceColumns().size()) + " of the trace columns: "
-                                  "time_s, phase, step, dcm_ref_x, ...)"},
+                                  "time_s, phase, step, dcm_ref_x_m, ...)"},
   };
   for (const Case& c : cases) {
     std::string words;

@@ -191,8 +191,8 @@ StandRun stand(const std::vector<std::string>& overrides) {
   StandRun run{runClosedLoop(setup), {}, {}};
   const TraceTable trace = readTraceTable(setup.trace_path);
   run.time_s = trace.column("time_s");
-  const std::vector<double>& measured = trace.column("dcm_x");
-  const std::vector<double>& ref = trace.column("dcm_ref_x");
+  const std::vector<double>& measured = trace.column("dcm_x_m");
+  const std::vector<double>& ref = trace.column("dcm_ref_x_m");
   for (int i = 0; i < trace.rows(); ++i) run.error_x_m.push_back(measured[i] - ref[i]);
   return run;
 }

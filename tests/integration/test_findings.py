@@ -6,7 +6,8 @@
                                             with every header field and a table, from the database
   test_findings.py units                    the pieces with an independent answer: the exact
                                             binomial interval's closed-form ends, the README block
-                                            check, the value lists of the headers
+                                            check, the value lists of the headers, and trace
+                                            measures equal on a trace of either format
 """
 
 import os
@@ -19,6 +20,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+sys.path.insert(0, os.path.join(ROOT, "runner", "plot"))
 
 HEADER_FIELDS = ["plant: ", "engine: ", "physics rate: ", "control period: ", "noise seeds", "runs: "]
 
@@ -95,7 +97,43 @@ def units():
               "update_readme did not write the block")
         with open(readme, encoding="utf-8") as f:
             check(f.read().endswith(f"{findings.END}\n\nrest\n"), "update_readme changed the text around the block")
+    trace_formats()
     print("findings units: OK")
+
+
+def trace_formats():
+    """A small trace written in format 1 (no format line, dcm_x ...) and in format 2 (the format
+    line, dcm_x_m ...): phenomena_trace.load gives the same columns under the current names, so
+    the measures findings*.py take from traces are equal."""
+    import math
+    import phenomena_trace as pt
+    import trace_format as tf
+    names = ["time_s", "phase", "step", "dcm_ref_x", "dcm_ref_y", "dcm_x", "dcm_y", "zmp_valid"]
+    rows = []
+    for i in range(400):
+        t = 0.005 * i
+        phase = "initial_double_support" if t < 0.2 else "single_support"
+        ref = 0.1 * t
+        rows.append([f"{t:.3f}", phase, "0" if t < 0.2 else "1", f"{ref:.6f}", "0.000000",
+                     f"{ref + 0.002 * math.sin(40 * t):.6f}", f"{0.001 * math.cos(30 * t):.6f}", "1"])
+    with tempfile.TemporaryDirectory() as d:
+        old, new = os.path.join(d, "old.csv"), os.path.join(d, "new.csv")
+        with open(old, "w") as f:
+            f.write(",".join(names) + "\n" + "".join(",".join(r) + "\n" for r in rows))
+        with open(new, "w") as f:
+            f.write(tf.FORMAT_LINE + "\n" + ",".join(tf.current_name(n, 1) for n in names) + "\n"
+                    + "".join(",".join(r) + "\n" for r in rows))
+        a, b = pt.load(old), pt.load(new)
+        check(a == b, "phenomena_trace.load: a format-1 trace reads unlike its format-2 copy")
+        check("dcm_x_m" in a and "dcm_x" not in a, f"phenomena_trace.load: columns {sorted(a)}")
+        check(pt.osc_measures(a) == pt.osc_measures(b), "osc measures differ between the trace formats")
+        with open(os.path.join(d, "future.csv"), "w") as f:
+            f.write("# stairlab trace format 3\ntime_s,phase\n")
+        try:
+            pt.load(os.path.join(d, "future.csv"))
+            fail("phenomena_trace.load read a trace of format 3")
+        except tf.TraceFormatError as e:
+            check("expected trace format 1 to 2" in str(e), f"format 3: {e}")
 
 
 if __name__ == "__main__":

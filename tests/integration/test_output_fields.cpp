@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -19,6 +20,7 @@
 #include "runner/common/OutputFields.h"
 #include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
+#include "runner/common/TraceFormat.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/sim/ClosedLoop.h"
 #include "runner/sim/Stand.h"
@@ -121,7 +123,9 @@ TEST(OutputFields, TraceOfARunIsWrittenFromTheFieldList) {
   const ClosedLoopMetrics m = runClosedLoop(setup);
   ASSERT_EQ(m.fell, 0);
   std::ifstream in(setup.trace_path);
-  std::string header;
+  std::string format, header;
+  ASSERT_TRUE(std::getline(in, format));
+  EXPECT_EQ(format, kTraceFormatLine);
   ASSERT_TRUE(std::getline(in, header));
   std::vector<std::string> expected;
   std::vector<std::string> joints;
@@ -137,11 +141,60 @@ TEST(OutputFields, TraceOfARunIsWrittenFromTheFieldList) {
   for (std::string line; std::getline(in, line); ++rows) {
     const std::vector<std::string> values = splitCsv(line);
     ASSERT_EQ(values.size(), expected.size()) << "row " << rows;
-    EXPECT_EQ(values[3].size() - values[3].find('.') - 1, 6u) << "dcm_ref_x in m has 6 decimals: " << values[3];
+    EXPECT_EQ(values[3].size() - values[3].find('.') - 1, 6u) << "dcm_ref_x_m in m has 6 decimals: " << values[3];
   }
   EXPECT_EQ(rows, 60);  // 0.3 s at 5 ms
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename(), "trace.csv") << "left behind: " << entry.path();
+}
+
+// Every scalar trace column with a unit names it (trace format 2): m, rad, N, s and N·m as the
+// metrics spell them (_m, _rad, _n, _s, _nm); dimensionless and text columns carry none.
+TEST(OutputFields, TraceColumnsCarryTheirUnit) {
+  const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"m", "_m"}, {"rad", "_rad"}, {"N", "_n"}, {"s", "_s"}, {"N·m", "_nm"}};
+  TraceRow row;
+  int checked = 0;
+  visitFields(row, [&](const char* key, const auto& value, const FieldInfo& info) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, Eigen::VectorXd>) {
+      const std::string unit = info.unit, name = key;
+      if (unit.empty() || unit == "1") return;
+      const auto it = std::find_if(suffixes.begin(), suffixes.end(), [&](const auto& s) { return s.first == unit; });
+      ASSERT_NE(it, suffixes.end()) << name << ": unit " << unit << " has no suffix here";
+      EXPECT_TRUE(name.ends_with(it->second)) << name << " in " << unit << " lacks " << it->second;
+      ++checked;
+    }
+  });
+  EXPECT_EQ(checked, static_cast<int>(scalarTraceColumns().size()) - 3);  // phase, step, zmp_valid
+}
+
+// Format 2's renames are listed once per language: runner/common/TraceFormat.h and
+// runner/plot/trace_format.py hold the same pairs and version, and each new name is a column.
+TEST(OutputFields, TraceFormatRenamesAgreeBetweenLanguages) {
+  std::ifstream in(std::string(STAIRLAB_SOURCE_DIR) + "/runner/plot/trace_format.py");
+  const std::string python((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t open = python.find("RENAMED_IN_FORMAT_2 = {"), close = python.find('}', open);
+  ASSERT_NE(open, std::string::npos);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::vector<std::string> quoted;
+  for (size_t at = python.find('"', open); at < close; at = python.find('"', at + 1)) {
+    const size_t end = python.find('"', at + 1);
+    quoted.push_back(python.substr(at + 1, end - at - 1));
+    at = end;
+  }
+  ASSERT_EQ(quoted.size() % 2, 0u);
+  for (size_t i = 0; i + 1 < quoted.size(); i += 2) pairs.emplace_back(quoted[i], quoted[i + 1]);
+  std::vector<std::pair<std::string, std::string>> cpp;
+  for (const auto& [old_name, new_name] : kTraceColumnsRenamedInFormat2) cpp.emplace_back(old_name, new_name);
+  EXPECT_EQ(pairs, cpp);
+  EXPECT_EQ(cpp.size(), 24u);
+  EXPECT_NE(python.find("\nFORMAT = " + std::to_string(kTraceFormat) + "\n"), std::string::npos);
+  EXPECT_NE(python.find("FORMAT_PREFIX = \"" + std::string(kTraceFormatPrefix) + "\""), std::string::npos);
+  const std::vector<std::string> columns = scalarTraceColumns();
+  for (const auto& [old_name, new_name] : cpp) {
+    EXPECT_NE(std::find(columns.begin(), columns.end(), new_name), columns.end()) << new_name;
+    EXPECT_EQ(std::find(columns.begin(), columns.end(), old_name), columns.end()) << old_name;
+  }
 }
 
 // Leftover temporary files beside `dir`'s targets ("*.tmp.*").

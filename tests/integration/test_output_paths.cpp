@@ -23,6 +23,7 @@
 #include "runner/common/ExitCode.h"
 #include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
+#include "runner/common/TraceFormat.h"
 #include "runner/sim/TraceRow.h"
 #include "runner/sim/TraceWriter.h"
 
@@ -182,7 +183,7 @@ TEST(OutputFile, RegularFileIsReplacedAtomically) {
     EXPECT_EQ(readText(dir / "trace.csv"), "old\n") << "visible before commit()";
     trace.commit();
   }
-  EXPECT_EQ(readText(dir / "trace.csv").rfind(TraceWriter::header({"J"}) + "\n", 0), 0u);
+  EXPECT_EQ(readText(dir / "trace.csv").rfind(std::string(kTraceFormatLine) + "\n" + TraceWriter::header({"J"}) + "\n", 0), 0u);
   EXPECT_EQ(readDescriptor(old_file), "old\n");
   ::close(old_file);
   EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
@@ -254,8 +255,8 @@ TEST(OutputCli, DevNullAndAFifoTakeRunOutputs) {
   const Result traced = runStairlab({"run", kFlat, kShort, "--trace", fifo.string()}, dir);
   const std::string trace = reader.finish();
   EXPECT_EQ(traced.status, kExitDone) << traced.err;
-  EXPECT_EQ(trace.rfind("time_s,phase,step,", 0), 0u) << trace.substr(0, 80);
-  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 11) << "header and 10 cycles";
+  EXPECT_EQ(trace.rfind(std::string(kTraceFormatLine) + "\ntime_s,phase,step,", 0), 0u) << trace.substr(0, 80);
+  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 12) << "format line, header and 10 cycles";
   EXPECT_TRUE(fs::is_fifo(fifo));
 }
 
@@ -266,11 +267,12 @@ TEST(OutputCli, DashIsStdout) {
   const Result out = runStairlab({"run", kFlat, kShort, "--out", "-"}, dir);
   EXPECT_EQ(out.status, kExitDone) << out.err;
   EXPECT_EQ(out.out.rfind("{\n  \"status\": \"done\",\n  \"experiment\": \"flat-walk\",", 0), 0u) << out.out.substr(0, 80);
-  EXPECT_EQ(out.err.rfind("flat-walk: completed\n", 0), 0u) << out.err;
+  EXPECT_EQ(out.err.rfind("loaded experiments/flat-walk.yaml (robot ", 0), 0u) << out.err;
+  EXPECT_NE(out.err.find("\nflat-walk: completed\n"), std::string::npos) << out.err;
   const Result trace = runStairlab({"run", kFlat, kShort, "--trace", "-", "--json"}, dir);
   EXPECT_EQ(trace.status, kExitDone) << trace.err;
-  EXPECT_EQ(trace.out.rfind("time_s,phase,step,", 0), 0u) << trace.out.substr(0, 80);
-  EXPECT_EQ(std::count(trace.out.begin(), trace.out.end(), '\n'), 11) << "only the trace on stdout";
+  EXPECT_EQ(trace.out.rfind(std::string(kTraceFormatLine) + "\ntime_s,phase,step,", 0), 0u) << trace.out.substr(0, 80);
+  EXPECT_EQ(std::count(trace.out.begin(), trace.out.end(), '\n'), 12) << "only the trace on stdout";
   EXPECT_EQ(trace.err.rfind("{\n  \"status\": \"done\"", 0), 0u) << trace.err.substr(0, 80);
   const Result both = runStairlab({"run", kFlat, kShort, "--trace", "-", "--out", "-"}, dir);
   EXPECT_EQ(both.status, kExitBadInput);

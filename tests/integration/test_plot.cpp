@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runner/common/TraceFormat.h"
 #include "runner/plot/PlotCommand.h"
 #include "runner/sim/TraceWriter.h"
 
@@ -45,6 +46,13 @@ std::vector<std::string> traceColumns() {
   return c;
 }
 
+// The name format 1 gave a column (its current name when format 2 kept it).
+std::string formatOneName(const std::string& column) {
+  for (const auto& [old_name, new_name] : kTraceColumnsRenamedInFormat2)
+    if (column == new_name) return old_name;
+  return column;
+}
+
 // A fresh directory per test so files never collide between tests or runs.
 fs::path scratchDir() {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
@@ -57,8 +65,9 @@ fs::path scratchDir() {
 // Writes a 2 s walk at 200 Hz (400 rows): double support, two single-support steps with a double
 // support between, final double support. References are smooth; measurements add a bias and
 // seeded noise. Every trace column is present, plus one column the plotter does not know (traces
-// may grow), except `drop` (a column after `phase`) which is left out.
-fs::path writeTrace(const fs::path& path, const std::string& drop = "") {
+// may grow), except `drop` (a column after `phase`) which is left out. `format` 1 writes what
+// stairlab wrote before trace format 2: no format line, the old column names, the same numbers.
+fs::path writeTrace(const fs::path& path, const std::string& drop = "", int format = kTraceFormat) {
   std::vector<std::string> columns = traceColumns();
   columns.push_back("future_column");
   std::mt19937 rng(42);
@@ -66,7 +75,8 @@ fs::path writeTrace(const fs::path& path, const std::string& drop = "") {
   std::ofstream out(path);
   std::string header;
   for (const auto& c : columns)
-    if (c != drop) header += (header.empty() ? "" : ",") + c;
+    if (c != drop) header += (header.empty() ? "" : ",") + (format < 2 ? formatOneName(c) : c);
+  if (format >= 2) out << kTraceFormatLine << "\n";
   out << header << "\n";
   for (int i = 0; i < 400; ++i) {
     const double t = 0.005 * i;
@@ -84,9 +94,9 @@ fs::path writeTrace(const fs::path& path, const std::string& drop = "") {
       double v = 0.0;
       if (c == "step") v = step;
       else if (c == "zmp_valid") v = i < 10 ? 0.0 : 1.0;
-      else if (c.ends_with("_x")) v = x_ref + (c.find("ref") == std::string::npos ? 0.01 + noise(rng) : 0.0);
-      else if (c.ends_with("_y")) v = y_ref + (c.find("ref") == std::string::npos ? noise(rng) : 0.0);
-      else if (c.ends_with("_z")) v = 0.78;
+      else if (c.ends_with("_x_m")) v = x_ref + (c.find("ref") == std::string::npos ? 0.01 + noise(rng) : 0.0);
+      else if (c.ends_with("_y_m")) v = y_ref + (c.find("ref") == std::string::npos ? noise(rng) : 0.0);
+      else if (c.ends_with("_z_m")) v = 0.78;
       else if (c.ends_with("_n")) v = 190.0 + 40.0 * std::sin(3.0 * t);
       else v = 10.0 * std::cos(2.0 * t);
       if (c != drop) row << "," << v;
@@ -145,11 +155,42 @@ TEST(PlotCommand, SameTraceGivesIdenticalBytes) {
   }
 }
 
+// A trace of format 1 (before the unit suffixes: no format line, dcm_x, zmp_qp_x, ...) passes the
+// header check and plots the same figures, byte for byte, as the same numbers in format 2.
+TEST(PlotCommand, FormatOneTracePlotsLikeFormatTwo) {
+  const fs::path dir = scratchDir();
+  const fs::path old = writeTrace(dir / "walk.csv", "", 1);
+  ASSERT_EQ(readBytes(old).rfind("time_s,phase,step,dcm_ref_x,dcm_ref_y,dcm_x,", 0), 0u);
+  EXPECT_EQ(traceHeaderProblem(old.string()), "");
+  ASSERT_EQ(runPlotCommand({old.string()}, (dir / "one").string(), ""), 0);
+  fs::create_directories(dir / "new");
+  const fs::path current = writeTrace(dir / "new" / "walk.csv");
+  ASSERT_EQ(readBytes(current).rfind(std::string(kTraceFormatLine) + "\ntime_s,phase,step,dcm_ref_x_m,", 0), 0u);
+  ASSERT_EQ(runPlotCommand({current.string()}, (dir / "two").string(), ""), 0);
+  for (const char* name : {"walk-dcm.png", "walk-zmp.png"}) {
+    EXPECT_EQ(checkPng(dir / "one" / name), "");
+    EXPECT_TRUE(readBytes(dir / "one" / name) == readBytes(dir / "two" / name)) << name << " differs between the formats";
+  }
+}
+
+// A format line with a number this stairlab does not know is refused in one line.
+TEST(PlotCommand, NewerTraceFormatIsOneLine) {
+  const fs::path dir = scratchDir();
+  const fs::path trace = dir / "future.csv";
+  std::ofstream(trace) << "# stairlab trace format 3\ntime_s,phase\n0,single_support\n";
+  EXPECT_EQ(traceHeaderProblem(trace.string()),
+            trace.string() + ": '# stairlab trace format 3': expected trace format 1 to 2 (a trace of a newer stairlab?)");
+  EXPECT_EQ(runPlotCommand({trace.string()}, (dir / "out").string(), ""), 2);
+}
+
 TEST(PlotCommand, CsvMissingAColumnFails) {
   const fs::path dir = scratchDir();
-  const fs::path trace = writeTrace(dir / "walk.csv", "zmp_qp_x");
+  const fs::path trace = writeTrace(dir / "walk.csv", "zmp_qp_x_m");
   EXPECT_EQ(traceHeaderProblem(trace.string()),
-            trace.string() + ": not a trace of `stairlab run --trace` (its header lacks 1 of the trace columns: zmp_qp_x)");
+            trace.string() + ": not a trace of `stairlab run --trace` (its header lacks 1 of the trace columns: zmp_qp_x_m)");
+  const fs::path old = writeTrace(dir / "old.csv", "zmp_qp_x_m", 1);
+  EXPECT_EQ(traceHeaderProblem(old.string()),
+            old.string() + ": not a trace of `stairlab run --trace` (its header lacks 1 of the trace columns: zmp_qp_x_m)");
   EXPECT_EQ(runPlotCommand({trace.string()}, (dir / "out").string(), ""), 2);
   EXPECT_FALSE(fs::exists(dir / "out" / "walk-dcm.png")) << "nothing is drawn from bad input";
 }
@@ -162,7 +203,7 @@ TEST(PlotCommand, NonTraceFileIsOneLine) {
   EXPECT_EQ(traceHeaderProblem(json.string()),
             json.string() + ": not a trace of `stairlab run --trace` (its header lacks " +
                 std::to_string(scalarTraceColumns().size()) + " of the trace columns: "
-                            "time_s, phase, step, dcm_ref_x, ...)");
+                            "time_s, phase, step, dcm_ref_x_m, ...)");
   const fs::path binary = dir / "blob.bin";
   {
     std::ofstream out(binary, std::ios::binary);

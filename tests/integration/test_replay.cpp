@@ -17,9 +17,11 @@
 #include <gtest/gtest.h>
 
 #include "runner/common/ExitCode.h"
+#include "runner/common/TraceFormat.h"
 #include "runner/replay/FilmstripCommand.h"
 #include "runner/replay/ReplayRun.h"
 #include "runner/replay/RgbImage.h"
+#include "runner/replay/TraceTable.h"
 
 namespace stairlab {
 namespace {
@@ -252,6 +254,81 @@ TEST_F(Replay, FilmstripHasOneFramePerStepPlusTheFall) {
   const RgbImage wide = readPng(png.string());
   EXPECT_EQ(wide.width(), 6 * kFilmstripFrameWidth_px);
   for (int f = 0; f < 6; ++f) EXPECT_GT(robotPixels(wide, f), 2000) << "frame " << f;
+}
+
+// The same trace as stairlab wrote it before trace format 2: no format line, the old names.
+fs::path formatOneCopy(const fs::path& trace, const fs::path& to) {
+  std::ifstream in(trace);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, kTraceFormatLine);
+  std::getline(in, line);
+  std::string header;
+  for (size_t begin = 0; begin <= line.size();) {
+    const size_t end = std::min(line.find(',', begin), line.size());
+    std::string name = line.substr(begin, end - begin);
+    for (const auto& [old_name, new_name] : kTraceColumnsRenamedInFormat2)
+      if (name == new_name) name = old_name;
+    header += (header.empty() ? "" : ",") + name;
+    begin = end + 1;
+  }
+  std::ofstream out(to);
+  out << header << "\n" << in.rdbuf();
+  return to;
+}
+
+// A small trace of format 1, written by hand: its columns get their current names.
+TEST_F(Replay, FormatOneTraceTableHasTheCurrentNames) {
+  const fs::path old = dir_ / "format-one.csv";
+  std::ofstream(old) << "time_s,phase,step,dcm_x,root_roll,q_J\n0.000,initial_double_support,0,0.010000,0.00100,0.5\n"
+                        "0.005,single_support,1,0.020000,-0.00200,0.6\n";
+  const TraceTable t = readTraceTable(old.string());
+  EXPECT_EQ(t.format, 1);
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"time_s", "phase", "step", "dcm_x_m", "root_roll_rad", "q_J"}));
+  EXPECT_EQ(t.column("dcm_x_m"), (std::vector<double>{0.01, 0.02}));
+  EXPECT_EQ(t.column("root_roll_rad"), (std::vector<double>{0.001, -0.002}));
+  EXPECT_EQ(t.phases, (std::vector<std::string>{"initial_double_support", "single_support"}));
+  const fs::path bad = dir_ / "format-one-bad.csv";
+  std::ofstream(bad) << "time_s,phase\n0,single_support\nx,single_support\n";
+  EXPECT_THROW(readTraceTable(bad.string()), std::runtime_error);
+  try {
+    readTraceTable(bad.string());
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), bad.string() + ": line 3, column 'time_s': expected a number, got 'x'");
+  }
+  const fs::path future = dir_ / "format-three.csv";
+  std::ofstream(future) << "# stairlab trace format 3\ntime_s,phase\n0,single_support\n";
+  try {
+    readTraceTable(future.string());
+    ADD_FAILURE() << "format 3 read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              future.string() + ": '# stairlab trace format 3': expected trace format 1 to 2 (a trace of a newer stairlab?)");
+  }
+}
+
+// The run's trace rewritten as format 1 loads as the same table, replays the same robot and makes
+// the same filmstrip, byte for byte.
+TEST_F(Replay, FormatOneTraceReplaysLikeFormatTwo) {
+  const fs::path old = formatOneCopy(trace_, dir_ / "old-trace.csv");
+  const TraceTable a = readTraceTable(trace_.string()), b = readTraceTable(old.string());
+  EXPECT_EQ(a.format, 2);
+  EXPECT_EQ(b.format, 1);
+  EXPECT_EQ(a.columns, b.columns);
+  EXPECT_EQ(a.values.size(), b.values.size());
+  for (size_t c = 0; c < a.values.size() && c < b.values.size(); ++c)
+    if (a.columns[c] != "phase") EXPECT_EQ(a.values[c], b.values[c]) << a.columns[c];
+  EXPECT_EQ(a.phases, b.phases);
+  const ReplayRun run = loadReplayRun(old.string(), json_.string());
+  EXPECT_EQ(run.trace.rows(), a.rows());
+  const fs::path png_new = dir_ / "strip-new.png", png_old = dir_ / "strip-old.png";
+  ASSERT_EQ(runStairlab({"filmstrip", trace_.string(), "--out", png_new.string()}, dir_, "strip-new").status, kExitDone);
+  ASSERT_EQ(runStairlab({"filmstrip", old.string(), "--run", json_.string(), "--out", png_old.string()}, dir_, "strip-old").status,
+            kExitDone);
+  EXPECT_TRUE(readText(png_new) == readText(png_old)) << "the filmstrips differ";
+  const Result page = runStairlab({"replay", old.string(), "--run", json_.string(), "--out", (dir_ / "old.html").string()},
+                                  dir_, "old-page");
+  EXPECT_EQ(page.status, kExitDone) << page.err;
 }
 
 TEST_F(Replay, BadInputIsOneLine) {

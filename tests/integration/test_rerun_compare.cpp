@@ -95,7 +95,7 @@ TEST_F(RerunCompareTest, RerunWritesTheReplayPageOfTheStoredRun) {
   const std::string page = readText(path("r.html"));
   EXPECT_NE(page.find("<html"), std::string::npos) << "an HTML page is written";
   EXPECT_EQ(page.find("<script src"), std::string::npos) << "self-contained: no external script";
-  EXPECT_NE(readText(path("r-trace.csv")).find("root_x"), std::string::npos) << "the trace beside the page has the root pose";
+  EXPECT_NE(readText(path("r-trace.csv")).find("root_x_m"), std::string::npos) << "the trace beside the page has the root pose";
   EXPECT_NE(readText(path("r.json")).find("\"params\""), std::string::npos) << "the run JSON beside the page";
 }
 

@@ -96,6 +96,7 @@ std::map<std::string, std::vector<std::string>> readCsvColumns(const std::string
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
+  if (line.rfind('#', 0) == 0) std::getline(in, line);  // the format line (runner/common/TraceFormat.h)
   std::vector<std::string> names;
   std::stringstream header(line);
   for (std::string field; std::getline(header, field, ',');) names.push_back(field);
