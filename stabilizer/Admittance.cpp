@@ -49,8 +49,8 @@ Eigen::Vector2d footDampingVelocity(const Eigen::Vector2d& cop_target_m,
 
 FootVerticalVelocities footForceDifferenceVelocities(const FootForceDifferenceInput& in,
                                                      const AdmittanceConfig& config) {
-  const double v_dfz = config.dfz * ((in.left_force_target_N - in.right_force_target_N) -
-                                     (in.left_force_measured_N - in.right_force_measured_N));
+  const double v_dfz = config.dfz * ((in.left_force_target_n - in.right_force_target_n) -
+                                     (in.left_force_measured_n - in.right_force_measured_n));
   const double v_vdc = config.vdc_frequency_hz * ((in.left_height_ref_m + in.right_height_ref_m) -
                                                   (in.left_height_commanded_m +
                                                    in.right_height_commanded_m));

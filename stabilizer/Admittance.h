@@ -37,9 +37,9 @@ struct AdmittanceConfig {
 template <class V>
 void visitFields(AdmittanceConfig& c, V&& v) {
   // Plausibility bounds: 100 times the paper's gains.
-  v("cop_x", c.cop_x, FieldInfo{"rad/(N m s)", nonNegative(1.0), "foot damping gain A_cop,x: pitch rate per sagittal torque error"});
-  v("cop_y", c.cop_y, FieldInfo{"rad/(N m s)", nonNegative(1.0), "foot damping gain A_cop,y: roll rate per lateral torque error"});
-  v("dfz", c.dfz, FieldInfo{"m/(N s)", nonNegative(1e-2), "foot force difference gain A_dfz"});
+  v("cop_x", c.cop_x, FieldInfo{"rad/(N·m·s)", nonNegative(1.0), "foot damping gain A_cop,x: pitch rate per sagittal torque error"});
+  v("cop_y", c.cop_y, FieldInfo{"rad/(N·m·s)", nonNegative(1.0), "foot damping gain A_cop,y: roll rate per lateral torque error"});
+  v("dfz", c.dfz, FieldInfo{"m/(N·s)", nonNegative(1e-2), "foot force difference gain A_dfz"});
   v("com_x", c.com_x, FieldInfo{"1/s^2", nonNegative(2000.0), "CoM admittance gain A_com,x: CoM acceleration per sagittal ZMP error"});
   v("com_y", c.com_y, FieldInfo{"1/s^2", nonNegative(2000.0), "CoM admittance gain A_com,y: CoM acceleration per lateral ZMP error"});
   v("vdc_frequency_hz", c.vdc_frequency_hz, FieldInfo{"1/s", nonNegative(100.0), "vertical drift compensation rate T_vdc^-1"});
@@ -83,10 +83,10 @@ Eigen::Vector2d footDampingVelocity(const Eigen::Vector2d& cop_target_m,
 // frames) avoids mixing frames when a sole is tilted; on the horizontal steps of a staircase the
 // two coincide.
 struct FootForceDifferenceInput {
-  double left_force_target_N = 0.0;        // f_Lz^qp (wrench distribution QP)
-  double right_force_target_N = 0.0;       // f_Rz^qp
-  double left_force_measured_N = 0.0;      // f_Lz^m
-  double right_force_measured_N = 0.0;     // f_Rz^m
+  double left_force_target_n = 0.0;        // f_Lz^qp (wrench distribution QP)
+  double right_force_target_n = 0.0;       // f_Rz^qp
+  double left_force_measured_n = 0.0;      // f_Lz^m
+  double right_force_measured_n = 0.0;     // f_Rz^m
   double left_height_ref_m = 0.0;          // p_Lz^d (walking pattern)
   double right_height_ref_m = 0.0;         // p_Rz^d
   double left_height_commanded_m = 0.0;    // p_Lz^c (current commanded, i.e. integrated, height)

@@ -369,10 +369,10 @@ void WalkingController::footAdmittance() {
   }
   Vector6d v_left = contactVelocity(Foot::kLeft), v_right = contactVelocity(Foot::kRight);
   FootForceDifferenceInput ffdc;
-  ffdc.left_force_target_N = distribution_.left.w_W[5];
-  ffdc.right_force_target_N = distribution_.right.w_W[5];
-  ffdc.left_force_measured_N = c.measured->left.wrench_W_at_sole[5];
-  ffdc.right_force_measured_N = c.measured->right.wrench_W_at_sole[5];
+  ffdc.left_force_target_n = distribution_.left.w_W[5];
+  ffdc.right_force_target_n = distribution_.right.w_W[5];
+  ffdc.left_force_measured_n = c.measured->left.wrench_W_at_sole[5];
+  ffdc.right_force_measured_n = c.measured->right.wrench_W_at_sole[5];
   ffdc.left_height_ref_m = c.X_W_left->translation().z();
   ffdc.right_height_ref_m = c.X_W_right->translation().z();
   ffdc.left_height_commanded_m = framePose(model_, ik_.kinematics(), left_sole_).translation().z();

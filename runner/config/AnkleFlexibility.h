@@ -28,17 +28,17 @@ void visitFields(AnkleFlexibilityConfig& c, V&& v) {
   v("ankle_flexibility", c.ankle_flexibility,
     FieldInfo{"", {}, "a compliant spherical joint between each ankle and its sole (false: rigid feet)"});
   v("ankle_roll_stiffness_nm_rad", c.ankle_roll_stiffness_nm_rad,
-    FieldInfo{"N m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's x axis"});
+    FieldInfo{"N·m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's x axis"});
   v("ankle_pitch_stiffness_nm_rad", c.ankle_pitch_stiffness_nm_rad,
-    FieldInfo{"N m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's y axis"});
+    FieldInfo{"N·m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's y axis"});
   v("ankle_yaw_stiffness_nm_rad", c.ankle_yaw_stiffness_nm_rad,
-    FieldInfo{"N m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's z axis"});
+    FieldInfo{"N·m/rad", positive(1e7), "rotational stiffness of the ankle bush about the sole's z axis"});
   v("ankle_roll_damping_nms_rad", c.ankle_roll_damping_nms_rad,
-    FieldInfo{"N m s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's x axis"});
+    FieldInfo{"N·m·s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's x axis"});
   v("ankle_pitch_damping_nms_rad", c.ankle_pitch_damping_nms_rad,
-    FieldInfo{"N m s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's y axis"});
+    FieldInfo{"N·m·s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's y axis"});
   v("ankle_yaw_damping_nms_rad", c.ankle_yaw_damping_nms_rad,
-    FieldInfo{"N m s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's z axis"});
+    FieldInfo{"N·m·s/rad", nonNegative(1e6), "rotational damping of the ankle bush about the sole's z axis"});
 }
 
 }  // namespace stairlab

@@ -28,7 +28,7 @@ template <class V>
 void visitFields(SensorNoiseConfig& c, V&& v) {
   v("encoder_noise_rad", c.encoder_noise_rad, FieldInfo{"rad", nonNegative(0.1), "standard deviation of the joint encoder noise"});
   v("force_noise_n", c.force_noise_n, FieldInfo{"N", nonNegative(1000.0), "standard deviation of the ankle force sensor noise"});
-  v("torque_noise_nm", c.torque_noise_nm, FieldInfo{"N m", nonNegative(100.0), "standard deviation of the ankle torque sensor noise"});
+  v("torque_noise_nm", c.torque_noise_nm, FieldInfo{"N·m", nonNegative(100.0), "standard deviation of the ankle torque sensor noise"});
   v("gyro_noise_rad_s", c.gyro_noise_rad_s, FieldInfo{"rad/s", nonNegative(10.0), "standard deviation of the gyrometer noise"});
   v("accelerometer_noise_m_s2", c.accelerometer_noise_m_s2,
     FieldInfo{"m/s^2", nonNegative(100.0), "standard deviation of the accelerometer noise"});

@@ -32,13 +32,13 @@ void visitFields(SceneConfig& c, V&& v) {
   visitFields(static_cast<StairGeometry&>(c), v);
   v("friction", c.friction, FieldInfo{"1", positive(2.0), "Coulomb friction coefficient between the soles and the world"});
   v("contact_stiffness", c.contact_stiffness, FieldInfo{"N/m", positive(1e9), "soft contact stiffness per contact point"});
-  v("contact_damping", c.contact_damping, FieldInfo{"N s/m", nonNegative(1e7), "soft contact damping per contact point"});
+  v("contact_damping", c.contact_damping, FieldInfo{"N·s/m", nonNegative(1e7), "soft contact damping per contact point"});
   v("solver_iterations", c.solver_iterations, FieldInfo{"1", interval(1, 1000), "Bullet constraint solver iterations per step"});
   v("physics_rate_hz", c.physics_rate_hz, FieldInfo{"Hz", interval(100.0, 20000.0), "physics steps per second"});
   v("engine", c.engine, FieldInfo{"", oneOf("bullet|mujoco"), "physics engine: 'bullet' (contacts per point: the contact_* and solver_iterations keys) or 'mujoco' (the mujoco_* keys)"});
   v("mujoco_servo_stiffness", c.mujoco_servo_stiffness,
-    FieldInfo{"1/rad", positive(1e4), "MuJoCo servo stiffness per N m of the joint's effort limit (N m/rad per N m)"});
-  v("mujoco_armature_kg_m2", c.mujoco_armature_kg_m2, FieldInfo{"kg m^2", nonNegative(10.0), "MuJoCo armature (rotor inertia) of every joint"});
+    FieldInfo{"1/rad", positive(1e4), "MuJoCo servo stiffness per N·m of the joint's effort limit (N·m/rad per N·m)"});
+  v("mujoco_armature_kg_m2", c.mujoco_armature_kg_m2, FieldInfo{"kg·m^2", nonNegative(10.0), "MuJoCo armature (rotor inertia) of every joint"});
   v("mujoco_solver_iterations", c.mujoco_solver_iterations, FieldInfo{"1", interval(1, 1000), "MuJoCo Newton solver iterations per step"});
   v("mujoco_contact_time_constant_s", c.mujoco_contact_time_constant_s,
     FieldInfo{"s", positive(1.0), "MuJoCo contact softness: time constant of the critically damped contact (solref), at least 2 physics steps"});

@@ -43,11 +43,11 @@ void visitFields(SensorModelConfig& c, V&& v) {
   v("ft_force_noise_n", c.ft_force_noise_n,
     FieldInfo{"N", nonNegative(1e3), "standard deviation of the white noise on each F/T force reading"});
   v("ft_torque_noise_nm", c.ft_torque_noise_nm,
-    FieldInfo{"N m", nonNegative(1e2), "standard deviation of the white noise on each F/T torque reading"});
+    FieldInfo{"N·m", nonNegative(1e2), "standard deviation of the white noise on each F/T torque reading"});
   v("ft_force_bias_n", c.ft_force_bias_n,
     FieldInfo{"N", nonNegative(1e3), "standard deviation of the per-run constant offset of each F/T force axis"});
   v("ft_torque_bias_nm", c.ft_torque_bias_nm,
-    FieldInfo{"N m", nonNegative(1e2), "standard deviation of the per-run constant offset of each F/T torque axis"});
+    FieldInfo{"N·m", nonNegative(1e2), "standard deviation of the per-run constant offset of each F/T torque axis"});
   v("gyro_white_noise_rad_s", c.gyro_white_noise_rad_s,
     FieldInfo{"rad/s", nonNegative(10.0), "standard deviation of the white noise on each gyro reading"});
   v("gyro_bias_rad_s", c.gyro_bias_rad_s,

@@ -275,7 +275,7 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
       {{"stabilizer.admittance.com_y=-10"},
        "command line: key 'stabilizer.admittance.com_y': expected a number in [0, 2000] 1/s^2, got -10"},
       {{"stabilizer.admittance.cop_x=5"},
-       "command line: key 'stabilizer.admittance.cop_x': expected a number in [0, 1] rad/(N m s), got 5"},
+       "command line: key 'stabilizer.admittance.cop_x': expected a number in [0, 1] rad/(N·m·s), got 5"},
       {{"stabilizer.dcm.integrator_time_s=0"},
        "command line: key 'stabilizer.dcm.integrator_time_s': expected a number in (0, 10000] s, got 0"},
       {{"stabilizer.ik.com_weight=1e300"},

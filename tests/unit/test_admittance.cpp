@@ -51,17 +51,17 @@ TEST(Admittance, FieldListBoundsEveryGain) {
 // point p sinks by −(θ × p)_z = −(roll p_y − pitch p_x). This is the ankle geometry of the
 // header's sign derivation, written out point by point instead of through the cross product.
 struct SpringGround {
-  double stiffness_N_per_m = 0.0;
+  double stiffness_n_per_m = 0.0;
   double depth0_m = 0.0;
   std::vector<Eigen::Vector2d> points_m;
 
-  SpringGround(double total_force_N, double depth0) : depth0_m(depth0) {
+  SpringGround(double total_force_n, double depth0) : depth0_m(depth0) {
     for (int i = 0; i < 11; ++i) {
       for (int j = 0; j < 7; ++j) {
         points_m.emplace_back(-0.112 + 0.224 * i / 10.0, -0.065 + 0.13 * j / 6.0);
       }
     }
-    stiffness_N_per_m = total_force_N / (depth0 * static_cast<double>(points_m.size()));
+    stiffness_n_per_m = total_force_n / (depth0 * static_cast<double>(points_m.size()));
   }
 
   // [τ; f] of the ground on the foot about the sole frame origin, sole frame.
@@ -69,7 +69,7 @@ struct SpringGround {
     Wrench6 w = Wrench6::Zero();
     for (const Eigen::Vector2d& p : points_m) {
       const double depth = depth0_m - (roll * p.y() - pitch * p.x());
-      const double fz = stiffness_N_per_m * std::max(0.0, depth);
+      const double fz = stiffness_n_per_m * std::max(0.0, depth);
       w(0) += p.y() * fz;   // (p × f)_x with p = (px, py, 0), f = (0, 0, fz)
       w(1) += -p.x() * fz;  // (p × f)_y
       w(5) += fz;
@@ -160,8 +160,8 @@ TEST(Admittance, FootDampingIsClamped) {
 
 FootForceDifferenceInput balancedDoubleSupport() {
   FootForceDifferenceInput in;
-  in.left_force_target_N = in.left_force_measured_N = 200.0;
-  in.right_force_target_N = in.right_force_measured_N = 180.0;
+  in.left_force_target_n = in.left_force_measured_n = 200.0;
+  in.right_force_target_n = in.right_force_measured_n = 180.0;
   in.left_height_ref_m = in.left_height_commanded_m = 0.185;
   in.right_height_ref_m = in.right_height_commanded_m = 0.0;
   in.left_velocity_ref_mps = 0.01;
@@ -183,8 +183,8 @@ TEST(Admittance, FfdcTracksReferenceWhenForcesAndHeightsMatch) {
 TEST(Admittance, FfdcLiftsTheFootInExcessOfPressure) {
   const AdmittanceConfig c;
   FootForceDifferenceInput in = balancedDoubleSupport();
-  in.left_force_measured_N += 50.0;
-  in.right_force_measured_N -= 50.0;
+  in.left_force_measured_n += 50.0;
+  in.right_force_measured_n -= 50.0;
   const FootVerticalVelocities v = footForceDifferenceVelocities(in, c);
   const double excess = 100.0;  // (f_L − f_R)^m − (f_L − f_R)^qp
   EXPECT_NEAR((v.left_mps - v.right_mps) - (in.left_velocity_ref_mps - in.right_velocity_ref_mps),
@@ -214,8 +214,8 @@ TEST(Admittance, FfdcClosedLoopConverges) {
   const AdmittanceConfig c;
   const double dt = 0.005, k_d = 2e5;  // N/m between the two feet
   FootForceDifferenceInput in;
-  in.left_force_target_N = 230.0;
-  in.right_force_target_N = 150.0;
+  in.left_force_target_n = 230.0;
+  in.right_force_target_n = 150.0;
   in.left_height_ref_m = 0.185;
   in.right_height_ref_m = 0.185;
   in.left_height_commanded_m = 0.180;
@@ -225,8 +225,8 @@ TEST(Admittance, FfdcClosedLoopConverges) {
   const int n = 1000;
   for (int i = 0; i < n; ++i) {
     const double diff = F0 - k_d * (in.left_height_commanded_m - in.right_height_commanded_m);
-    in.left_force_measured_N = 190.0 + 0.5 * diff;
-    in.right_force_measured_N = 190.0 - 0.5 * diff;
+    in.left_force_measured_n = 190.0 + 0.5 * diff;
+    in.right_force_measured_n = 190.0 - 0.5 * diff;
     const FootVerticalVelocities v = footForceDifferenceVelocities(in, c);
     in.left_height_commanded_m += dt * v.left_mps;
     in.right_height_commanded_m += dt * v.right_mps;
@@ -235,7 +235,7 @@ TEST(Admittance, FfdcClosedLoopConverges) {
                            (in.left_height_commanded_m + in.right_height_commanded_m);
   EXPECT_NEAR(sum_error, sum_error0 * std::pow(1.0 - c.vdc_frequency_hz * dt, n), 1e-14);
   // Force-difference loop rate k_d A_dfz = 20 /s: after 5 s the 80 N error is gone.
-  EXPECT_NEAR(in.left_force_measured_N - in.right_force_measured_N, 80.0, 1e-6);
+  EXPECT_NEAR(in.left_force_measured_n - in.right_force_measured_n, 80.0, 1e-6);
 }
 
 // Eq. (com-admittance): the CoM accelerates towards the measured ZMP, A_com,x on x, A_com,y on y,
