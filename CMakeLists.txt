@@ -57,7 +57,7 @@ stairlab_room(store ROOMS config common LIBS SQLite::SQLite3 yaml-cpp)  # SQLite
 stairlab_room(plot ROOMS sim common)
 stairlab_room(replay ROOMS experiment common LIBS PNG::PNG)
 stairlab_room(sweep ROOMS store experiment common)
-stairlab_room(report ROOMS store experiment common)
+stairlab_room(report ROOMS store experiment config common)
 stairlab_room(cluster ROOMS sweep store common)
 stairlab_room(tune ROOMS sweep store experiment config common LIBS NLopt::nlopt)
 stairlab_room(cli ROOMS tune cluster report sweep replay plot store sim experiment config common)

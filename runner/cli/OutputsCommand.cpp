@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "runner/common/OutputFields.h"
+#include "runner/common/TraceFormat.h"
 #include "runner/config/ClosedLoopMetrics.h"
 #include "runner/sim/Stand.h"
 #include "runner/sim/TraceRow.h"
@@ -29,8 +30,15 @@ std::string outputs(bool markdown) {
 
 std::string outputsMarkdown() { return outputs(true); }
 
-int runOutputsCommand(bool markdown) {
-  std::fputs(outputs(markdown).c_str(), stdout);
+std::string outputsJson() {
+  return "{\"metrics\": " + fieldsInfoJson<ClosedLoopMetrics>() + ",\n\"trace_format\": " +
+         std::to_string(kTraceFormat) + ",\n\"trace\": " + fieldsInfoJson<TraceRow>() +
+         ",\n\"stand\": " + fieldsInfoJson<StandResult>() + ",\n\"diagnostics\": " +
+         fieldsInfoJson<ControllerDiagnostics>() + "}\n";
+}
+
+int runOutputsCommand(bool markdown, bool json) {
+  std::fputs((json ? outputsJson() : outputs(markdown)).c_str(), stdout);
   return 0;
 }
 

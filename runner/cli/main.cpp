@@ -271,7 +271,10 @@ int runCommandLine(int argc, char** argv) {
 
   CLI::App* outputs = app.add_subcommand("outputs", "List every output field (metrics, trace columns, stand, diagnostics) with unit and meaning");
   bool outputs_markdown = false;
-  outputs->add_flag("--markdown", outputs_markdown, "print the README's Markdown tables");
+  bool outputs_json = false;
+  CLI::Option* outputs_markdown_flag = outputs->add_flag("--markdown", outputs_markdown, "print docs/outputs.md's Markdown tables");
+  outputs->add_flag("--json", outputs_json, "print the lists as JSON (key, unit, values, doc, wall_clock per field)")
+      ->excludes(outputs_markdown_flag);
 
   CLI::App* sweep = app.add_subcommand("sweep", "Run an experiment's sweep (and command-line axes) in parallel into an SQLite database, resumable");
   SweepOptions sweep_options;
@@ -432,7 +435,7 @@ int runCommandLine(int argc, char** argv) {
       requireInRange("--seconds", bench_seconds, nonNegative(kMaxBenchSeconds), "s", " (0: the whole climb)");
       return runBenchCommand(bench_json, bench_seconds);
     }
-    if (outputs->parsed()) return runOutputsCommand(outputs_markdown);
+    if (outputs->parsed()) return runOutputsCommand(outputs_markdown, outputs_json);
     if (replay->parsed()) return runReplayCommand(replay_options);
     if (filmstrip->parsed()) return runFilmstripCommand(filmstrip_options);
     if (run->parsed()) return commandRun(experiment_path, overrides, run_resolved, run_json, trace_path, run_out);

@@ -80,6 +80,20 @@ void forEachFieldInfo(auto&& f) {
   });
 }
 
+// The record type's fields as a JSON array, one object per field in field-list order:
+// {"key": ..., "unit": ..., "values": domainText, "doc": ..., "wall_clock": bool}
+// (`stairlab outputs --json`; the report reads the metrics' names and units from it).
+template <class R>
+std::string fieldsInfoJson() {
+  std::string json = "[";
+  forEachFieldInfo<R>([&](const std::string& key, const FieldInfo& info) {
+    json += std::string(json.size() > 1 ? "," : "") + "\n  {\"key\": " + jsonString(key) + ", \"unit\": " +
+            jsonString(info.unit) + ", \"values\": " + jsonString(domainText(info.domain)) + ", \"doc\": " +
+            jsonString(info.doc) + ", \"wall_clock\": " + (info.wall_clock ? "true" : "false") + "}";
+  });
+  return json + "]";
+}
+
 // Appends one Markdown table row "| `key` | unit | values | doc |".
 void appendMarkdownRow(std::string& table, const std::string& key, const FieldInfo& info);
 

@@ -10,7 +10,9 @@
 #include "runner/common/ChildProcess.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
+#include "runner/common/OutputFields.h"
 #include "runner/common/OutputFile.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
 
@@ -74,8 +76,11 @@ int runReportCommand(const ReportOptions& options) {
   for (const auto& [key, text] : flattenedParameters(ExperimentConfig{})) defaults.add(key, text);
   const std::string defaults_path = (fs::path(options.out_dir) / "paper-tuning.json").string();
   writeOutputFile(defaults_path, defaults.str() + "\n");
+  // The metrics' names, units and meanings: the "metrics" array of `stairlab outputs --json`.
+  const std::string outputs_path = (fs::path(options.out_dir) / "outputs.json").string();
+  writeOutputFile(outputs_path, "{\"metrics\": " + fieldsInfoJson<ClosedLoopMetrics>() + "}\n");
   std::vector<std::string> args = {python, kScript, "--db", options.db_path, "--out", options.out_dir, "--defaults",
-                                   defaults_path};
+                                   defaults_path, "--outputs", outputs_path};
   if (!options.experiment.empty()) args.insert(args.end(), {"--experiment", options.experiment});
   return runChildProcess(args, false, "stairlab report");
 }

@@ -2,7 +2,9 @@
 // claims (issue 10 §2), as DIR/report.md, one self-contained DIR/report.html (plots embedded),
 // DIR/report.json (the figures) and DIR/plots/*.png + *.svg. The C++ side checks the database
 // (read-only, a stairlab file), writes DIR/paper-tuning.json (every config key's default: the
-// paper's values, from the field lists) and runs runner/report/render_report.py, which computes
+// paper's values, from the field lists) and DIR/outputs.json (the metrics' names, units and
+// meanings: the "metrics" array of `stairlab outputs --json`), and runs
+// runner/report/render_report.py, which computes
 // the statistics and draws the plots with Debian's python3-matplotlib (its modules beside it:
 // report_data, report_statistics, report_analysis, report_plots, report_document).
 #pragma once

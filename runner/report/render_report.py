@@ -4,7 +4,9 @@ and claims (Caron et al., ICRA 2019), as report.md, one self-contained report.ht
 embedded as data URIs), report.json (the figures, for tools and tests) and plots/*.png + *.svg.
 
 Run by `stairlab report DB --out DIR`, which checks the database and writes DIR/paper-tuning.json
-(every config key's default: the paper's values). The database is opened read-only.
+(every config key's default: the paper's values) and DIR/outputs.json (the metrics' names, units and
+meanings: `stairlab outputs --json`'s "metrics" list, against which the report's metric roles are
+checked and by which a run's metrics are listed). The database is opened read-only.
 
 Definitions used throughout:
 - a run is a done row of `runs`; it *stands* when fell = 0 and *climbs* when it also completed
@@ -18,7 +20,7 @@ Definitions used throughout:
   exceeds ONSET_RATIO (1.5) times that of the seed's lowest kp there, or whose run failed (fell or
   missed a step): report_analysis.oscillation_onset.
 
-Usage: render_report.py --db DB --out DIR --defaults FILE
+Usage: render_report.py --db DB --out DIR --defaults FILE --outputs FILE
 Exit status: 0 on success, 2 on bad input.
 """
 
@@ -31,8 +33,9 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ beside the sources of the checkout
 
 from report_analysis import (ERROR_METRICS, HF_METRIC, ONSET_RATIO, TIMING_KEYS, com_admittance, highest_step,
-                             rank_and_front, stability_boundary)
-from report_data import HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Run, Study, canonical, fmt, load, mm, same, short
+                             rank_and_front, stability_boundary, use_outputs)
+from report_data import (HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Outputs, Run, Study, canonical, fmt, load, mm, same,
+                         short)
 from report_document import Document, write_atomically
 from report_plots import (MAX_MAP_PAIRS, Plots, plot_boundary, plot_com_admittance, plot_pareto, plot_success_maps,
                           plot_tracking)
@@ -50,7 +53,7 @@ def interval_text(ci, scale=1000.0, unit="mm"):
             f" ({ci['method']})")
 
 
-def build(db, out_dir, status_counts, runs, tunings, defaults, all_experiments=(), chosen=None):
+def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_experiments=(), chosen=None):
     doc = Document()
     summary = {"database": db, "status_counts": status_counts, "done_runs": len(runs)}
     doc.h(1, f"stairlab report: `{db}`")
@@ -82,7 +85,10 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, all_experiments=(
         r = runs[0]
         doc.p("The database holds one finished run: there is nothing to compare it with, so no map, rank, "
               "front, interval or boundary can be given. Its metrics:")
-        doc.table(["metric", "value"], [[k, fmt(v)] for k, v in sorted(r.metrics.items())])
+        listed = [k for k in outputs.names() if k in r.metrics]
+        unlisted = sorted(k for k in r.metrics if k not in outputs.metrics)  # a database of another version
+        doc.table(["metric", "value", "unit"], [[k, fmt(r.metrics[k]), outputs.unit(k)] for k in listed]
+                  + [[k, fmt(r.metrics[k]), "?"] for k in unlisted])
         doc.p(f"Reproduce it: {rerun(db, r.id)}.")
         summary["single_run"] = r.id
         return doc, summary
@@ -369,15 +375,19 @@ def main():
     parser.add_argument("--db", required=True)
     parser.add_argument("--out", required=True)
     parser.add_argument("--defaults", required=True, help="JSON {dotted key: default text}")
+    parser.add_argument("--outputs", required=True, help="JSON of `stairlab outputs --json` (its \"metrics\" list)")
     parser.add_argument("--experiment", help="report only this experiment's runs")
     args = parser.parse_args()
     try:
         with open(args.defaults, encoding="utf-8") as f:
             defaults = json.load(f)
+        outputs = Outputs(args.outputs)
+        use_outputs(outputs)
         out_dir = args.out
         os.makedirs(out_dir, exist_ok=True)
         status_counts, runs, tunings, experiments = load(args.db, args.experiment)
-        doc, summary = build(args.db, out_dir, status_counts, runs, tunings, defaults, experiments, args.experiment)
+        doc, summary = build(args.db, out_dir, status_counts, runs, tunings, defaults, outputs, experiments,
+                             args.experiment)
     except (InputError, OSError, sqlite3.Error, json.JSONDecodeError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

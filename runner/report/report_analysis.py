@@ -11,6 +11,9 @@ KP_KEY = "stabilizer.dcm.kp"
 COP_KEY = "stabilizer.admittance.cop_x"
 COM_KEYS = ("stabilizer.admittance.com_x", "stabilizer.admittance.com_y")
 TIMING_KEYS = ("gait.single_support_s", "gait.double_support_s", "gait.swing_height_m")
+# The metrics the report's claims and plots rest on, by role, with the words its text gives them.
+# use_outputs checks each against `stairlab outputs --json` before anything is computed (a renamed
+# metric stops the report in one line instead of emptying its tables); all are in metres, shown in mm.
 ERROR_METRICS = (("dcm_error_rms_m", "DCM error RMS"), ("zmp_error_rms_m", "ZMP error RMS"))
 # The DCM error's part above ~2 Hz (ClosedLoopMetrics.h): the oscillation that high kp brings.
 HF_METRIC = ("dcm_error_hf_rms_m", "DCM error RMS above ~2 Hz")
@@ -18,6 +21,12 @@ HF_METRIC = ("dcm_error_hf_rms_m", "DCM error RMS above ~2 Hz")
 TRACKING_METRICS = ERROR_METRICS + (HF_METRIC,)
 # The oscillation onset: a kp whose HF_METRIC exceeds this many times the lowest kp's.
 ONSET_RATIO = 1.5
+
+
+def use_outputs(outputs):
+    """Checks the role metrics against the outputs list (report_data.Outputs): each a metric in m."""
+    for name, _ in TRACKING_METRICS:
+        outputs.require(name, "m")
 
 
 def summarize(runs):

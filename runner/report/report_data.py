@@ -23,6 +23,36 @@ class InputError(Exception):
     """Bad input: reported as one line on stderr, exit status 2."""
 
 
+class Outputs:
+    """The metrics of a run as `stairlab outputs --json` lists them (its "metrics" array: key, unit,
+    values, doc, wall_clock per metric, in field-list order), read from DIR/outputs.json, which
+    `stairlab report` writes beside paper-tuning.json. The report takes metric names and units from
+    here rather than from a list of its own."""
+
+    def __init__(self, path):
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+        try:
+            self.metrics = {m["key"]: m for m in data["metrics"]}
+        except (KeyError, TypeError):
+            raise InputError(f"{path}: expected the JSON of `stairlab outputs --json` (a \"metrics\" list)") from None
+
+    def names(self):
+        """Every metric, in field-list order."""
+        return list(self.metrics)
+
+    def unit(self, name):
+        return self.metrics[name]["unit"]
+
+    def require(self, name, unit):
+        """Raises InputError unless `name` is a metric in `unit`."""
+        if name not in self.metrics:
+            raise InputError(f"metric '{name}' is no output of this stairlab (`stairlab outputs --json`): "
+                             "the report's metric roles (report_analysis.py) name it")
+        if self.unit(name) != unit:
+            raise InputError(f"metric '{name}' is in {self.unit(name) or 'no unit'}, the report expects {unit}")
+
+
 def same(a, b):
     if isinstance(a, float) and isinstance(b, float):
         return a == b or abs(a - b) <= REL_TOL * max(abs(a), abs(b))

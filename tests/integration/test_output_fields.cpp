@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "runner/cli/OutputsCommand.h"
 #include "runner/common/Json.h"
@@ -195,6 +196,31 @@ TEST(OutputFields, TraceFormatRenamesAgreeBetweenLanguages) {
     EXPECT_NE(std::find(columns.begin(), columns.end(), new_name), columns.end()) << new_name;
     EXPECT_EQ(std::find(columns.begin(), columns.end(), old_name), columns.end()) << old_name;
   }
+}
+
+// `stairlab outputs --json`: the four field lists as arrays of {key, unit, values, doc, wall_clock}
+// in field-list order, and the trace format, parsed back by a JSON reader (yaml-cpp).
+TEST(OutputFields, OutputsJsonIsTheFieldLists) {
+  const YAML::Node json = YAML::Load(outputsJson());
+  const auto keysOf = [&](const char* list) {
+    std::vector<std::string> keys;
+    for (const auto& field : json[list]) keys.push_back(field["key"].as<std::string>());
+    return keys;
+  };
+  EXPECT_EQ(keysOf("metrics"), listKeys<ClosedLoopMetrics>());
+  EXPECT_EQ(keysOf("stand"), listKeys<StandResult>());
+  std::vector<std::string> trace = listKeys<TraceRow>();
+  for (auto& key : trace)
+    if (key == "tau_" || key == "q_") key += "<JOINT>";
+  EXPECT_EQ(keysOf("trace"), trace);
+  EXPECT_EQ(json["trace_format"].as<int>(), kTraceFormat);
+  EXPECT_FALSE(keysOf("diagnostics").empty());
+  for (const auto& field : json["metrics"]) {
+    const std::string key = field["key"].as<std::string>();
+    EXPECT_EQ(field["wall_clock"].as<bool>(), isTimingMetric(key)) << key;
+    EXPECT_FALSE(field["doc"].as<std::string>().empty()) << key;
+  }
+  EXPECT_EQ(json["metrics"][0]["unit"].as<std::string>(), "1");
 }
 
 // Leftover temporary files beside `dir`'s targets ("*.tmp.*").

@@ -21,6 +21,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "runner/common/Json.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/report/ReportCommand.h"
 #include "runner/store/ResultsDatabase.h"
 
@@ -352,7 +353,20 @@ TEST(ReportCommand, OneRunDatabaseGivesAReportSayingSo) {
   ASSERT_EQ(runReportCommand({tmp.file("one.db"), out}), 0);
   const std::string md = readFile(out + "/report.md");
   EXPECT_NE(md.find("holds one finished run"), std::string::npos);
-  EXPECT_NE(md.find("dcm_error_rms_m"), std::string::npos);
+  EXPECT_NE(md.find("| dcm_error_rms_m | "), std::string::npos) << md;
+  // The run's metrics in the order and with the units of the metric field list, which the report
+  // read from DIR/outputs.json (`stairlab outputs --json`'s "metrics" array).
+  const YAML::Node outputs = YAML::LoadFile(out + "/outputs.json")["metrics"];
+  std::vector<std::string> keys;
+  ClosedLoopMetrics metrics;
+  visitFields(metrics, [&](const char* key, const auto&, const FieldInfo& info) {
+    keys.emplace_back(key);
+    ASSERT_EQ(outputs[keys.size() - 1]["unit"].as<std::string>(), info.unit) << key;
+  });
+  ASSERT_EQ(outputs.size(), keys.size());
+  for (size_t i = 0; i < keys.size(); ++i) EXPECT_EQ(outputs[i]["key"].as<std::string>(), keys[i]);
+  EXPECT_LT(md.find("| fell | "), md.find("| dcm_error_rms_m | ")) << "field-list order, not alphabetical";
+  EXPECT_NE(md.find(" | m |"), std::string::npos) << "a unit column";
 }
 
 // Two experiments in one database: reported as one study with a line saying so, or one of them
