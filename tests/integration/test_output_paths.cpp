@@ -267,7 +267,7 @@ TEST(OutputCli, DashIsStdout) {
   const Result out = runStairlab({"run", kFlat, kShort, "--out", "-"}, dir);
   EXPECT_EQ(out.status, kExitDone) << out.err;
   EXPECT_EQ(out.out.rfind("{\n  \"status\": \"done\",\n  \"experiment\": \"flat-walk\",", 0), 0u) << out.out.substr(0, 80);
-  EXPECT_EQ(out.err.rfind("loaded experiments/flat-walk.yaml (robot ", 0), 0u) << out.err;
+  EXPECT_EQ(out.err.rfind("loaded " + kFlat + " (robot ", 0), 0u) << out.err;  // which files ran, then the report
   EXPECT_NE(out.err.find("\nflat-walk: completed\n"), std::string::npos) << out.err;
   const Result trace = runStairlab({"run", kFlat, kShort, "--trace", "-", "--json"}, dir);
   EXPECT_EQ(trace.status, kExitDone) << trace.err;
