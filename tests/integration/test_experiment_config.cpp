@@ -15,6 +15,8 @@
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
+#include "runner/sweep/SweepSpec.h"
+#include "runner/tune/TuneSpec.h"
 #include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
@@ -273,7 +275,7 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
       {{"stabilizer.admittance.com_y=-10"},
        "command line: key 'stabilizer.admittance.com_y': expected a number in [0, 2000] 1/s^2, got -10"},
       {{"stabilizer.admittance.cop_x=5"},
-       "command line: key 'stabilizer.admittance.cop_x': expected a number in [0, 1] rad/(N m s), got 5"},
+       "command line: key 'stabilizer.admittance.cop_x': expected a number in [0, 1] rad/(N·m·s), got 5"},
       {{"stabilizer.dcm.integrator_time_s=0"},
        "command line: key 'stabilizer.dcm.integrator_time_s': expected a number in (0, 10000] s, got 0"},
       {{"stabilizer.ik.com_weight=1e300"},
@@ -502,7 +504,16 @@ TEST(ExperimentConfig, DocKeyTablesAreTheFieldLists) {
   EXPECT_NE(doc.find(tables), std::string::npos) << "docs/keys.md: regenerate with scripts/doc_tables.py";
   size_t rows = 0;
   for (size_t at = tables.find("\n| `"); at != std::string::npos; at = tables.find("\n| `", at + 1)) ++rows;
-  EXPECT_EQ(rows + 1, experimentKeys().size());  // + scene.file
+  // Every parameter (scene.file aside), then every key of the sweep: and tune: sections.
+  size_t section_keys = 0;
+  SweepSection sweep;
+  visitLeaves(sweep, "sweep", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
+  TuneSection tune;
+  visitLeaves(tune, "tune", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
+  EXPECT_EQ(section_keys, 13u);
+  EXPECT_EQ(rows + 1, experimentKeys().size() + section_keys);  // + scene.file
+  for (const char* key : {"`sweep.*`", "| `mode` |", "| `replicates` |", "`tune.*`", "| `objective.metric` |", "| `budget` |"})
+    EXPECT_NE(tables.find(key), std::string::npos) << key;
 }
 
 }  // namespace
