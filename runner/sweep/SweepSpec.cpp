@@ -95,10 +95,12 @@ std::string join(const std::vector<std::string>& items, const char* separator) {
 
 std::string parameterLabel(const std::string& key) { return "sweep parameter '" + key + "'"; }
 
-// A sweep axis: a list of values, or a sampled interval (random and lhs modes).
+// A sweep axis: a list of values, or a sampled interval (random and lhs modes), taken by one key
+// or by tied keys ("a+b": every key of the axis takes the same value at each point).
 struct Axis {
-  std::string key;
-  std::string origin;  // experiment file or "command line"
+  std::string key;                // as written: "a" or "a+b", naming the axis in messages
+  std::vector<std::string> keys;  // the experiment keys it sets, in the order written
+  std::string origin;             // experiment file or "command line"
   std::vector<std::string> values;
   bool sampled = false;
   double low = 0, high = 0;
@@ -173,7 +175,9 @@ std::vector<std::string> spacedValues(const std::string& key, const std::string&
 
 // Values of an axis written as text: "1,3,5", "[1, 3, 5]", "range(...)", "linspace(...)",
 // "logspace(...)", or a single value.
-std::vector<std::string> axisValues(const std::string& key, const std::string& origin, const std::string& text) {
+// `key` names the axis in messages, `kind_key` (one of its keys) says how its values are written.
+std::vector<std::string> axisValues(const std::string& key, const std::string& kind_key, const std::string& origin,
+                                    const std::string& text) {
   const std::string t = trim(text);
   std::vector<std::string> args;
   if (parseCall(t, "range", args)) return rangeValues(key, origin, t, args);
@@ -204,7 +208,7 @@ std::vector<std::string> axisValues(const std::string& key, const std::string& o
   for (const auto& item : items) {
     if (trim(item).empty())
       fail(origin, parameterLabel(key) + ": empty value in '" + t + "': expected values separated by commas");
-    values.push_back(canonical(key, item));
+    values.push_back(canonical(kind_key, item));
   }
   return values;
 }
@@ -229,7 +233,7 @@ void readOptions(Options& o, const YAML::Node& node, const std::string& origin) 
 Axis sampledAxis(const std::string& key, const std::string& origin, const YAML::Node& node) {
   const std::string where = origin + ": " + parameterLabel(key) + ": ";
   const std::string form = "expected {low: a, high: b} or {low: a, high: b, log: true} with numbers low < high";
-  Axis axis{key, origin, {}, true};
+  Axis axis{key, {}, origin, {}, true};
   for (const auto& item : node) {
     const std::string name = item.first.as<std::string>();
     if (name != "low" && name != "high" && name != "log")
@@ -342,7 +346,8 @@ class Expander {
 
 
  private:
-  void requireKnown(const std::string& key, const std::string& origin) const {
+  // `tie`: the tied keys' text ("a+b") when `key` is one of them, named in the message.
+  void requireKnown(const std::string& key, const std::string& origin, const std::string& tie = "") const {
     if (std::find(keys_.begin(), keys_.end(), key) != keys_.end()) return;
     // The loader's own hint ("(did you mean ...?)"), obtained by overriding the key.
     std::string hint = "(expected a dotted experiment key such as 'stabilizer.dcm.kp')";
@@ -353,16 +358,63 @@ class Expander {
       const std::string marker = "unknown key '" + key + "' ";
       if (const size_t at = message.find(marker); at != std::string::npos) hint = message.substr(at + marker.size());
     }
-    fail(origin, "unknown sweep parameter '" + key + "' " + hint);
+    fail(origin, "unknown sweep parameter '" + key + "' " + (tie.empty() ? "" : "in '" + tie + "' ") + hint);
   }
 
-  void setAxis(Axis axis) {
-    for (auto& a : axes_)
-      if (a.key == axis.key) {
-        a = std::move(axis);
-        return;
+  // The keys of an axis written "a" or tied "a+b+..." (a sweep parameter's name, or a word's text
+  // before '='): distinct known keys of one kind of value, none a list of names.
+  std::vector<std::string> tiedKeys(const std::string& text, const std::string& origin) const {
+    if (text.find('+') == std::string::npos) return {text};
+    const std::string where = parameterLabel(text) + ": ";
+    const std::string form = " (expected tied keys as key1+key2, e.g. stabilizer.admittance.cop_x+stabilizer.admittance.cop_y)";
+    std::vector<std::string> keys;
+    size_t start = 0;
+    for (size_t plus;; start = plus + 1) {
+      plus = text.find('+', start);
+      keys.push_back(trim(text.substr(start, plus == std::string::npos ? std::string::npos : plus - start)));
+      if (plus == std::string::npos) break;
+    }
+    for (size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i].empty()) fail(origin, where + "empty key" + form);
+      if (std::find(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(i), keys[i]) != keys.begin() + static_cast<std::ptrdiff_t>(i))
+        fail(origin, where + "key '" + keys[i] + "' appears twice" + form);
+      requireKnown(keys[i], origin, text);
+      if (kindOf(keys[i]) == Kind::kStringList)
+        fail(origin, where + "key '" + keys[i] + "' takes a list of names and cannot be tied (expected number or text keys)");
+      if (kindOf(keys[i]) != kindOf(keys[0]))
+        fail(origin, where + "keys '" + keys[0] + "' and '" + keys[i] + "' take different kinds of values (numbers "
+                     "and text): expected tied keys of one kind");
+    }
+    return keys;
+  }
+
+  // Takes `keys` out of the axes (an axis left without keys is removed); returns where the first
+  // axis that had one of them stood, or the end.
+  size_t releaseKeys(const std::vector<std::string>& keys) {
+    size_t first = std::string::npos;
+    for (size_t i = 0; i < axes_.size(); ++i) {
+      std::vector<std::string>& held = axes_[i].keys;
+      const size_t before = held.size();
+      held.erase(std::remove_if(held.begin(), held.end(),
+                                [&](const std::string& k) { return std::find(keys.begin(), keys.end(), k) != keys.end(); }),
+                 held.end());
+      if (held.size() == before) continue;
+      if (first == std::string::npos) first = i;
+      axes_[i].key = join(held, "+");
+    }
+    size_t position = first == std::string::npos ? axes_.size() : first;
+    for (size_t i = axes_.size(); i-- > 0;)
+      if (axes_[i].keys.empty()) {
+        axes_.erase(axes_.begin() + static_cast<std::ptrdiff_t>(i));
+        if (i < position) --position;
       }
-    axes_.push_back(std::move(axis));
+    return std::min(position, axes_.size());
+  }
+
+  // A new axis takes the place of the first axis holding one of its keys, else goes last.
+  void setAxis(Axis axis) {
+    const size_t at = releaseKeys(axis.keys);
+    axes_.insert(axes_.begin() + static_cast<std::ptrdiff_t>(at), std::move(axis));
   }
 
   void readSection() {
@@ -373,19 +425,22 @@ class Expander {
     if (!parameters || parameters.IsNull()) return;
     for (const auto& item : parameters) {
       const std::string key = item.first.as<std::string>();
-      requireKnown(key, source_);
+      const std::vector<std::string> keys = tiedKeys(key, source_);
+      if (keys.size() == 1) requireKnown(key, source_);
       const YAML::Node& node = item.second;
       if (node.IsMap()) {
-        setAxis(sampledAxis(key, source_, node));
+        Axis axis = sampledAxis(key, source_, node);
+        axis.keys = keys;
+        setAxis(std::move(axis));
       } else if (node.IsSequence()) {
-        Axis axis{key, source_, {}};
+        Axis axis{key, keys, source_, {}};
         for (const auto& value : node) {
           if (kindOf(key) == Kind::kStringList && value.IsSequence()) {
             YAML::Emitter emitter;
             emitter << YAML::Flow << value;
             axis.values.push_back(emitter.c_str());
           } else if (value.IsScalar()) {
-            axis.values.push_back(canonical(key, value.Scalar()));
+            axis.values.push_back(canonical(keys[0], value.Scalar()));
           } else {
             fail(source_, parameterLabel(key) + ": expected a list of values, got an element that is " +
                               yaml_detail::describeNode(value));
@@ -394,7 +449,7 @@ class Expander {
         if (axis.values.empty()) fail(source_, parameterLabel(key) + ": empty sweep: expected at least one value");
         setAxis(std::move(axis));
       } else if (node.IsScalar()) {
-        setAxis(Axis{key, source_, axisValues(key, source_, node.Scalar())});
+        setAxis(Axis{key, keys, source_, axisValues(key, keys[0], source_, node.Scalar())});
       } else {
         fail(source_, parameterLabel(key) +
                           ": expected a list, range(start, stop, step), linspace(start, stop, n), logspace(a, b, n) "
@@ -411,22 +466,27 @@ class Expander {
         readOptionWord(key, word.substr(equals + 1));
         continue;
       }
+      const std::vector<std::string> keys = equals == std::string::npos ? std::vector<std::string>{key}
+                                                                        : tiedKeys(key, kCommandLine);
       const auto drop_fixed = [&] {
-        fixed_.erase(std::remove_if(fixed_.begin(), fixed_.end(), [&](const auto& w) { return keyOf(w) == key; }),
+        fixed_.erase(std::remove_if(fixed_.begin(), fixed_.end(),
+                                    [&](const auto& w) { return std::find(keys.begin(), keys.end(), keyOf(w)) != keys.end(); }),
                      fixed_.end());
       };
       const std::string value = equals == std::string::npos ? "" : trim(word.substr(equals + 1));
-      const bool axis = equals != std::string::npos && kindOf(key) != Kind::kStringList &&
+      const bool axis = equals != std::string::npos && kindOf(keys[0]) != Kind::kStringList &&
                         (value.find(',') != std::string::npos || isCall(value) || (!value.empty() && value[0] == '['));
       if (axis) {
-        requireKnown(key, kCommandLine);
+        if (keys.size() == 1) requireKnown(key, kCommandLine);
         drop_fixed();
-        setAxis(Axis{key, kCommandLine, axisValues(key, kCommandLine, value)});
+        setAxis(Axis{key, keys, kCommandLine, axisValues(key, keys[0], kCommandLine, value)});
       } else {
         // Malformed words go through too: the loader reports them ("expected section.key=value").
         drop_fixed();
-        axes_.erase(std::remove_if(axes_.begin(), axes_.end(), [&](const Axis& a) { return a.key == key; }), axes_.end());
-        fixed_.push_back(equals == std::string::npos ? word : key + "=" + canonical(key, word.substr(equals + 1)));
+        releaseKeys(keys);
+        if (equals == std::string::npos) fixed_.push_back(word);
+        else
+          for (const auto& k : keys) fixed_.push_back(k + "=" + canonical(k, word.substr(equals + 1)));
       }
     }
   }
@@ -540,26 +600,35 @@ class Expander {
     full_load_per_point_ = false;
     for (const auto& a : axes_) {
       AxisSetters setters;
-      setters.index = parameterIndex(a.key);
-      if (setters.index < 0) full_load_per_point_ = true;
+      bool leaves = true;
+      for (const auto& key : a.keys) {
+        setters.indices.push_back(parameterIndex(key));
+        if (setters.indices.back() < 0) full_load_per_point_ = true, leaves = false;
+      }
       std::vector<std::string> values = a.values;
       if (a.sampled) values = {jsonNumber(a.low), jsonNumber(a.high)};
       for (const auto& value : values) {
         if (setters.by_value.count(value)) continue;
-        const std::string word = a.key + "=" + value;
+        std::vector<std::string> words;
+        for (const auto& key : a.keys) words.push_back(key + "=" + value);
         ExperimentConfig loaded;
         try {
-          loaded = load({word});
+          loaded = load(words);
         } catch (const YamlConfigError& e) {
-          fail(a.origin, "sweep value '" + word + "': " + withoutCommandLine(e.what()));
+          fail(a.origin, "sweep value '" + a.key + "=" + value + "': " + withoutCommandLine(e.what()));
         }
-        if (!a.sampled && setters.index >= 0) setters.by_value.emplace(value, parameterCopier(loaded, setters.index));
+        if (a.sampled || !leaves) continue;
+        std::vector<std::function<void(ExperimentConfig&)>> copiers;
+        for (const int index : setters.indices) copiers.push_back(parameterCopier(loaded, index));
+        setters.by_value.emplace(value, copiers.size() == 1 ? std::move(copiers[0]) : [copiers](ExperimentConfig& c) {
+          for (const auto& copy : copiers) copy(c);
+        });
       }
       setters_.push_back(std::move(setters));
     }
     if (options_.section.replicates > 1)
       for (const auto& a : axes_)
-        if (a.key == "simulation.seed")
+        if (std::find(a.keys.begin(), a.keys.end(), "simulation.seed") != a.keys.end())
           fail(a.origin, parameterLabel(a.key) +
                              ": expected no seed axis with sweep.replicates > 1 (replicates set simulation.seed)");
     sources_ = std::make_unique<PointSources>(axes_, fixed_);
@@ -569,7 +638,7 @@ class Expander {
   class PointSources : public KeySources {
    public:
     PointSources(const std::vector<Axis>& axes, const std::vector<std::string>& fixed) {
-      for (const auto& a : axes) keys_.insert(a.key);
+      for (const auto& a : axes) keys_.insert(a.keys.begin(), a.keys.end());
       for (const auto& w : fixed) keys_.insert(keyOf(w));
     }
     std::string of(const std::string&) const override { return kCommandLine; }
@@ -584,7 +653,8 @@ class Expander {
   void addPoint(SweepSpec& spec, size_t d, const std::vector<std::string>& values) {
     std::vector<std::string> overrides;
     overrides.reserve(axes_.size() + 1);
-    for (size_t a = 0; a < axes_.size(); ++a) overrides.push_back(axes_[a].key + "=" + values[a]);
+    for (size_t a = 0; a < axes_.size(); ++a)
+      for (const auto& key : axes_[a].keys) overrides.push_back(key + "=" + values[a]);
     unsigned seed = 0;
     std::optional<ExperimentConfig> loaded;
     try {
@@ -595,7 +665,8 @@ class Expander {
         for (size_t a = 0; a < axes_.size(); ++a) {
           const AxisSetters& s = setters_[a];
           if (const auto it = s.by_value.find(values[a]); it != s.by_value.end()) it->second(point_config_);
-          else setParameter(point_config_, s.index, axes_[a].key, values[a]);
+          else
+            for (size_t k = 0; k < s.indices.size(); ++k) setParameter(point_config_, s.indices[k], axes_[a].keys[k], values[a]);
         }
         checkRules(point_config_, *sources_);
         seed = point_config_.simulation.seed;
@@ -605,7 +676,7 @@ class Expander {
       const std::string key = messageKey(message);
       std::string origin = source_;
       for (const auto& a : axes_)
-        if (a.key == key) origin = a.origin;
+        if (std::find(a.keys.begin(), a.keys.end(), key) != a.keys.end()) origin = a.origin;
       for (const auto& w : fixed_)
         if (keyOf(w) == key) origin = kCommandLine;
       fail(origin, "sweep point " + std::to_string(d) + " (" + join(overrides, ", ") + "): " + message);
@@ -633,9 +704,10 @@ class Expander {
     config.simulation.seed = design_seed;
   }
 
-  // How a point sets an axis's leaf: a copier per distinct list value, else from its text.
+  // How a point sets an axis's leaves (one per key): a copier per distinct list value, else from
+  // its text.
   struct AxisSetters {
-    int index = -1;
+    std::vector<int> indices;  // parameterIndex of each key, -1 for no single leaf
     std::unordered_map<std::string, std::function<void(ExperimentConfig&)>> by_value;
   };
 

@@ -13,6 +13,7 @@
 //       stabilizer.mpc.jerk_weight: "logspace(-3, 0, 4)"  # 10^a .. 10^b, n values, both ends
 //       stabilizer.admittance.com_x: {low: 0, high: 30}   # random/lhs only: uniform in [low, high]
 //       stabilizer.dcm.kz: {low: 0.1, high: 10, log: true}  # random/lhs only: log-uniform
+//       stabilizer.admittance.cop_x+stabilizer.admittance.cop_y: [0.005, 0.01]  # tied keys: one axis
 //     samples: 20             # random and lhs only (required there): number of points
 //     seed: 0                 # sampling seed of random and lhs (default 0)
 //     replicates: 1           # runs per point, with derived seeds (default 1)
@@ -27,6 +28,14 @@
 //     10^v for the same v. Both rounded to 15 significant digits like range.
 //   - Numbers are printed canonically (jsonNumber: shortest round-trip), so "0.10" and "0.1" give the
 //     same override text. Other values (names, booleans) are kept as written.
+//
+// Tied keys: a parameter name (or a command-line word's text before '=') "key1+key2[+...]" makes one
+// axis that sets every key to the same value at each point (the paper's A_cop: cop_x and cop_y
+// together), in any mode; its overrides list the keys in the order written. The keys must be
+// distinct known experiment keys taking the same kind of value (numbers, or text), none a list of
+// names; values are read once, as for a single key. Errors name the tie ("sweep parameter 'a+b':
+// ..."), a bad value names the word ("sweep value 'a+b=v': ..."). A fixed tie word a+b=v sets
+// both keys (two fixed overrides).
 //
 // Modes (axis order: section parameters in file order, then new command-line axes in order):
 //   - grid: cartesian product; the first axis varies slowest, the last fastest.
@@ -47,9 +56,11 @@
 // K = 1 no seed override is added, so a one-point sweep hashes like a plain `stairlab run`.
 //
 // Command-line words (key=value):
-//   - a value with a comma, a range/linspace/logspace call, or a [list] is an axis; it replaces a
-//     section axis of the same key in place, or is appended as a new axis;
-//   - any other value is a fixed override applied to every run, and removes an axis of that key;
+//   - a value with a comma, a range/linspace/logspace call, or a [list] is an axis; it takes its keys
+//     out of the axes holding them (an axis left without keys is dropped, a tie keeps its other
+//     keys) and stands in place of the first of them, or is appended as a new axis;
+//   - any other value is a fixed override applied to every run, and takes its key(s) out of the axes
+//     as above (fixing cop_x of a tied cop_x+cop_y leaves an axis of cop_y);
 //   - sweep.mode, sweep.samples, sweep.seed and sweep.replicates set the section's options (read
 //     through SweepSection's field list like the file's, "command line" naming them in errors).
 //   List-of-strings keys (robot.locked_joints) take their value as one fixed override.

@@ -297,6 +297,73 @@ TEST(SweepSpec, FixedOverrideRemovesTheAxis) {
             (Texts{"stabilizer.admittance.com_x=5", "stabilizer.admittance.com_y=10"}));
 }
 
+// Keys joined by '+' are one axis (the paper's A_cop): every key takes the axis's value at each
+// point, from the command line or the section, in any mode.
+const std::string kCopX = "stabilizer.admittance.cop_x";
+const std::string kCopY = "stabilizer.admittance.cop_y";
+const std::string kCop = kCopX + "+" + kCopY;
+
+TEST(SweepSpec, TiedKeysAreOneAxisTakingTheSameValue) {
+  const std::string path = writeExperiment("");
+  const SweepSpec spec = expand(path, {kCop + "=0.005,0.010,0.02", kKp + "=1,2"});
+  ASSERT_EQ(spec.points.size(), 6u) << "3 x 2: the tie is one axis";
+  EXPECT_EQ(spec.points[0].overrides, (Texts{kCopX + "=0.005", kCopY + "=0.005", kKp + "=1"}));
+  EXPECT_EQ(spec.points[5].overrides, (Texts{kCopX + "=0.02", kCopY + "=0.02", kKp + "=2"}));
+  EXPECT_EQ(valuesOf(spec, kCopX), valuesOf(spec, kCopY));
+  EXPECT_EQ(valuesOf(spec, kCopX), (Texts{"0.005", "0.005", "0.01", "0.01", "0.02", "0.02"}));
+
+  const std::string file = writeExperiment("sweep:\n  parameters:\n    " + kCop + ": [0.005, 0.01, 0.02]\n");
+  const SweepSpec section = expand(file);
+  ASSERT_EQ(section.points.size(), 3u);
+  EXPECT_EQ(section.points[1].overrides, (Texts{kCopX + "=0.01", kCopY + "=0.01"}));
+  EXPECT_EQ(expand(file, {kCop + "=range(0.01, 0.03, 0.01)"}).points.size(), 2u) << "a tie word replaces the tie";
+
+  // Fixing one key of a tie leaves the other's axis; a fixed tie word sets both keys.
+  const SweepSpec untied = expand(file, {kCopX + "=0.004"});
+  EXPECT_EQ(untied.fixed_overrides, (Texts{kCopX + "=0.004"}));
+  EXPECT_EQ(valuesOf(untied, kCopY), (Texts{"0.005", "0.01", "0.02"}));
+  EXPECT_EQ(expand(file, {kCop + "=0.004"}).fixed_overrides, (Texts{kCopX + "=0.004", kCopY + "=0.004"}));
+  EXPECT_EQ(expand(file, {kCop + "=0.004"}).points.size(), 1u);
+
+  // Sampled: one draw per point for both keys.
+  const SweepSpec sampled = expand(writeExperiment("sweep:\n  mode: lhs\n  samples: 4\n  parameters:\n    " + kCop +
+                                                   ": {low: 0.001, high: 0.02}\n"));
+  ASSERT_EQ(sampled.points.size(), 4u);
+  EXPECT_EQ(valuesOf(sampled, kCopX), valuesOf(sampled, kCopY));
+
+  // Each point's config is what a run loads with the point's overrides.
+  const auto words = std::vector<std::string>{kCop + "=0.005,0.01", kKp + "=3"};
+  std::vector<std::pair<SweepPoint, std::string>> visited;
+  const SweepSpec two = expandSweep(loadExperiment(path), words, path, [&](const SweepPoint& p, const ExperimentConfig& c) {
+    visited.emplace_back(p, resolvedConfigJson(c));
+  });
+  ASSERT_EQ(visited.size(), 2u);
+  for (const auto& [point, json] : visited)
+    EXPECT_EQ(json, resolvedConfigJson(loadExperiment(path, runOverrides(two, point)))) << describePoint(point);
+}
+
+TEST(SweepSpec, BadTiesAreNamed) {
+  const std::string path = writeExperiment("");
+  const std::string form = " (expected tied keys as key1+key2, e.g. stabilizer.admittance.cop_x+stabilizer.admittance.cop_y)";
+  EXPECT_EQ(expandError(path, {kCopX + "+=1,2"}),
+            "command line: sweep parameter '" + kCopX + "+': empty key" + form);
+  EXPECT_EQ(expandError(path, {kCopX + "+" + kCopX + "=1,2"}),
+            "command line: sweep parameter '" + kCopX + "+" + kCopX + "': key '" + kCopX + "' appears twice" + form);
+  EXPECT_EQ(expandError(path, {kCopX + "+stabilizer.admittance.cop_z=0.01"}),
+            "command line: unknown sweep parameter 'stabilizer.admittance.cop_z' in '" + kCopX +
+                "+stabilizer.admittance.cop_z' (did you mean 'stabilizer.admittance.cop_x'?)");
+  EXPECT_EQ(expandError(path, {kCopX + "+robot.locked_joints=[NECK_Y]"}),
+            "command line: sweep parameter '" + kCopX + "+robot.locked_joints': key 'robot.locked_joints' takes a list "
+            "of names and cannot be tied (expected number or text keys)");
+  EXPECT_EQ(expandError(path, {kCopX + "+gait.stair_mode=0.01,0.02"}),
+            "command line: sweep parameter '" + kCopX + "+gait.stair_mode': keys '" + kCopX + "' and 'gait.stair_mode' "
+            "take different kinds of values (numbers and text): expected tied keys of one kind");
+  EXPECT_EQ(expandError(path, {kCop + "=0.01,-1"}),
+            "command line: sweep value '" + kCop + "=-1': key '" + kCopX + "': expected a number in [0, 1] rad/(N·m·s), got -1");
+  const std::string file = writeExperiment("sweep:\n  parameters:\n    " + kCopX + "++" + kCopY + ": [0.01]\n");
+  EXPECT_EQ(expandError(file), file + ": sweep parameter '" + kCopX + "++" + kCopY + "': empty key" + form);
+}
+
 TEST(SweepSpec, CommandLineSetsSectionOptions) {
   const SweepSpec spec = expand(kFig4, {"sweep.mode=grid", "sweep.replicates=2"});
   EXPECT_EQ(spec.mode, "grid");
