@@ -1,10 +1,13 @@
 #include "runner/cli/BenchCommand.h"
+#include "runner/cli/Command.h"
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/DataRoot.h"
 #include "runner/common/Statistics.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,8 @@
 
 namespace stairlab {
 namespace {
+
+constexpr double kMaxBenchSeconds = 600.0;  // the paper's climb records in 17 s
 
 constexpr int kRepetitions = 3;  // timed replays, after one untimed warm-up replay
 
@@ -117,6 +122,21 @@ int runBenchCommand(bool json, double seconds) {
   std::printf("(paper: mean +- std on a consumer laptop, LSSOL and QLD solvers; timings are not pass/fail)\n");
   std::fflush(stdout);
   return 0;
+}
+
+Command registerBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Time the controller on HRP-4 with inputs recorded on the paper's staircase (medians, p99 in us)");
+  struct Options {
+    bool json = false;
+    double seconds = 0.0;
+  };
+  auto o = std::make_shared<Options>();
+  bench->add_flag("--json", o->json, "print JSON");
+  bench->add_option("--seconds", o->seconds, "record only this much of the climb (0: all of it)")->capture_default_str();
+  return {bench, [o] {
+            requireInRange("--seconds", o->seconds, nonNegative(kMaxBenchSeconds), "s", " (0: the whole climb)");
+            return runBenchCommand(o->json, o->seconds);
+          }};
 }
 
 }  // namespace stairlab

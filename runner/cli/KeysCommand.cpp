@@ -1,9 +1,11 @@
 #include "runner/cli/KeysCommand.h"
+#include "runner/cli/Command.h"
 #include "runner/common/DataRoot.h"
 
 #include <fnmatch.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -89,6 +91,19 @@ int runKeysCommand(bool markdown, const std::string& pattern) {
                 cell(r.unit).c_str(), cell(r.domain).c_str(), cell(r.default_value).c_str(), cell(r.doc).c_str());
   }
   return 0;
+}
+
+Command registerKeysCommand(CLI::App& app) {
+  CLI::App* keys = app.add_subcommand("keys", "Print every experiment key: type, unit, domain, default, meaning");
+  struct Options {
+    bool markdown = false;
+    std::string pattern;
+  };
+  auto o = std::make_shared<Options>();
+  keys->add_flag("--markdown", o->markdown, "print Markdown tables (docs/keys.md's)");
+  keys->add_option("pattern", o->pattern,
+                   "only the keys that contain this text, or match it as a glob (* and ?), e.g. admittance or 'gait.*_s'");
+  return {keys, [o] { return runKeysCommand(o->markdown, o->pattern); }};
 }
 
 }  // namespace stairlab

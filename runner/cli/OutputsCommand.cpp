@@ -1,6 +1,8 @@
 #include "runner/cli/OutputsCommand.h"
+#include "runner/cli/Command.h"
 
 #include <cstdio>
+#include <memory>
 
 #include "runner/common/OutputFields.h"
 #include "runner/common/TraceFormat.h"
@@ -40,6 +42,19 @@ std::string outputsJson() {
 int runOutputsCommand(bool markdown, bool json) {
   std::fputs((json ? outputsJson() : outputs(markdown)).c_str(), stdout);
   return 0;
+}
+
+Command registerOutputsCommand(CLI::App& app) {
+  CLI::App* outputs = app.add_subcommand("outputs", "List every output field (metrics, trace columns, stand, diagnostics) with unit and meaning");
+  struct Options {
+    bool markdown = false;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::Option* markdown_flag = outputs->add_flag("--markdown", o->markdown, "print docs/outputs.md's Markdown tables");
+  outputs->add_flag("--json", o->json, "print the lists as JSON (key, unit, values, doc, wall_clock per field)")
+      ->excludes(markdown_flag);
+  return {outputs, [o] { return runOutputsCommand(o->markdown, o->json); }};
 }
 
 }  // namespace stairlab

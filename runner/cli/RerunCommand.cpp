@@ -1,4 +1,5 @@
 #include "runner/cli/RerunCommand.h"
+#include "runner/cli/Command.h"
 #include "runner/common/DataRoot.h"
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -210,6 +212,17 @@ int runRerunCommand(const RerunOptions& options) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitBadInput;
   }
+}
+
+Command registerRerunCommand(CLI::App& app) {
+  CLI::App* rerun_cmd = app.add_subcommand("rerun", "Run one stored run's resolved config again; compare its metrics bit for bit, name changed provenance");
+  auto o = std::make_shared<RerunOptions>();
+  rerun_cmd->add_option("db", o->db_path, "results database")->required();
+  rerun_cmd->add_option("run_id", o->run_id, "run id (runs.id, the results view's run_id)")->required();
+  rerun_cmd->add_option("--trace", o->trace_path, "write the time series to this CSV file");
+  rerun_cmd->add_option("--plots", o->plots_dir, "plot the trace (DCM, ZMP) into this directory");
+  rerun_cmd->add_option("--replay", o->replay_path, "write the 3-D replay page (HTML) of the run here");
+  return {rerun_cmd, [o] { return runRerunCommand(*o); }};
 }
 
 }  // namespace stairlab
