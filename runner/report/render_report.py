@@ -53,51 +53,26 @@ def interval_text(ci, scale=1000.0, unit="mm"):
             f" ({ci['method']})")
 
 
-def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_experiments=(), chosen=None):
-    doc = Document()
-    summary = {"database": db, "status_counts": status_counts, "done_runs": len(runs)}
-    doc.h(1, f"stairlab report: `{db}`")
-    counts = ", ".join(f"{n} {s}" for s, n in sorted(status_counts.items())) or "no runs"
-    experiments = sorted({r.experiment for r in runs})
+def plant_counts(runs):
+    """Runs per (plant model, physics rate, control period), read from the stored configs."""
     plants = {}
     for r in runs:
         key = (str(r.config.get("simulation.plant.model", "ideal")), fmt(r.config.get("scene.physics_rate_hz", "?")),
                fmt(r.config.get("simulation.control_period_s", "?")))
         plants[key] = plants.get(key, 0) + 1
-    summary["plants"] = [{"plant": k[0], "physics_rate_hz": k[1], "control_period_s": k[2], "runs": n}
-                         for k, n in sorted(plants.items())]
-    if chosen:
-        doc.p(f"Runs of experiment `{chosen}`: {counts} (the database holds {', '.join(all_experiments)}).")
-    else:
-        doc.p(f"Runs in the database: {counts}. Experiments: {', '.join(experiments) or 'none'}.")
-        if len(experiments) > 1:
-            doc.p(f"The database holds {len(experiments)} experiments; this report treats their runs as one study. "
-                  f"`stairlab report {db} --experiment NAME` reports one of them.")
-    summary["experiment"] = chosen
-    if plants:
-        doc.p("Plant: " + "; ".join(f"**{k[0]}** at {k[1]} Hz physics, control period {k[2]} s ({n} runs)"
-                                     for k, n in sorted(plants.items())) + " (read from the stored configs).")
-    if not runs:
-        doc.p("The database holds no finished run: there is nothing to report. Run a sweep into it first, "
-              "e.g. `scripts/paper-claims.sh`.")
-        return doc, summary
-    if len(runs) == 1:
-        r = runs[0]
-        doc.p("The database holds one finished run: there is nothing to compare it with, so no map, rank, "
-              "front, interval or boundary can be given. Its metrics:")
-        listed = [k for k in outputs.names() if k in r.metrics]
-        unlisted = sorted(k for k in r.metrics if k not in outputs.metrics)  # a database of another version
-        doc.table(["metric", "value", "unit"], [[k, fmt(r.metrics[k]), outputs.unit(k)] for k in listed]
-                  + [[k, fmt(r.metrics[k]), "?"] for k in unlisted])
-        doc.p(f"Reproduce it: {rerun(db, r.id)}.")
-        summary["single_run"] = r.id
-        return doc, summary
+    return plants
 
-    study = Study(runs, defaults)
-    plots = Plots(out_dir)
-    summary["axes"] = {k: v for k, v in study.axis_values.items()}
-    summary["groups"] = study.groups
 
+def configurations_of(study, runs):
+    """The runs of each configuration: {(rise, design key): [runs]}."""
+    replicates = {}
+    for r in runs:
+        replicates.setdefault((r.height(), study.design_key(r)), []).append(r)
+    return replicates
+
+
+def tuned_of(study, runs, tunings):
+    """The design keys and runs that match a tuning's best gains."""
     tuned_designs, tuned_runs = set(), []
     for t in tunings:
         if t["best_params"]:
@@ -105,13 +80,52 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
                                             for k, v in t["best_params"].items())]
             tuned_runs += match
             tuned_designs |= {study.design_key(r) for r in match}
-    ranks = rank_and_front(study, tuned_designs)
-    fig4 = com_admittance(study)
-    boundary = stability_boundary(study)
-    paper_step = highest_step(study, lambda r: study.others_at_paper(r, []), "the paper's tuning")
-    tuned_step = (highest_step(study, lambda r: study.design_key(r) in tuned_designs, "the tuned gains")
-                  if tuned_designs else None)
+    return tuned_designs, tuned_runs
 
+
+# Each section below returns (its part of the document, its entries of report.json).
+
+def introduction(db, status_counts, runs, plants, all_experiments, chosen):
+    doc = Document()
+    doc.h(1, f"stairlab report: `{db}`")
+    counts = ", ".join(f"{n} {s}" for s, n in sorted(status_counts.items())) or "no runs"
+    experiments = sorted({r.experiment for r in runs})
+    if chosen:
+        doc.p(f"Runs of experiment `{chosen}`: {counts} (the database holds {', '.join(all_experiments)}).")
+    else:
+        doc.p(f"Runs in the database: {counts}. Experiments: {', '.join(experiments) or 'none'}.")
+        if len(experiments) > 1:
+            doc.p(f"The database holds {len(experiments)} experiments; this report treats their runs as one study. "
+                  f"`stairlab report {db} --experiment NAME` reports one of them.")
+    if plants:
+        doc.p("Plant: " + "; ".join(f"**{k[0]}** at {k[1]} Hz physics, control period {k[2]} s ({n} runs)"
+                                     for k, n in sorted(plants.items())) + " (read from the stored configs).")
+    return doc, {"experiment": chosen,
+                 "plants": [{"plant": k[0], "physics_rate_hz": k[1], "control_period_s": k[2], "runs": n}
+                            for k, n in sorted(plants.items())]}
+
+
+def no_runs_section():
+    doc = Document()
+    doc.p("The database holds no finished run: there is nothing to report. Run a sweep into it first, "
+          "e.g. `scripts/paper-claims.sh`.")
+    return doc, {}
+
+
+def single_run_section(db, r, outputs):
+    doc = Document()
+    doc.p("The database holds one finished run: there is nothing to compare it with, so no map, rank, "
+          "front, interval or boundary can be given. Its metrics:")
+    listed = [k for k in outputs.names() if k in r.metrics]
+    unlisted = sorted(k for k in r.metrics if k not in outputs.metrics)  # a database of another version
+    doc.table(["metric", "value", "unit"], [[k, fmt(r.metrics[k]), outputs.unit(k)] for k in listed]
+              + [[k, fmt(r.metrics[k]), "?"] for k in unlisted])
+    doc.p(f"Reproduce it: {rerun(db, r.id)}.")
+    return doc, {"single_run": r.id}
+
+
+def headline_section(paper_step, tuned_step, fig4, boundary, ranks):
+    doc = Document()
     doc.h(2, "Headline")
     headline = []
     if paper_step:
@@ -158,8 +172,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
                              f"{text}; {on_front} the Pareto front", "(no claim)"])
     if headline:
         doc.table(["claim", "measured here", "agrees?"], headline)
-    summary["headline"] = headline
+    return doc, {"headline": headline}
 
+
+def axes_section(study, runs, replicates):
+    doc = Document()
     doc.h(2, "Axes")
     doc.p("Design axes (one group per line; grouped axes always moved together), with the paper's value:")
     doc.items(f"`{study.group_label(g)}`: " + ", ".join(fmt(v) for v in study.axis_values[g[0]]) +
@@ -172,30 +189,38 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
             by_height.setdefault(r.height(), study.value(r, k))
         doc.p(f"`{k}` went with the rise: " + ", ".join(f"{fmt(v)} at {fmt(h)} m" for h, v in sorted(by_height.items()))
               + ".")
-    replicates = {}
-    for r in runs:
-        replicates.setdefault((r.height(), study.design_key(r)), []).append(r)
     sizes = sorted({len(v) for v in replicates.values()})
     doc.p(f"{len(replicates)} configurations (design point x rise), {len(runs)} runs; replicates per configuration: "
           + ", ".join(str(s) for s in sizes) + ".")
+    return doc, {"axes": {k: v for k, v in study.axis_values.items()}, "groups": study.groups}
 
+
+def success_maps_section(study, maps):
+    """`maps`: plot_success_maps's list, the pairs left off (name None) included."""
+    doc = Document()
     doc.h(2, "Success maps")
-    maps = plot_success_maps(study, plots)
-    maps_left_off = [m for m in maps if m[0] is None]
-    maps = [m for m in maps if m[0] is not None]
-    if not maps:
+    drawn = [m for m in maps if m[0] is not None]
+    if not drawn:
         doc.p("No pair of design axes with two or more values each (other axes at the paper's values): no map.")
-    for name, ga, gb, _ in maps:
+    for name, ga, gb, _ in drawn:
         doc.image(name, f"Runs that stood (fell = 0) over {study.group_label(ga)} x {study.group_label(gb)}, per rise, "
                         "other axes at the paper's values; the star is the paper's tuning.")
+    return doc, {}
 
+
+def tracking_section(study, plots):
+    doc = Document()
     doc.h(2, "Tracking errors against each swept gain")
     tracking = plot_tracking(study, plots)
     if not tracking:
         doc.p("No design axis with two or more values (others at the paper's): no curve.")
     for name, g, labels in tracking:
         doc.image(name, f"{', '.join(labels)} against {study.group_label(g)}, per rise, other axes at the paper's values.")
+    return doc, {}
 
+
+def ranks_section(study, ranks, plots):
+    doc = Document()
     doc.h(2, "Where the paper's tuning ranks; the Pareto front")
     if not ranks:
         doc.p("No rise with two or more configurations: no rank and no front.")
@@ -213,10 +238,13 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         pareto = plot_pareto(study, ranks, plots)
         if pareto:
             doc.image(pareto, "DCM against ZMP error RMS of every configuration per rise.")
-    summary["ranks"] = [{"height_m": e["height_m"], "configurations": e["configurations"], "ranks": e["ranks"],
-                         "paper_on_front": e["paper"] in e["front"], "front": [list(k) for k in e["front"]]}
-                        for e in ranks]
+    return doc, {"ranks": [{"height_m": e["height_m"], "configurations": e["configurations"], "ranks": e["ranks"],
+                            "paper_on_front": e["paper"] in e["front"], "front": [list(k) for k in e["front"]]}
+                           for e in ranks]}
 
+
+def tunings_section(tunings):
+    doc = Document()
     doc.h(2, "Tunings")
     if not tunings:
         doc.p("The database holds no tuning (no `tunings` table): no tuned optimum to mark.")
@@ -225,8 +253,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
               f"{t['evaluations']} evaluations): best evaluation {t['best_index']}, objective "
               f"{fmt(t['best_objective']) if t['best_objective'] is not None else '?'}, gains "
               + (", ".join(f"{short(k)} {fmt(v)}" for k, v in sorted(t["best_params"].items())) or "none") + ".")
-    summary["tunings"] = tunings
+    return doc, {"tunings": tunings}
 
+
+def com_admittance_section(fig4, plots):
+    doc = Document()
     doc.h(2, "Fig. 4: CoM admittance on against off")
     if fig4 is None:
         doc.p("A_com was not swept: the claim cannot be tested from this database.")
@@ -243,8 +274,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         name = plot_com_admittance(fig4, plots)
         if name:
             doc.image(name, "A_com off minus on per rise, with the interval.")
-    summary["com_admittance"] = fig4 or []
+    return doc, {"com_admittance": fig4 or []}
 
+
+def boundary_section(boundary, plots):
+    doc = Document()
     doc.h(2, "The conclusion: CoP admittance against the kp stability limit")
     if boundary is None:
         doc.p("kp and A_cop (cop_x) were not both swept independently: the boundary cannot be measured here.")
@@ -268,9 +302,12 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         name = plot_boundary(boundary, plots)
         if name:
             doc.image(name, "Runs in the kp x A_cop plane, the boundary between the last kp that stood and the first that fell.")
-    summary["boundary"] = [{"height_m": b["height_m"], "verdict": b["verdict"],
-                            "lines": b["lines"]} for b in boundary or []]
+    return doc, {"boundary": [{"height_m": b["height_m"], "verdict": b["verdict"],
+                               "lines": b["lines"]} for b in boundary or []]}
 
+
+def highest_step_section(paper_step, tuned_step, tuned_designs):
+    doc = Document()
     doc.h(2, "The highest step climbed")
     for step in (paper_step, tuned_step):
         if step is None:
@@ -286,8 +323,11 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         doc.p("No run has the paper's tuning on every design axis.")
     if not tuned_designs:
         doc.p("No tuned gains in the database: the highest step of a tuning cannot be given.")
-    summary["highest_step"] = {"paper": paper_step, "tuned": tuned_step}
+    return doc, {"highest_step": {"paper": paper_step, "tuned": tuned_step}}
 
+
+def notable_runs_section(db, study, runs, paper_step, ranks, boundary, tuned_runs):
+    doc = Document()
     doc.h(2, "Notable runs and how to reproduce them")
     notable = []
     if paper_step:
@@ -314,10 +354,14 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
     for r in sorted(tuned_runs, key=lambda r: r.id)[:10]:
         notable.append([f"tuned optimum, {fmt(r.height())} m", rerun(db, r.id)])
     doc.table(["run", "reproduce with"], notable)
-    summary["notable"] = notable
+    return doc, {"notable": notable}
 
+
+def cannot_say_section(study, runs, replicates, plants, fig4, boundary, paper_step, maps, tunings):
+    doc = Document()
     doc.h(2, "What this data cannot say")
     cannot = []
+    sizes = sorted({len(v) for v in replicates.values()})
     unswept = [short(k) for k in PAPER_GAIN_KEYS if k not in study.axis_values]
     if unswept:
         cannot.append("Gains never varied (held at the paper's value): " + ", ".join(unswept) + ".")
@@ -351,13 +395,58 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         cannot.append("A_com was not swept: Fig. 4 is not tested.")
     if boundary is None:
         cannot.append("kp x A_cop was not swept: the conclusion's boundary is not tested.")
+    maps_left_off = [m for m in maps if m[0] is None]
     if maps_left_off:
         cannot.append(f"Only the first {MAX_MAP_PAIRS} pairs of axes have maps; not drawn: "
                       + ", ".join(f"{short(a[0])} x {short(b[0])}" for _, a, b, _ in maps_left_off) + ".")
     if not tunings:
         cannot.append("No tuning in the database: no tuned optimum, and no highest step of tuned gains.")
     doc.items(cannot)
-    summary["cannot_say"] = cannot
+    return doc, {"cannot_say": cannot}
+
+
+def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_experiments=(), chosen=None):
+    """The report's document and its report.json summary: the sections in order."""
+    doc = Document()
+    summary = {"database": db, "status_counts": status_counts, "done_runs": len(runs)}
+
+    def add(section):
+        part, fields = section
+        doc.add(part)
+        summary.update(fields)
+
+    plants = plant_counts(runs)
+    add(introduction(db, status_counts, runs, plants, all_experiments, chosen))
+    if not runs:
+        add(no_runs_section())
+        return doc, summary
+    if len(runs) == 1:
+        add(single_run_section(db, runs[0], outputs))
+        return doc, summary
+
+    study = Study(runs, defaults)
+    plots = Plots(out_dir)
+    tuned_designs, tuned_runs = tuned_of(study, runs, tunings)
+    ranks = rank_and_front(study, tuned_designs)
+    fig4 = com_admittance(study)
+    boundary = stability_boundary(study)
+    paper_step = highest_step(study, lambda r: study.others_at_paper(r, []), "the paper's tuning")
+    tuned_step = (highest_step(study, lambda r: study.design_key(r) in tuned_designs, "the tuned gains")
+                  if tuned_designs else None)
+    replicates = configurations_of(study, runs)
+
+    add(headline_section(paper_step, tuned_step, fig4, boundary, ranks))
+    add(axes_section(study, runs, replicates))
+    maps = plot_success_maps(study, plots)
+    add(success_maps_section(study, maps))
+    add(tracking_section(study, plots))
+    add(ranks_section(study, ranks, plots))
+    add(tunings_section(tunings))
+    add(com_admittance_section(fig4, plots))
+    add(boundary_section(boundary, plots))
+    add(highest_step_section(paper_step, tuned_step, tuned_designs))
+    add(notable_runs_section(db, study, runs, paper_step, ranks, boundary, tuned_runs))
+    add(cannot_say_section(study, runs, replicates, plants, fig4, boundary, paper_step, maps, tunings))
     summary["plots"] = plots.written
     return doc, summary
 

@@ -30,6 +30,10 @@ class Document:
     def code(self, text):
         self.blocks.append(("code", text))
 
+    def add(self, part):
+        """Appends the blocks of another document (a section built on its own)."""
+        self.blocks += part.blocks
+
     def markdown(self):
         out = []
         for b in self.blocks:
