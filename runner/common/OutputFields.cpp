@@ -19,6 +19,13 @@ std::string markdownCell(const std::string& text) {
 
 }  // namespace
 
+int unitDecimals(const std::string& unit) {
+  if (unit == "m") return 6;
+  if (unit == "rad") return 5;
+  if (unit == "s" || unit == "N" || unit == "N·m") return 3;
+  return -1;
+}
+
 std::string domainText(const Domain& domain) {
   switch (domain.kind) {
     case Domain::Kind::Any: return "";

@@ -66,6 +66,11 @@ std::string fieldsText(const R& record) {
   return out;
 }
 
+// The decimals a real of this unit is written with where a fixed precision is declared: m 6,
+// rad 5, s, N and N·m 3 (trace columns, and the text tables of `query` and `runs`); -1 for a unit
+// that declares none.
+int unitDecimals(const std::string& unit);
+
 // The interval a field's values lie in, as text ("[0, ∞)", "(0, 1]"); "" for Domain::Kind::Any.
 std::string domainText(const Domain& domain);
 

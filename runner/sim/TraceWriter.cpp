@@ -3,16 +3,16 @@
 #include <cstdio>
 #include <type_traits>
 
+#include "runner/common/OutputFields.h"
 #include "runner/common/TraceFormat.h"
 
 namespace stairlab {
 namespace {
 
+// unitDecimals (m 6, rad 5, s, N and N·m 3); 3 for a unit that declares none.
 int decimalsFor(const char* unit) {
-  const std::string_view u(unit);
-  if (u == "m") return 6;
-  if (u == "rad") return 5;
-  return 3;
+  const int decimals = unitDecimals(unit);
+  return decimals < 0 ? 3 : decimals;
 }
 
 }  // namespace

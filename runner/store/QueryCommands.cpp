@@ -13,6 +13,7 @@
 #include "runner/common/Json.h"
 #include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
+#include "runner/store/ValueFormat.h"
 
 namespace stairlab {
 namespace {
@@ -220,7 +221,9 @@ int runQueryCommand(const std::string& db_path, const std::string& sql, const st
   try {
     requireWallClockSeconds("--timeout", timeout_s);
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
-    std::cout << formatQueryResult(db.query(sql, QueryScope::kReadOnly, timeout_s), format) << std::flush;
+    QueryResult result = db.query(sql, QueryScope::kReadOnly, timeout_s);
+    if (format == "table") roundMetricColumns(db, result);  // metrics at their unit's decimals (ValueFormat.h)
+    std::cout << formatQueryResult(result, format) << std::flush;
     return 0;
   } catch (const std::exception& e) {
     return fail(e);
@@ -282,7 +285,7 @@ int runRunsCommand(const std::string& db_path) {
       std::string columns = "run_id, seed";
       for (const auto& row : varying.rows) columns += ", " + sqlIdentifier(row[0].text);
       columns += ", " + sqlIdentifier(dcm);
-      const QueryResult best = db.query("SELECT " + columns + " FROM results WHERE status = 'done' AND " +
+      QueryResult best = db.query("SELECT " + columns + " FROM results WHERE status = 'done' AND " +
                                         sqlIdentifier(fell) + " = 0 AND " + sqlIdentifier(dcm) +
                                         " IS NOT NULL AND run_id IN (" + runs_of_experiment + ") ORDER BY " +
                                         sqlIdentifier(dcm) + ", run_id LIMIT 5");
@@ -290,6 +293,7 @@ int runRunsCommand(const std::string& db_path) {
         std::cout << "  no done run with fell = 0\n";
         continue;
       }
+      roundMetricColumns(db, best);
       std::cout << "  best " << best.rows.size() << " by " << dcm << " among fell = 0:\n"
                 << indented(formatTable(best), "    ");
     }

@@ -12,7 +12,8 @@ namespace stairlab {
 inline constexpr double kDefaultQueryTimeoutS = 60.0;
 
 // A query result as text. "table": aligned columns (widths from the data, numbers right-aligned,
-// NULL empty) under a header and a dash rule; "csv": RFC 4180 quoting, header line, LF line ends,
+// NULL empty) under a header and a dash rule (`query` and `runs` first round metric columns to their
+// unit's decimals: ValueFormat.h); "csv": RFC 4180 quoting, header line, LF line ends,
 // NULL empty; "json": an array of objects, numbers as numbers, NULL as null. Throws
 // std::invalid_argument for another format.
 std::string formatQueryResult(const QueryResult& result, const std::string& format);

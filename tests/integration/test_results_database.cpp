@@ -601,6 +601,34 @@ TEST(QueryCommands, TableCsvAndJsonOfAKnownDatabase) {
   EXPECT_EQ(code, 0);
 }
 
+// The table prints a metric column's reals at the decimals of the metric's unit (m 6, s 3, as a
+// trace column); a parameter, a metric of unit "1", an alias, and every CSV or JSON value keep the
+// text that round-trips.
+TEST(QueryCommands, TablePrintsMetricsAtTheirUnitsDecimals) {
+  TempDir dir;
+  const std::string path = dir.file("decimals.db");
+  {
+    ResultsDatabase db = ResultsDatabase::open(path);
+    const RunClaim c = db.claimRun(db.ensureExperiment(fig4()), hashOf(1), "{}", 1, false);
+    db.finishRun(c.run_id, "{\"params\": {\"stabilizer.dcm.kp\": \"0.123456789\"}, \"metrics\": {\"fell\": 0,"
+                           " \"dcm_error_rms_m\": 0.007417799403456025, \"fall_time_s\": 1.23456,"
+                           " \"realtime_factor\": 1.9056896684516549}}");
+  }
+  const std::string sql = "SELECT run_id, kp, dcm_error_rms_m, fall_time_s, realtime_factor, dcm_error_rms_m AS e FROM results";
+  int code = -1;
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "table"); }, code),
+            "run_id           kp  dcm_error_rms_m  fall_time_s     realtime_factor                     e\n"
+            "------  -----------  ---------------  -----------  ------------------  --------------------\n"
+            "     1  0.123456789         0.007418        1.235  1.9056896684516549  0.007417799403456025\n");
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "csv"); }, code),
+            "run_id,kp,dcm_error_rms_m,fall_time_s,realtime_factor,e\n"
+            "1,0.123456789,0.007417799403456025,1.23456,1.9056896684516549,0.007417799403456025\n");
+  EXPECT_NE(captured([&] { return runQueryCommand(path, sql, "json"); }, code).find("\"dcm_error_rms_m\": 0.007417799403456025"),
+            std::string::npos);
+  EXPECT_NE(captured([&] { return runRunsCommand(path); }, code).find("     1     1         0.007418\n"), std::string::npos);
+}
+
 // The read-only commands leave no -wal or -shm beside a database that had none (SQLite's read-only
 // connections make them and cannot remove them); beside one a writer holds open, they leave the
 // writer's alone.
@@ -699,15 +727,16 @@ TEST(QueryCommands, RunsSummarisesCountsAndTheBestStandingRuns) {
             std::string::npos)
       << out;
   EXPECT_NE(out.find("  runs: 8 (done 7, running 0, error 1, interrupted 0, queued 0)\n"), std::string::npos) << out;
-  // Only kp varies (step height is the same in every run): it is the one parameter column.
+  // Only kp varies (step height is the same in every run): it is the one parameter column; the
+  // metric at its unit's decimals (m: 6).
   EXPECT_NE(out.find("  best 5 by dcm_error_rms_m among fell = 0:\n"
                      "    run_id  seed  kp  dcm_error_rms_m\n"
                      "    ------  ----  --  ---------------\n"
-                     "         2     1   2             0.01\n"
-                     "         4     3   4             0.02\n"
-                     "         6     5   6             0.03\n"
-                     "         5     4   5             0.04\n"
-                     "         3     2   3             0.05\n"),
+                     "         2     1   2         0.010000\n"
+                     "         4     3   4         0.020000\n"
+                     "         6     5   6         0.030000\n"
+                     "         5     4   5         0.040000\n"
+                     "         3     2   3         0.050000\n"),
             std::string::npos)
       << out;
 }
