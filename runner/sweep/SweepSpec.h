@@ -105,7 +105,7 @@ void visitFields(SweepSection& c, V&& v) {
               "how axes make points: cartesian product, lists side by side, uniform samples, Latin hypercube"});
   v("parameters", c.parameters,
     FieldInfo{"", anyValue(),
-              "axes: dotted experiment key -> [values], \"range(a, b, step)\", \"linspace(a, b, n)\", "
+              "axes: dotted experiment key (or tied keys key1+key2, one axis) -> [values], \"range(a, b, step)\", \"linspace(a, b, n)\", "
               "\"logspace(a, b, n)\" or {low, high, log} (random, lhs)"});
   v("samples", c.samples,
     FieldInfo{"1", nonNegative(1000000), "points of mode random or lhs (required there, refused by grid and zip)"});
