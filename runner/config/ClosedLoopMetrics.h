@@ -4,6 +4,7 @@
 
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "runner/common/Json.h"
 #include "stabilizer/FieldInfo.h"
@@ -130,7 +131,8 @@ void visitFields(M& m, auto&& v) {
 }
 
 // Metrics whose values measure the machine, not the simulation (never bit-identical): the fields
-// marked kWallClock.
+// marked kWallClock, in field-list order. The one reader of that flag.
+const std::vector<std::string>& timingMetrics();
 bool isTimingMetric(const std::string& key);
 
 }  // namespace stairlab

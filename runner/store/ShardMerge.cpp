@@ -76,7 +76,7 @@ std::string metricDifferences(ResultsDatabase& db, const std::string& out_run, c
 // "COLUMN NOT IN ('a', 'b')": the metrics a comparison looks at.
 std::string comparedMetrics(const std::string& column) {
   std::string list;
-  for (const std::string& name : wallTimeMetrics()) {
+  for (const std::string& name : timingMetrics()) {
     if (!list.empty()) list += ", ";
     list += sqlStringLiteral(name);
   }
@@ -252,15 +252,6 @@ std::string schemaTableList() {
 }
 
 }  // namespace
-
-std::vector<std::string> wallTimeMetrics() {
-  std::vector<std::string> names;
-  const ClosedLoopMetrics metrics;
-  visitFields(metrics, [&](const char* key, const auto&, const FieldInfo& info) {
-    if (info.wall_clock) names.emplace_back(key);
-  });
-  return names;
-}
 
 std::vector<std::string> mergedTables() {
   std::vector<std::string> tables;

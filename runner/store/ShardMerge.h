@@ -9,7 +9,7 @@
 //     replaced by the shard's;
 //   - done in both with metrics that differ (name, value, text compared exactly: runs are
 //     deterministic): kept as it is and reported as a conflict; equal: unchanged. The wall-time
-//     metrics (wallTimeMetrics()) differ between any two executions and are not compared.
+//     metrics (timingMetrics(), runner/config/ClosedLoopMetrics.h) differ between any two executions and are not compared.
 // Tunings (`stairlab tune`) by spec hash, each with its evaluations under the output's own id
 // (ids are the output's: a shard's tuning 1 may become 3), by status rank done > failed >
 // interrupted (running: still being written or killed, left out and counted until the tuning
@@ -54,10 +54,6 @@ struct ShardMergeResult {
   int tunings_running = 0;   // running in the shard: not merged yet
   std::vector<TuningConflict> tuning_conflicts;
 };
-
-// The metrics of a run that measure wall time (ctrl_cycle_median_ms, realtime_factor, ...): the
-// ClosedLoopMetrics fields whose doc says "wall time".
-std::vector<std::string> wallTimeMetrics();
 
 // The tables mergeShard merges, each by one of the rules above. Every table of
 // ResultsDatabase::schemaTables() must be one: mergeShard throws std::logic_error otherwise.

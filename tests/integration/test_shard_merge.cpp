@@ -26,6 +26,7 @@
 #include "runner/store/MergeCommand.h"
 #include "runner/store/NewDatabaseFile.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/config/ClosedLoopMetrics.h"
 #include "runner/store/ShardMerge.h"
 #include "runner/sweep/RunPlan.h"
 #include "runner/sweep/Shard.h"
@@ -228,7 +229,7 @@ std::string stairlabBinary() {
 
 std::string doneMetrics(const std::string& path) {
   std::string compared;
-  for (const std::string& name : wallTimeMetrics()) compared += (compared.empty() ? "'" : ", '") + name + "'";
+  for (const std::string& name : timingMetrics()) compared += (compared.empty() ? "'" : ", '") + name + "'";
   ResultsDatabase db = ResultsDatabase::openReadOnly(path);
   std::string text;
   for (const auto& row : db.query("SELECT r.config_hash, r.config_json, m.name, quote(m.value_real), quote(m.value_text)"
@@ -375,7 +376,7 @@ TEST(ShardMerge, DifferingMetricsForOneHashAreReported) {
 }
 
 TEST(ShardMerge, WallTimeMetricsAreTheClosedLoopTimings) {
-  const std::vector<std::string> names = wallTimeMetrics();
+  const std::vector<std::string> names = timingMetrics();
   const std::set<std::string> got(names.begin(), names.end());
   EXPECT_EQ(got, (std::set<std::string>{"ctrl_cycle_median_ms", "ctrl_cycle_p99_ms", "physics_step_median_ms",
                                         "realtime_factor", "wall_time_s", "controller_share"}));
