@@ -10,19 +10,63 @@ PdServoMotor::PdServoMotor(btMultiBody* body, int link, const PdServoGains& gain
   setVelocityTarget(0.0, 0.0);
 }
 
-// Bullet's motor row with zero gains fills the Jacobian and the joint's effective inverse inertia
-// d = 1 / m_jacDiagABInv; the row is then made soft: Gauss-Seidel converges to
-// q̇⁺ + compliance λ = v_target, i.e. λ = (v_target − q̇⁺) / compliance.
+// The row Bullet's motor builds (btMultiBodyConstraint::fillMultiBodyConstraint), on the child's
+// side only: Bullet's motor also gives the row a side B on the same multibody whose Jacobian is
+// zero, and pays for its response M⁻¹ 0 (a whole articulated-body pass) and for a zero dot product
+// and update in every iteration. Leaving it out adds or subtracts only exact zeros less, so the
+// row's numbers and the solver's are bit-identical. The Jacobian is the unit vector of the joint's
+// dof, d = J M⁻¹ Jᵀ its effective inverse inertia; the row is then made soft: Gauss-Seidel
+// converges to q̇⁺ + compliance λ = v_target, i.e. λ = (v_target − q̇⁺) / compliance.
 void PdServoMotor::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
-                                        const btContactSolverInfo& info) {
-  const int before = rows.size();
-  btMultiBodyJointMotor::createConstraintRows(rows, data, info);
-  if (rows.size() != before + 1) return;
-  btMultiBodySolverConstraint& row = rows[before];
+                                        const btContactSolverInfo& /*info*/) {
+  if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+  if (m_numDofsFinalized != m_jacSizeBoth || m_maxAppliedImpulse == 0.0) return;
+  btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+  row.m_multiBodyA = m_bodyA;
+  row.m_multiBodyB = nullptr;
+  row.m_solverBodyIdA = -1;
+  row.m_solverBodyIdB = -1;
+  row.m_linkA = m_linkA;
+  row.m_linkB = m_linkB;
+  row.m_orgConstraint = this;
+  row.m_orgDofIndex = 0;
+
+  const int ndof = m_bodyA->getNumDofs() + 6;
+  row.m_deltaVelAindex = m_bodyA->getCompanionId();
+  if (row.m_deltaVelAindex < 0) {
+    row.m_deltaVelAindex = data.m_deltaVelocities.size();
+    m_bodyA->setCompanionId(row.m_deltaVelAindex);
+    data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+  }
+  row.m_jacAindex = data.m_jacobians.size();
+  row.m_deltaVelBindex = row.m_deltaVelAindex;
+  row.m_jacBindex = row.m_jacAindex;
+  data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+  const btScalar* jacobian = jacobianA(0);
+  for (int i = 0; i < ndof; ++i) data.m_jacobians[row.m_jacAindex + i] = jacobian[i];
+  data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+  btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+  m_bodyA->calcAccelerationDeltasMultiDof(&data.m_jacobians[row.m_jacAindex], response, data.scratch_r, data.scratch_v);
+  btScalar denominator = 0.0;
+  for (int i = 0; i < ndof; ++i) denominator += data.m_jacobians[row.m_jacAindex + i] * response[i];
+  const btScalar bullet_jac_diag_inv = denominator > SIMD_EPSILON ? 1.0 / denominator : 0.0;
+
+  const btVector3 axis_W = quatRotate(m_bodyA->getLink(m_linkA).m_cachedWorldTransform.getRotation(),
+                                      m_bodyA->getLink(m_linkA).m_axes[0].m_topVec);
+  row.m_contactNormal1.setZero();
+  row.m_contactNormal2.setZero();
+  row.m_relpos1CrossNormal = axis_W;
+  row.m_relpos2CrossNormal = -axis_W;
+  row.m_friction = 0.0;
+  row.m_appliedImpulse = 0.0;
+  row.m_appliedPushImpulse = 0.0;
+  row.m_lowerLimit = -m_maxAppliedImpulse;
+  row.m_upperLimit = m_maxAppliedImpulse;
+
   const double q = m_bodyA->getJointPos(m_linkA);
   const double v = m_bodyA->getJointVel(m_linkA);
   const ImplicitPdRow pd = implicitPdRow(gains_, q, target_rad_, dt_s_);
-  const double inverse_inertia = 1.0 / row.m_jacDiagABInv;
+  const double inverse_inertia = 1.0 / bullet_jac_diag_inv;
   const double jac_diag_inv = 1.0 / (inverse_inertia + pd.compliance_rad_per_nms2);
   row.m_jacDiagABInv = jac_diag_inv;
   row.m_rhs = (pd.target_velocity_rad_s - v) * jac_diag_inv;
