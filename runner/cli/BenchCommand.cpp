@@ -54,6 +54,15 @@ void replay(const ClosedLoopRecording& rec, const ClosedLoopSetup& setup, CycleT
   }
 }
 
+// Runs of the whole experiment (`stairlab run`: the plan + kRunTailS) per hour of one core, from a
+// recording's CPU time: its set-up plus its closed loop scaled to the run's simulated time. The
+// recording skips the run's metrics and fall detection (a few per cent of a cycle).
+double runsPerCoreHour(const ClosedLoopRecording& rec) {
+  const double run_s = rec.plan.duration_s() + kRunTailS;
+  const double run_cpu_s = rec.setup_cpu_s + rec.loop_cpu_s * run_s / rec.duration_s;
+  return 3600.0 / run_cpu_s;
+}
+
 struct Row {
   const char* key;
   double value_us;
@@ -86,7 +95,9 @@ int runBenchCommand(bool json, double seconds) {
   std::vector<double> physics = rec.physics_step_us;
   ClosedLoopSetup mujoco_setup = setup;
   mujoco_setup.scene.engine = "mujoco";
-  std::vector<double> mujoco_physics = recordControllerInputs(mujoco_setup, seconds > 0.0 ? seconds : 0.0).physics_step_us;
+  const ClosedLoopRecording mujoco_rec = recordControllerInputs(mujoco_setup, seconds > 0.0 ? seconds : 0.0);
+  std::vector<double> mujoco_physics = mujoco_rec.physics_step_us;
+  const double runs_bullet = runsPerCoreHour(rec), runs_mujoco = runsPerCoreHour(mujoco_rec);
   const PlantStepCost plants = measurePlantStepCost(setup.scene);
 
   const std::vector<Row> rows = {
@@ -110,6 +121,7 @@ int runBenchCommand(bool json, double seconds) {
   if (json) {
     JsonObject out;
     for (const Row& row : rows) out.add(row.key, row.value_us);
+    out.add("runs_per_core_hour_bullet", runs_bullet).add("runs_per_core_hour_mujoco", runs_mujoco);
     out.add("cycles", cycles).add("repetitions", kRepetitions);
     std::cout << out.str() << std::endl;
     return 0;
@@ -120,6 +132,9 @@ int runBenchCommand(bool json, double seconds) {
   std::printf("%-30s %12s %10s %14s\n", "figure", "measured_us", "goal_us", "paper_us");
   for (const Row& row : rows) std::printf("%-30s %12.2f %10s %14s\n", row.key, row.value_us, row.goal, row.paper);
   std::printf("(paper: mean +- std on a consumer laptop, LSSOL and QLD solvers; timings are not pass/fail)\n");
+  std::printf("runs_per_core_hour: bullet %.0f, mujoco %.0f (this staircase, realistic plant, %.0f Hz physics: "
+              "CPU time of set-up + closed loop, scaled to a %.1f s run)\n",
+              runs_bullet, runs_mujoco, setup.scene.physics_rate_hz, rec.plan.duration_s() + kRunTailS);
   std::fflush(stdout);
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 
@@ -98,6 +99,13 @@ void driveServos(SimWorld& world, const Eigen::VectorXd& targets, int physics_pe
   previous_targets = targets;
 }
 
+// CPU time of this process so far [s] (what a core-hour counts, unlike wall time on a shared machine).
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 }  // namespace
 
 ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
@@ -105,7 +113,7 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   LoopRig rig(setup);
   SimWorld& world = rig.world;
   WalkingController& controller = rig.controller;
-  const double duration = setup.duration_s > 0.0 ? setup.duration_s : rig.plan.duration_s() + 2.0;
+  const double duration = setup.duration_s > 0.0 ? setup.duration_s : rig.plan.duration_s() + kRunTailS;
   const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));
 
   std::unique_ptr<TraceWriter> trace;
@@ -164,10 +172,14 @@ ClosedLoopSetup closedLoopSetup(const ExperimentConfig& e) {
 }
 
 ClosedLoopRecording recordControllerInputs(const ClosedLoopSetup& setup, double duration_s) {
+  const double cpu_start = processCpuSeconds();
   LoopRig rig(setup);
+  const double cpu_built = processCpuSeconds();
   const double duration = duration_s > 0.0 ? duration_s : rig.plan.duration_s();
   const int control_steps = static_cast<int>(std::lround(duration / setup.control_period_s));
   ClosedLoopRecording rec{rig.model, rig.half_sitting, rig.plan, rig.q0, {}, {}};
+  rec.setup_cpu_s = cpu_built - cpu_start;
+  rec.duration_s = control_steps * setup.control_period_s;
   rec.inputs.reserve(control_steps);
   std::vector<double> physics_ms;
   physics_ms.reserve(static_cast<size_t>(control_steps) * rig.physics_per_control);
@@ -179,6 +191,7 @@ ClosedLoopRecording recordControllerInputs(const ClosedLoopSetup& setup, double 
     const Eigen::VectorXd& targets = rig.controller.step(input);
     driveServos(rig.world, targets, rig.physics_per_control, previous_targets, interpolated, physics_ms);
   }
+  rec.loop_cpu_s = processCpuSeconds() - cpu_built;
   rec.physics_step_us.reserve(physics_ms.size());
   for (double ms : physics_ms) rec.physics_step_us.push_back(1e3 * ms);
   return rec;

@@ -29,6 +29,9 @@ struct ClosedLoopSetup {
   std::string trace_path;   // CSV at the control rate when not empty
 };
 
+// A run's simulated time after the plan's end when its duration_s is 0 [s].
+constexpr double kRunTailS = 2.0;
+
 // Runs the experiment to its end or its fall; writes the trace when setup.trace_path is set.
 // Throws std::invalid_argument / std::runtime_error when the set-up cannot run (never for a fall).
 ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup);
@@ -42,6 +45,9 @@ struct ClosedLoopRecording {
   Configuration initial;                 // what WalkingController::reset() was given
   std::vector<ControllerInput> inputs;   // one per control cycle (setup.control_period_s apart)
   std::vector<double> physics_step_us;   // wall time of every physics step [us]
+  double setup_cpu_s = 0.0;              // process CPU time of building the world and controller [s]
+  double loop_cpu_s = 0.0;               // process CPU time of the closed loop (all cycles) [s]
+  double duration_s = 0.0;               // simulated time recorded [s]
 };
 
 // Runs the closed loop of runClosedLoop (same set-up, sensors and servos) for duration_s (<= 0:

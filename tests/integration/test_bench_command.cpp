@@ -31,7 +31,8 @@ TEST(BenchCommand, JsonHasEveryFigurePositiveAndP99AtLeastMedian) {
                         "wrench_qp_ds_p99_us",    "wrench_qp_ss_median_us", "mpc_solve_median_us",
                         "mpc_solve_p99_us",       "ik_median_us",        "ik_p99_us",
                         "observer_median_us",     "physics_step_median_us", "physics_step_mujoco_median_us",
-                        "stand_step_ideal_median_us", "stand_step_realistic_median_us", "stand_step_mujoco_median_us", "cycles", "repetitions"};
+                        "stand_step_ideal_median_us", "stand_step_realistic_median_us", "stand_step_mujoco_median_us", "runs_per_core_hour_bullet",
+                        "runs_per_core_hour_mujoco", "cycles", "repetitions"};
   for (const char* key : keys) {
     ASSERT_TRUE(figures.count(key)) << key << " missing from:\n" << text;
     EXPECT_GT(figures.at(key), 0.0) << key;
