@@ -68,6 +68,18 @@ Vector6d wrenchAcrossSensor(const Vector6d& contact_W, const Eigen::Vector3d& so
   return wrench;
 }
 
+// Bullet's default pools (4096 manifolds and 4096 collision algorithms, zeroed at construction)
+// cost more CPU than the first 10 s of a run's narrowphase. The scene needs far fewer: at most
+// one algorithm per pair of a collider's child shape and a static box, and a manifold each
+// (6 robot colliders with 14 child shapes, a handful of boxes). A pool that overflows falls back
+// to the heap, which StepAllocatesNothing would see.
+btDefaultCollisionConstructionInfo collisionPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 256;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return info;
+}
+
 }  // namespace
 
 struct BulletWorld::Impl {
@@ -92,7 +104,7 @@ struct BulletWorld::Impl {
   void addServosAndLimits(const RobotModel& model, const ServoModelConfig* realistic_servo, const ServoConfig& ideal_servo,
                           double dt);
 
-  btDefaultCollisionConfiguration collision_config;
+  btDefaultCollisionConfiguration collision_config{collisionPools()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
