@@ -37,7 +37,8 @@ findings: run-deps
 	/usr/bin/python3 scripts/findings.py --jobs $(JOBS) --stairlab $(BUILD)/stairlab $(FINDINGS_ARGS)
 
 # A Debian package of the binary and its data (CPack): build/stairlab_VERSION_ARCH.deb.
-deb: run-deps
+deb:
+	bash scripts/install-deps.sh deb
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSTAIRLAB_TESTS=OFF
 	cmake --build $(BUILD) -j $(JOBS) --target stairlab
 	cd $(BUILD) && cpack -G DEB

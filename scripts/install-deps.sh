@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs stairlab's dependencies from Debian 12 packages. Idempotent. `install-deps.sh run`:
-# only what building and running the stairlab binary needs (`make run`); no argument: the tests'
-# and benchmarks' too (`make test`).
+# only what building and running the stairlab binary needs (`make run`); `deb`: that and
+# dpkg-shlibdeps (`make deb`); no argument: the tests' and benchmarks' too (`make test`).
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config git
@@ -17,13 +17,16 @@ packages=(
   libpng-dev                           # stairlab filmstrip (PNG)
   libjs-three                          # stairlab replay (three.js inlined in the page)
 )
-if [ "${1:-all}" != run ]; then
+if [ "${1:-all}" = deb ]; then
+  packages+=(dpkg-dev)                   # make deb: CPack's dependency list from dpkg-shlibdeps
+elif [ "${1:-all}" != run ]; then
   packages+=(
     libgtest-dev                         # tests
     libbenchmark-dev                     # benchmarks
     libalglib-dev                        # second QP solver, tests only
     slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
     chromium                             # replay page tests (headless)
+    dpkg-dev                             # tests/install/deb.sh (make deb, run by CI)
   )
 fi
 missing=()
