@@ -6,6 +6,7 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
@@ -34,6 +35,9 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
+
+// HRP-4's URDF is 22 kB; a robot file is read only up to this size.
+constexpr size_t kMaxUrdfBytes = size_t{64} << 20;
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
   throw std::runtime_error(source + ": " + what);
@@ -118,11 +122,18 @@ int RobotModel::requireFrame(const std::string& name) const {
 }
 
 RobotModel loadRobotModel(const std::string& urdf_path, const RobotModelOptions& options) {
-  std::ifstream file(urdf_path);
+  std::ifstream file(urdf_path, std::ios::binary);
   if (!file) fail(urdf_path, "cannot open robot file (expected a URDF path)");
-  std::stringstream text;
-  text << file.rdbuf();
-  return parseRobotModel(text.str(), urdf_path, options);
+  // At most kMaxUrdfBytes, read in chunks: /dev/zero or a huge file is refused, not read whole.
+  std::string text;
+  char chunk[65536];
+  while (file && text.size() <= kMaxUrdfBytes) {
+    file.read(chunk, sizeof chunk);
+    text.append(chunk, static_cast<size_t>(file.gcount()));
+  }
+  if (text.size() > kMaxUrdfBytes)
+    fail(urdf_path, "more than " + std::to_string(kMaxUrdfBytes >> 20) + " MiB (expected a URDF file of at most that)");
+  return parseRobotModel(text, urdf_path, options);
 }
 
 RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& source_name,
@@ -189,6 +200,11 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& sourc
       if (!joint->limits) fail(source_name, "joint '" + joint->name + "' has no <limit>");
       j.lower_rad = joint->limits->lower;
       j.upper_rad = joint->limits->upper;
+      // urdfdom takes any two numbers: swapped limits would reach the IK and the servos as an
+      // empty range, and the run would blame the half-sitting posture.
+      if (!(j.lower_rad <= j.upper_rad))
+        fail(source_name, "joint '" + joint->name + "': <limit> lower " + numberText(j.lower_rad) + " > upper " +
+                              numberText(j.upper_rad) + " rad (expected lower <= upper)");
     } else {
       j.lower_rad = -1e10;
       j.upper_rad = 1e10;
@@ -196,6 +212,12 @@ RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& sourc
     if (joint->limits) {
       j.velocity_limit_rad_s = joint->limits->velocity;
       j.effort_limit_nm = joint->limits->effort;
+      // A negative effort bound makes the servos' torque clamp an empty interval.
+      for (const auto& [what, value, unit] : {std::tuple{"velocity", j.velocity_limit_rad_s, "rad/s"},
+                                              std::tuple{"effort", j.effort_limit_nm, "N m"}})
+        if (!(value >= 0.0))
+          fail(source_name, "joint '" + joint->name + "': <limit> " + what + " " + numberText(value) + " " + unit +
+                                " (expected a number >= 0)");
     }
     model.joints.push_back(j);
   }

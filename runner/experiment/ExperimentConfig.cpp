@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "runner/common/Json.h"
+#include "runner/experiment/BoundedYaml.h"
 #include "runner/experiment/ExperimentValidation.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
@@ -111,7 +112,7 @@ std::vector<Override> parseOverrides(const std::vector<std::string>& arguments) 
                             argument + "'): expected each key once");
     const std::string text = argument.substr(equals + 1);
     try {
-      overrides.push_back({key, YAML::Load(text)});
+      overrides.push_back({key, loadBoundedYaml(text, std::string(kCommandLine) + ": key '" + key + "'")});
     } catch (const YAML::Exception& e) {
       throw YamlConfigError(std::string(kCommandLine) + ": key '" + key + "': malformed value '" + text + "' (" + e.msg +
                             ")");
@@ -212,11 +213,11 @@ void setParameter(ExperimentConfig& config, int index, const std::string& key, c
     const double number = std::is_floating_point_v<T> && !text.empty() ? std::strtod(text.c_str(), &end) : 0.0;
     if constexpr (std::is_floating_point_v<T>)
       if (end == text.c_str() + text.size() && !text.empty() && std::isfinite(number) && !std::isspace(text[0])) {
-        field = number;
+        field = number == 0 ? 0.0 : number;  // -0 is 0: one config, one hash
         return checkLeaf(field, info, key);
       }
     if constexpr (std::is_same_v<T, std::vector<std::string>>)
-      yaml_detail::parseScalar(YAML::Load(text), field, kCommandLine, key);
+      yaml_detail::parseScalar(loadBoundedYaml(text, std::string(kCommandLine) + ": key '" + key + "'"), field, kCommandLine, key);
     else
       yaml_detail::parseScalar(YAML::Node(text), field, kCommandLine, key);
     checkLeaf(field, info, key);

@@ -1,11 +1,17 @@
 #include "runner/experiment/ExperimentValidation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
+#include "runner/common/Json.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/HalfSitting.h"
 #include "stabilizer/ComHeightPlan.h"
@@ -54,6 +60,105 @@ void checkNames(ExperimentConfig& c, const KeySources& sources) {
   } catch (const std::exception& e) {
     fail(sources, "robot.half_sitting", std::string("expected a posture of the model (") + e.what() + ")");
   }
+}
+
+// Whether the model stands at a plan's start at a CoM height (placeAtPlanStart, as a run begins).
+// Answers are cached per model, posture, start footsteps and height: the points of a sweep that
+// leave these alone ask once.
+class StartPlacement {
+ public:
+  StartPlacement(const ExperimentConfig& c, const FootstepPlan& plan) : c_(c), plan_(plan) {
+    key_ = c.robot.urdf + '\n' + c.robot.half_sitting + '\n';
+    for (const auto& joint : c.robot.locked_joints) key_ += joint + ',';
+    for (int i = 0; i < 2 && i < static_cast<int>(plan.contacts.size()); ++i) {
+      const Eigen::Matrix4d pose = plan.contacts[i].pose_W.matrix();
+      key_.append(reinterpret_cast<const char*>(pose.data()), sizeof(double) * 16);
+      key_ += plan.contacts[i].foot == Foot::kLeft ? 'L' : 'R';
+    }
+  }
+
+  bool stands(double com_height_m) const {
+    if (plan_.contacts.size() < 2) return true;  // makeWalkingPlan gives two; nothing to place otherwise
+    static std::mutex mutex;
+    static std::map<std::string, bool> cache;
+    std::string key = key_;
+    key.append(reinterpret_cast<const char*>(&com_height_m), sizeof com_height_m);
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (const auto it = cache.find(key); it != cache.end()) return it->second;
+    }
+    const Posed& posed = posedModel();
+    Configuration q(*posed.model);
+    const bool converged = placeAtPlanStart(*posed.model, posed.half_sitting, plan_, com_height_m, q).converged;
+    const std::lock_guard<std::mutex> lock(mutex);
+    return cache.emplace(std::move(key), converged).first->second;
+  }
+
+  // The lowest height that stands when `failed` is below the first height that stands (searched
+  // down from the straight legs' reach in 2 cm steps), else the highest (to 1 mm, rounded inwards;
+  // NaN when not found). For messages only: a few dozen placements.
+  std::pair<double, double> heightsThatStand(double failed) const {
+    const double nan = std::nan("");
+    const ModelFacts& facts = modelFacts(c_.robot.urdf, c_.robot.urdf);
+    const auto sole = facts.frame_z0_W.find(c_.stabilizer.ik.ik_left_foot_frame);
+    if (sole == facts.frame_z0_W.end()) return {nan, nan};
+    const double reach = facts.com_z0_W - sole->second;
+    double standing = nan;
+    for (double h = std::floor(reach * 50.0) / 50.0; h > 0.0; h -= 0.02)
+      if (stands(h)) {
+        standing = h;
+        break;
+      }
+    if (std::isnan(standing)) return {nan, nan};
+    // Bisection to 0.01 mm between a height that stands and one that does not, then rounded to
+    // 1 mm inwards: the same figure whichever height failed.
+    const auto edge = [&](double yes, double no) {
+      while (std::abs(yes - no) > 1e-5) {
+        const double mid = 0.5 * (yes + no);
+        (stands(mid) ? yes : no) = mid;
+      }
+      return yes;
+    };
+    const double lowest = failed < standing ? std::ceil(edge(standing, failed) * 1000.0) / 1000.0 : nan;
+    const double highest = failed > standing ? std::floor(edge(standing, failed) * 1000.0) / 1000.0 : nan;
+    return {lowest, highest};
+  }
+
+ private:
+  struct Posed {
+    std::shared_ptr<const RobotModel> model;
+    Eigen::VectorXd half_sitting;
+  };
+
+  // The model as a run builds it (locked joints at half-sitting) and its half-sitting, per key.
+  const Posed& posedModel() const {
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<Posed>> cache;
+    std::string key = c_.robot.urdf + '\n' + c_.robot.half_sitting + '\n';
+    for (const auto& joint : c_.robot.locked_joints) key += joint + ',';
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(key); it != cache.end()) return *it->second;
+    auto posed = std::make_unique<Posed>();
+    const auto locked = halfSittingAngles(c_.robot.locked_joints, c_.robot.half_sitting);
+    posed->model = std::make_shared<const RobotModel>(loadRobotModel(c_.robot.urdf, RobotModelOptions{{}, locked}));
+    posed->half_sitting = loadHalfSitting(*posed->model, c_.robot.half_sitting);
+    return *cache.emplace(std::move(key), std::move(posed)).first->second;
+  }
+
+  const ExperimentConfig& c_;
+  const FootstepPlan& plan_;
+  std::string key_;
+};
+
+// A name is one printable line: it is a database key, a column of `runs` and a line of printouts.
+void checkName(const std::string& name, const KeySources& sources) {
+  const bool control = std::any_of(name.begin(), name.end(), [](char ch) {
+    const auto byte = static_cast<unsigned char>(ch);
+    return byte < 0x20 || byte == 0x7f;
+  });
+  if (name.empty() || control || name.find_first_not_of(' ') == std::string::npos)
+    fail(sources, "name", "expected one printable line naming the experiment (no control characters, not blank), got " +
+                              jsonString(name));
 }
 
 }  // namespace
@@ -155,15 +260,30 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
              " N), got " + jsonNumber(c.stabilizer.wrench.min_pressure_n));
 
   // The plan and its CoM height profile build (the rules above are what their builders check).
+  FootstepPlan plan;
   try {
-    const FootstepPlan plan = makeWalkingPlan(scene, g);
+    plan = makeWalkingPlan(scene, g);
     makeComHeightPlan(plan, g.plan.com_height_m, g.com_lift);
   } catch (const std::invalid_argument& e) {
     fail(sources, "gait.footsteps", std::string("cannot build the footstep plan (") + e.what() + ")");
   }
+
+  // The robot stands at the plan's start with that CoM height, as a run begins: bent legs reach
+  // down only as far as the knee and ankle limits let them.
+  const StartPlacement placement(c, plan);
+  if (!placement.stands(g.plan.com_height_m)) {
+    const auto [lowest, highest] = placement.heightsThatStand(g.plan.com_height_m);
+    std::string range = "no height found";
+    if (std::isfinite(lowest) && g.plan.com_height_m < lowest) range = "at least " + metres(lowest);
+    else if (std::isfinite(highest) && g.plan.com_height_m > highest) range = "at most " + metres(highest);
+    fail(sources, "gait.com_height_m",
+         "expected a CoM height at which the model stands on the plan's first two footsteps (" + range +
+             ", within the joint limits of " + c.robot.urdf + "), got " + jsonNumber(g.plan.com_height_m));
+  }
 }
 
 void validateExperiment(ExperimentConfig& c, const KeySources& sources) {
+  checkName(c.name, sources);
   checkDomains(c, "", [&](const std::string& key) { return sources.of(key); });
   checkNames(c, sources);
   checkRules(c, sources);

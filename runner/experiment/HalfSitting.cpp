@@ -45,6 +45,19 @@ Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd
   return q;
 }
 
+StanceResult placeAtPlanStart(const RobotModel& model, const Eigen::VectorXd& half_sitting, const FootstepPlan& plan,
+                              double com_height_m, Configuration& q) {
+  q = halfSittingOnGround(model, half_sitting);
+  const Contact& first = plan.contacts[0];
+  const Contact& second = plan.contacts[1];
+  const int lsole = model.requireFrame("l_sole"), rsole = model.requireFrame("r_sole");
+  const Contact& left0 = first.foot == Foot::kLeft ? first : second;
+  const Contact& right0 = first.foot == Foot::kLeft ? second : first;
+  const Eigen::Vector3d mid = 0.5 * (left0.pose_W.translation() + right0.pose_W.translation());
+  q.base_position_W.head<2>() += mid.head<2>();
+  return solveStance(model, {{lsole, left0.pose_W}, {rsole, right0.pose_W}}, mid.head<2>(), q, 200, mid.z() + com_height_m);
+}
+
 std::vector<std::pair<std::string, double>> halfSittingAngles(const std::vector<std::string>& joints,
                                                               const std::string& yaml_path) {
   std::vector<std::pair<std::string, double>> angles;

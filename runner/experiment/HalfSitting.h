@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "runner/config/SceneConfig.h"
+#include "stabilizer/FootstepPlan.h"
 #include "stabilizer/Kinematics.h"
+#include "stabilizer/StancePosture.h"
 
 namespace stairlab {
 
@@ -18,6 +20,13 @@ Eigen::VectorXd loadHalfSitting(const RobotModel& model, const std::string& yaml
 // Half-sitting with the root link upright and placed so that both soles rest flat on the ground
 // under the origin (feet centred on x = x_m, y symmetric about 0).
 Configuration halfSittingOnGround(const RobotModel& model, const Eigen::VectorXd& half_sitting, double x_m = 0.0);
+
+// The start of a run: half-sitting with the soles on the plan's first two contacts and the CoM over
+// their middle, `com_height_m` above it, solved by solveStance (200 iterations) from half-sitting on
+// the ground. `q` holds the result; `converged` false means the model cannot stand there (a CoM
+// height its bent legs do not reach within the joint limits).
+StanceResult placeAtPlanStart(const RobotModel& model, const Eigen::VectorXd& half_sitting, const FootstepPlan& plan,
+                              double com_height_m, Configuration& q);
 
 // The half-sitting angles of `joints` (names), read from the same file: what `robot.locked_joints`
 // holds them at. Throws a one-line error naming the file and a joint it lacks.

@@ -3,18 +3,17 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
-#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
-#include "runner/common/FileBytes.h"
 #include "runner/common/Json.h"
 #include "runner/common/Sha256.h"
+#include "runner/experiment/BoundedYaml.h"
 #include "runner/experiment/YamlConfig.h"
 
 namespace stairlab {
@@ -89,7 +88,7 @@ std::string resolvedConfigDocument(const ExperimentConfig& config,
 ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& source) {
   YAML::Node document;
   try {
-    document = YAML::Load(text);
+    document = loadBoundedYaml(text, source);
   } catch (const YAML::Exception& e) {
     throw YamlConfigError(source + ": not a resolved config (" + e.msg + ")");
   }
@@ -106,7 +105,7 @@ ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& 
   const YAML::Node files = field("model_files");
   YAML::Node leaves;
   try {
-    leaves = YAML::Load(config_json);
+    leaves = loadBoundedYaml(config_json, source + ": config_json");
   } catch (const YAML::Exception& e) {
     throw YamlConfigError(source + ": not a resolved config: config_json is not JSON (" + e.msg + ")");
   }
@@ -150,12 +149,17 @@ ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& 
 ExperimentConfig loadResolvedConfigFile(const std::string& path) {
   std::string text;
   if (path == "-") {
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    // One byte past the bound at most: loadResolvedConfig refuses a larger text by its size.
+    const size_t limit = YamlBounds{}.max_bytes + 1;
+    char chunk[65536];
+    while (text.size() < limit && std::cin) {
+      std::cin.read(chunk, static_cast<std::streamsize>(std::min(sizeof chunk, limit - text.size())));
+      text.append(chunk, static_cast<size_t>(std::cin.gcount()));
+    }
     return loadResolvedConfig(text, "stdin");
   }
-  const std::optional<std::string> bytes = readFileBytes(path);
-  if (!bytes) throw YamlConfigError(path + ": cannot read the resolved config");
-  return loadResolvedConfig(*bytes, path);
+  if (!std::ifstream(path) || std::filesystem::is_directory(path)) throw YamlConfigError(path + ": cannot read the resolved config");
+  return loadResolvedConfig(readBoundedYamlFile(path), path);
 }
 
 }  // namespace stairlab

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <map>
 
+#include "runner/experiment/BoundedYaml.h"
+
 namespace stairlab {
 namespace {
 
@@ -30,9 +32,10 @@ void rejectDuplicateKeys(const YAML::Node& node, const std::string& path, const 
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& prefix) {
   if (!std::filesystem::is_regular_file(path)) throw YamlConfigError(path + ": cannot open file (expected a YAML file)");
+  const std::string text = readBoundedYamlFile(path);
   YAML::Node doc;
   try {
-    doc = YAML::LoadFile(path);
+    doc = loadBoundedYaml(text, path);
   } catch (const YAML::Exception& e) {
     throw YamlConfigError(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

@@ -32,6 +32,10 @@ struct YamlMap {
   YAML::Node node;  // null when absent
 };
 
+// The most items a config list takes (robot.locked_joints, simulation.plant.pushes): checked
+// before the list is built, and the bound of growListFor.
+inline constexpr size_t kMaxConfigListItems = 1000;
+
 namespace yaml_detail {
 
 struct NoopVisitor {
@@ -106,6 +110,13 @@ template <class T>
   throw YamlConfigError(source + ": key '" + key + "': expected " + expectedForm<T>() + ", got " + describeNode(node));
 }
 
+// A list of at most kMaxConfigListItems, before anything is built from it.
+inline void requireListSize(const YAML::Node& node, const std::string& source, const std::string& key) {
+  if (node.size() > kMaxConfigListItems)
+    throw YamlConfigError(source + ": key '" + key + "': expected a list of at most " + std::to_string(kMaxConfigListItems) +
+                          " items, got " + std::to_string(node.size()));
+}
+
 // Parses one leaf field of type T from `node`; `key` is the full dotted key for messages.
 template <class T>
 void parseScalar(const YAML::Node& node, T& out, const std::string& source, const std::string& key) {
@@ -115,6 +126,7 @@ void parseScalar(const YAML::Node& node, T& out, const std::string& source, cons
     else failParse<T>(node, source, key);
   } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
     if (!node.IsSequence()) failParse<T>(node, source, key);
+    requireListSize(node, source, key);
     std::vector<std::string> items;
     for (const auto& item : node) {
       if (!item.IsScalar()) failParse<T>(node, source, key);
@@ -137,9 +149,11 @@ void parseScalar(const YAML::Node& node, T& out, const std::string& source, cons
             failParse<T>(node, source, key);
           out = node.as<T>();
         } else {
-          const T value = node.as<T>();
-          if constexpr (std::is_floating_point_v<T>)
+          T value = node.as<T>();
+          if constexpr (std::is_floating_point_v<T>) {
             if (!std::isfinite(value)) failParse<T>(node, source, key);
+            if (value == 0) value = 0;  // -0 is 0: one config, one hash
+          }
           out = value;
         }
       } catch (const YAML::Exception&) {
@@ -176,6 +190,7 @@ void readYaml(const YAML::Node& node, Config& config, const std::string& source,
       if (!child.IsSequence())
         throw YamlConfigError(source + ": key '" + list_key + "': expected a list of maps, got " +
                               yaml_detail::describeNode(child));
+      yaml_detail::requireListSize(child, source, list_key);
       Field items(child.size());
       for (size_t i = 0; i < child.size(); ++i) readYaml(child[i], items[i], source, list_key + "." + std::to_string(i));
       field = std::move(items);
@@ -235,7 +250,7 @@ void visitLeaves(Config& config, const std::string& prefix, F&& f) {
 
 // Makes room for an override of a list element's leaf ("simulation.plant.pushes.1.time_s", as
 // resolved configs write them): grows the list the key names so that it holds that element (new
-// elements at their defaults; at most 1000). True when a list grew.
+// elements at their defaults; at most kMaxConfigListItems). True when a list grew.
 template <class Config>
 bool growListFor(Config& config, const std::string& prefix, const std::string& key) {
   bool grown = false;
@@ -249,10 +264,11 @@ bool growListFor(Config& config, const std::string& prefix, const std::string& k
       const std::string rest = key.substr(k.size() + 1);
       const size_t dot = rest.find('.');
       const std::string index = rest.substr(0, dot);
-      if (dot == std::string::npos || index.empty() || index.size() > 3 ||
+      if (dot == std::string::npos || index.empty() || index.size() > 4 ||
           index.find_first_not_of("0123456789") != std::string::npos)
         return;
       const size_t i = std::stoul(index);
+      if (i >= kMaxConfigListItems) return;
       if (i >= field.size()) {
         field.resize(i + 1);
         grown = true;
@@ -270,7 +286,8 @@ bool visitLeafAt(Config& config, int index, F&& f) {
   return yaml_detail::visitLeafAtImpl(config, countdown, f);
 }
 
-// Loads a YAML file; a missing file, a syntax error or a key given twice in one map throws a
+// Loads a YAML file within the bounds of BoundedYaml.h (size, nodes, depth, one document, no alias
+// cycle); a missing file, a syntax error, a bound crossed or a key given twice in one map throws a
 // one-line YamlConfigError. `prefix` ("scene" for a scene file) is prepended to keys in messages.
 YAML::Node loadYamlFile(const std::string& path, const std::string& prefix = "");
 

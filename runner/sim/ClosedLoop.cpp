@@ -25,16 +25,8 @@ using Clock = std::chrono::steady_clock;
 // the pattern's height.
 Configuration startConfiguration(const RobotModel& model, const Eigen::VectorXd& half_sitting, const FootstepPlan& plan,
                                  const ClosedLoopSetup& setup) {
-  Configuration q0 = halfSittingOnGround(model, half_sitting);
-  const Contact& first = plan.contacts[0];
-  const Contact& second = plan.contacts[1];
-  const int lsole = model.requireFrame("l_sole"), rsole = model.requireFrame("r_sole");
-  const Contact& left0 = first.foot == Foot::kLeft ? first : second;
-  const Contact& right0 = first.foot == Foot::kLeft ? second : first;
-  const Eigen::Vector3d mid = 0.5 * (left0.pose_W.translation() + right0.pose_W.translation());
-  q0.base_position_W.head<2>() += mid.head<2>();
-  const StanceResult stance = solveStance(model, {{lsole, left0.pose_W}, {rsole, right0.pose_W}}, mid.head<2>(), q0,
-                                          200, mid.z() + setup.gait.plan.com_height_m);
+  Configuration q0(model);
+  const StanceResult stance = placeAtPlanStart(model, half_sitting, plan, setup.gait.plan.com_height_m, q0);
   if (!stance.converged)
     throw std::runtime_error(setup.urdf_path + ": cannot place the robot at the plan's start (residual " +
                              std::to_string(stance.residual) + ")");

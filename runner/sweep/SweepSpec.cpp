@@ -16,6 +16,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "runner/experiment/BoundedYaml.h"
 #include "runner/experiment/ExperimentValidation.h"
 #include "runner/experiment/FieldDomains.h"
 
@@ -28,6 +29,7 @@ namespace {
 constexpr const char* kCommandLine = "command line";
 constexpr size_t kMaxValues = 100000;   // per axis
 constexpr size_t kMaxPoints = 1000000;  // per sweep, before replicates
+constexpr size_t kMaxRuns = 1000000;    // per sweep, replicates included
 
 [[noreturn]] void fail(const std::string& origin, const std::string& message) {
   throw YamlConfigError(origin + ": " + message);
@@ -70,7 +72,7 @@ bool parseNumber(const std::string& text, double& out) {
   char* end = nullptr;
   const double value = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size() || !std::isfinite(value)) return false;
-  out = value;
+  out = value == 0 ? 0.0 : value;  // -0 is 0: one override text, one config
   return true;
 }
 
@@ -94,6 +96,13 @@ std::string join(const std::vector<std::string>& items, const char* separator) {
 }
 
 std::string parameterLabel(const std::string& key) { return "sweep parameter '" + key + "'"; }
+
+// An axis of at most kMaxValues values, checked on the count before any value is built.
+void requireValueCount(size_t count, const std::string& key, const std::string& origin) {
+  if (count > kMaxValues)
+    throw YamlConfigError(origin + ": " + parameterLabel(key) + ": expected at most " + std::to_string(kMaxValues) +
+                          " values, got " + std::to_string(count));
+}
 
 // A sweep axis: a list of values, or a sampled interval (random and lhs modes), taken by one key
 // or by tied keys ("a+b": every key of the axis takes the same value at each point).
@@ -187,16 +196,18 @@ std::vector<std::string> axisValues(const std::string& key, const std::string& k
   if (!t.empty() && t.front() == '[') {
     YAML::Node list;
     try {
-      list = YAML::Load(t);
+      list = loadBoundedYaml(t, origin + ": " + parameterLabel(key));
     } catch (const YAML::Exception&) {
     }
     if (!list.IsSequence())
       fail(origin, parameterLabel(key) + ": malformed list '" + t + "': expected [a, b, ...]");
+    requireValueCount(list.size(), key, origin);
     for (const auto& item : list) {
       if (!item.IsScalar()) fail(origin, parameterLabel(key) + ": malformed list '" + t + "': expected [a, b, ...]");
       items.push_back(item.Scalar());
     }
   } else {
+    requireValueCount(static_cast<size_t>(std::count(t.begin(), t.end(), ',')) + 1, key, origin);
     size_t start = 0;
     for (size_t comma; (comma = t.find(',', start)) != std::string::npos; start = comma + 1)
       items.push_back(t.substr(start, comma - start));
@@ -329,6 +340,7 @@ class Expander {
     readSection();
     readWords(cli_args);
     checkMode();
+    checkRunCount();
     prepareValidation();
     SweepSpec spec;
     spec.mode = options_.section.mode;
@@ -433,6 +445,7 @@ class Expander {
         axis.keys = keys;
         setAxis(std::move(axis));
       } else if (node.IsSequence()) {
+        requireValueCount(node.size(), key, source_);
         Axis axis{key, keys, source_, {}};
         for (const auto& value : node) {
           if (kindOf(key) == Kind::kStringList && value.IsSequence()) {
@@ -498,7 +511,7 @@ class Expander {
       fail(kCommandLine, "key 'sweep.parameters': expected axes as words key=values (stabilizer.dcm.kp=1,3,5)");
     YAML::Node node(YAML::NodeType::Map);
     try {
-      node[name] = YAML::Load(text);
+      node[name] = loadBoundedYaml(text, std::string(kCommandLine) + ": key '" + key + "'");
     } catch (const YAML::Exception& e) {
       fail(kCommandLine, "key '" + key + "': malformed value '" + text + "' (" + e.msg + ")");
     }
@@ -525,6 +538,27 @@ class Expander {
     }
     if (!given) fail(modeOrigin(), "key 'sweep.samples': expected a positive integer for mode " + mode + ", got nothing");
     if (axes_.empty()) fail(modeOrigin(), "key 'sweep.parameters': expected at least one parameter for mode " + mode);
+  }
+
+  // At most kMaxPoints points and kMaxRuns runs with their replicates, from the axes' lengths,
+  // before any point is validated or built.
+  void checkRunCount() const {
+    const std::string& mode = options_.section.mode;
+    size_t points = 1;
+    if (mode == "grid") {
+      for (const auto& a : axes_) {
+        points *= a.values.size();
+        if (points > kMaxPoints) fail(source_, "sweep: expected at most " + std::to_string(kMaxPoints) + " grid points");
+      }
+    } else if (mode == "zip") {
+      points = axes_.empty() ? 1 : axes_[0].values.size();
+    } else {
+      points = static_cast<size_t>(options_.section.samples);
+    }
+    const auto replicates = static_cast<size_t>(options_.section.replicates);
+    if (points * replicates > kMaxRuns)  // both at most 10^6: no overflow
+      fail(source_, "sweep: expected at most " + std::to_string(kMaxRuns) + " runs, got " + std::to_string(points) +
+                        " points x " + std::to_string(replicates) + " replicates");
   }
 
   // Calls point(values) for each design point in order, values[d] being axis d's value text.

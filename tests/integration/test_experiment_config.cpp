@@ -438,6 +438,105 @@ TEST(ExperimentConfig, MissingFilesAreErrors) {
   EXPECT_EQ(loadError(broken).rfind(broken + ": malformed YAML at line", 0), 0u) << loadError(broken);
 }
 
+// An alias bomb: nine aliases of the line above on each line, 9^9 scalars once expanded.
+std::string aliasBomb() {
+  std::string text = "name: bomb\nx0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    text += "x" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 9; ++k) text += ", " + prev;
+    text += "]\n";
+  }
+  return text;
+}
+
+// Experiment and scene files are parsed within bounds (BoundedYaml.h), refused before any node is
+// built or walked: before, the alias bomb ran for minutes at 100 % CPU.
+TEST(ExperimentConfig, YamlBeyondItsBoundsIsRefusedByName) {
+  const std::string dir = scratchDir();
+  const std::string bomb = writeFile(dir, "bomb.yaml", aliasBomb());
+  EXPECT_EQ(loadError(bomb), bomb + ": more than 200000 YAML nodes, aliases expanded (expected at most 200000) at line 7");
+  std::string deep_text = "name: deep\nstabilizer: ";
+  for (int i = 0; i < 40; ++i) deep_text += "[";
+  const std::string deep = writeFile(dir, "deep.yaml", deep_text + std::string(40, ']') + "\n");
+  EXPECT_EQ(loadError(deep), deep + ": YAML nested deeper than 32 levels, aliases expanded (expected at most 32) at line 2");
+  const std::string deep_alias = writeFile(dir, "deep-alias.yaml", "name: x\na: &a [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\nb: [[[[*a]]]]\n");
+  EXPECT_EQ(loadError(deep_alias),
+            deep_alias + ": YAML nested deeper than 32 levels, aliases expanded (expected at most 32) at line 3");
+  const std::string two = writeFile(dir, "two.yaml", "name: first\n---\nname: second\n");
+  EXPECT_EQ(loadError(two), two + ": a second YAML document (expected one document; '---' starts another) at line 2");
+  const std::string cycle = writeFile(dir, "cycle.yaml", "name: x\nsweep: &s {parameters: *s}\n");
+  EXPECT_EQ(loadError(cycle), cycle + ": alias *s inside its own anchor (expected no alias cycle) at line 2");
+  const std::string big = writeFile(dir, "big.yaml", "name: big\n#" + std::string(size_t{16} << 20, 'x') + "\n");
+  EXPECT_EQ(loadError(big), big + ": file of 16777228 bytes (expected a YAML file of at most 16777216 bytes (16 MiB))");
+  // Within the bounds: aliases, and a document end marker, load as before.
+  const std::string fine = writeFile(dir, "fine.yaml", "name: fine\nstabilizer:\n  dcm: &g {kp: 3}\n...\n");
+  EXPECT_EQ(loadError(fine), "");
+  // A scene file is bounded too, and an override's value.
+  const std::string scene = writeFile(dir, "scene.yaml", aliasBomb().substr(11));
+  const std::string uses = writeFile(dir, "uses.yaml", "scene: scene.yaml\n");
+  EXPECT_EQ(loadError(uses), scene + ": more than 200000 YAML nodes, aliases expanded (expected at most 200000) at line 6");
+  EXPECT_EQ(loadError(kFlat, {"robot.locked_joints=[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[a]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]"}),
+            "command line: key 'robot.locked_joints': YAML nested deeper than 32 levels, aliases expanded (expected at "
+            "most 32) at line 1");
+}
+
+// Config lists are refused by their length before they are built.
+TEST(ExperimentConfig, LongConfigListsAreRefusedBeforeBuilding) {
+  const std::string dir = scratchDir();
+  std::string pushes = "name: pushes\nsimulation:\n  plant:\n    pushes: [";
+  for (int i = 0; i < 1001; ++i) pushes += std::string(i ? ", " : "") + "{}";
+  const std::string path = writeFile(dir, "pushes.yaml", pushes + "]\n");
+  EXPECT_EQ(loadError(path), path + ": key 'simulation.plant.pushes': expected a list of at most 1000 items, got 1001");
+  std::string joints = "[";
+  for (int i = 0; i < 1001; ++i) joints += std::string(i ? ", " : "") + "NECK_Y";
+  EXPECT_EQ(loadError(kFlat, {"robot.locked_joints=" + joints + "]"}),
+            "command line: key 'robot.locked_joints': expected a list of at most 1000 items, got 1001");
+  EXPECT_EQ(loadError(kFlat, {"simulation.plant.pushes.1000.time_s=1"}).rfind(
+                "command line: unknown key 'simulation.plant.pushes.1000.time_s'", 0),
+            0u);
+}
+
+// -0 and 0 are one value: the same resolved config, so the same hash.
+TEST(ExperimentConfig, NegativeZeroIsZero) {
+  const std::string zero = resolvedConfigJson(loadExperiment(kFlat, {"stabilizer.admittance.com_x=0"}));
+  EXPECT_EQ(resolvedConfigJson(loadExperiment(kFlat, {"stabilizer.admittance.com_x=-0"})), zero);
+  EXPECT_EQ(resolvedConfigJson(loadExperiment(kFlat, {"stabilizer.admittance.com_x=-0.0"})), zero);
+  ExperimentConfig c = loadExperiment(kFlat);
+  setParameter(c, parameterIndex("stabilizer.admittance.com_x"), "stabilizer.admittance.com_x", "-0");
+  EXPECT_FALSE(std::signbit(c.stabilizer.admittance.com_x));
+}
+
+// An experiment's name is one printable line: it keys the database and heads printouts.
+TEST(ExperimentConfig, NamesAreOnePrintableLine) {
+  const std::string dir = scratchDir();
+  for (const auto& [text, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"name: ''\n", "\"\""}, {"name: \"a\\nb\"\n", "\"a\\nb\""}, {"name: \"tab\\there\"\n", "\"tab\\there\""},
+           {"name: \"  \"\n", "\"  \""}, {"name: \"bell\\a\"\n", "\"bell\\u0007\""}}) {
+    const std::string path = writeFile(dir, "n.yaml", text);
+    EXPECT_EQ(loadError(path), path + ": key 'name': expected one printable line naming the experiment (no control "
+                                      "characters, not blank), got " + shown)
+        << text;
+  }
+  EXPECT_EQ(loadError(writeFile(dir, "ok.yaml", "name: \"Stufen, 18,5 cm — Versuch 1\"\n")), "");
+}
+
+// The lowest CoM height at which HRP-4 stands on the flat start of a plan, to 1 mm (rounded up):
+// measured by bisection of placeAtPlanStart, the placement a run starts with.
+const std::string kLowestComHeight = "0.558";
+
+// A CoM height the legs cannot bend down to is refused at load (so by `sweep --dry-run`), with the
+// lowest height that stands: before, each run of a sweep failed blaming the URDF.
+TEST(ExperimentConfig, ACoMHeightTheRobotCannotStandAtIsRefused) {
+  const std::string urdf = kRoot + "/assets/hrp4/hrp4.urdf";
+  const std::string message = loadError(kFlat, {"gait.com_height_m=0.2"});
+  EXPECT_EQ(message, "command line: key 'gait.com_height_m': expected a CoM height at which the model stands on the "
+                     "plan's first two footsteps (at least " + kLowestComHeight + " m, within the joint limits of " +
+                         urdf + "), got 0.2");
+  EXPECT_EQ(loadError(kFlat, {"gait.com_height_m=" + kLowestComHeight}), "") << "the height printed stands";
+  EXPECT_EQ(loadError(kAirbus, {"gait.com_height_m=0.5"}).rfind("command line: key 'gait.com_height_m': expected", 0), 0u);
+}
+
 TEST(ExperimentConfig, ASceneFileIsNotAnExperiment) {
   const std::string scene = kRoot + "/assets/scenes/airbus-staircase.yaml";
   EXPECT_EQ(loadError(scene), scene + ": not an experiment file: top-level key 'num_steps' is not a section "

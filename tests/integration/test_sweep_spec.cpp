@@ -544,5 +544,34 @@ TEST(SweepSpec, ModeAndSamplingErrors) {
             "(replicates set simulation.seed)");
 }
 
+// Lists and run counts are bounded by their lengths before any value is read or point built: before,
+// a 1.5 M-value list took 3 GB and 38 s to reach the 10^6-point refusal.
+TEST(SweepSpec, ListsAndRunCountsAreBoundedBeforeBuilding) {
+  std::string many = "[1";
+  for (int i = 1; i <= 100000; ++i) many += ", 1";
+  const std::string section = writeExperiment("sweep:\n  parameters:\n    " + kKp + ": " + many + "]\n");
+  EXPECT_EQ(expandError(section), section + ": sweep parameter 'stabilizer.dcm.kp': expected at most 100000 values, got 100001");
+  std::string commas = "1";
+  for (int i = 1; i <= 100000; ++i) commas += ",1";
+  EXPECT_EQ(expandError(writeExperiment(""), {kKp + "=" + commas}),
+            "command line: sweep parameter 'stabilizer.dcm.kp': expected at most 100000 values, got 100001");
+  // Replicates count: 10^6 points of two replicates are 2 10^6 runs.
+  const std::string replicated = writeExperiment("sweep:\n  replicates: 2\n");
+  EXPECT_EQ(expandError(replicated, {kKp + "=linspace(1, 10, 1000)", kKi + "=linspace(1, 10, 1000)"}),
+            replicated + ": sweep: expected at most 1000000 runs, got 1000000 points x 2 replicates");
+  const std::string sampled = writeExperiment("sweep:\n  mode: random\n  samples: 1000000\n  replicates: 10000\n  parameters:\n    " +
+                                              kKp + ": {low: 1, high: 2}\n");
+  EXPECT_EQ(expandError(sampled), sampled + ": sweep: expected at most 1000000 runs, got 1000000 points x 10000 replicates");
+  const std::string grid = writeExperiment("");
+  EXPECT_EQ(expandError(grid, {kKp + "=linspace(1, 10, 1001)", kKi + "=linspace(1, 10, 1000)"}),
+            grid + ": sweep: expected at most 1000000 grid points");
+}
+
+// -0 and 0 are one value: one override text, so one point.
+TEST(SweepSpec, NegativeZeroIsZero) {
+  const SweepSpec spec = expand(writeExperiment(""), {"stabilizer.admittance.com_x=-0,0,-0.0"});
+  EXPECT_EQ(valuesOf(spec, "stabilizer.admittance.com_x"), (std::vector<std::string>{"0", "0", "0"}));
+}
+
 }  // namespace
 }  // namespace stairlab

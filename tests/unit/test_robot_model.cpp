@@ -106,6 +106,39 @@ TEST(RobotModel, BadLinkMassOrInertiaIsAnErrorNamingTheLink) {
   }
 }
 
+// A two-link robot whose joint "knee" has the given <limit> attributes.
+std::string urdfWithLimit(const std::string& name, const std::string& limit) {
+  return writeTemp(name, R"(<robot name="x">
+    <link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+    <link name="b"/>
+    <joint name="knee" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+      <limit )" + limit + R"(/></joint></robot>)");
+}
+
+// Swapped limits (an empty range) and negative bounds are the URDF's error, naming the joint and
+// the file: before, swapped limits surfaced as a half-sitting angle outside [upper, lower].
+TEST(RobotModel, BadJointLimitsAreAnErrorNamingTheJoint) {
+  struct Case {
+    const char* file;
+    const char* limit;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"stairlab_swapped_limits.urdf", R"(lower="0.5" upper="-0.5" effort="1" velocity="1")",
+       "joint 'knee': <limit> lower 0.5 > upper -0.5 rad (expected lower <= upper)"},
+      {"stairlab_negative_effort.urdf", R"(lower="-1" upper="1" effort="-3" velocity="1")",
+       "joint 'knee': <limit> effort -3 N m (expected a number >= 0)"},
+      {"stairlab_negative_velocity.urdf", R"(lower="-1" upper="1" effort="1" velocity="-2")",
+       "joint 'knee': <limit> velocity -2 rad/s (expected a number >= 0)"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = urdfWithLimit(c.file, c.limit);
+    EXPECT_EQ(errorOf(path), path + ": " + c.message);
+  }
+  const std::string point = urdfWithLimit("stairlab_point_limits.urdf", R"(lower="0.2" upper="0.2" effort="1" velocity="1")");
+  EXPECT_EQ(errorOf(point), point + ": missing frame (link) 'l_sole'") << "equal limits (a joint held still) load";
+}
+
 // A massless link (a frame holder) needs no inertia; its robot loads with the other link's mass.
 TEST(RobotModel, MasslessLinkIsAccepted) {
   const std::string path = urdfWithShin("stairlab_massless.urdf", "0", R"(ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0")");
