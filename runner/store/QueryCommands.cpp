@@ -1,11 +1,22 @@
 #include "runner/store/QueryCommands.h"
 
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <new>
+#include <optional>
 #include <stdexcept>
 
 #include "runner/common/CommandLineNumber.h"
@@ -28,13 +39,6 @@ bool isNumber(const QueryCell& cell) {
   return cell.type == QueryCell::Type::kInteger || cell.type == QueryCell::Type::kReal;
 }
 
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string jsonValue(const QueryCell& cell) {
   switch (cell.type) {
     case QueryCell::Type::kNull: return "null";
@@ -45,44 +49,103 @@ std::string jsonValue(const QueryCell& cell) {
   }
 }
 
-std::string formatTable(const QueryResult& result) {
-  const size_t n = result.columns.size();
-  if (n == 0) return "";
-  std::vector<size_t> width(n);
-  std::vector<bool> numeric(n, true);
-  for (size_t j = 0; j < n; ++j) width[j] = displayWidth(result.columns[j]);
+// Bytes of the aligned table of `result`, from its column widths: header, rule and one line per
+// row (a line is at most the widths and the two-space gaps, plus its newline).
+size_t tableBytes(const QueryResult& result, const std::vector<size_t>& width) {
+  size_t line = 1;
+  for (size_t j = 0; j < width.size(); ++j) line += width[j] + (j ? 2 : 0);
+  return line * (result.rows.size() + 2);
+}
+
+std::vector<size_t> columnWidths(const QueryResult& result) {
+  std::vector<size_t> width(result.columns.size());
+  for (size_t j = 0; j < width.size(); ++j) width[j] = displayWidth(result.columns[j]);
   for (const auto& row : result.rows)
-    for (size_t j = 0; j < n; ++j) {
-      width[j] = std::max(width[j], displayWidth(row[j].text));
+    for (size_t j = 0; j < width.size(); ++j) width[j] = std::max(width[j], displayWidth(row[j].text));
+  return width;
+}
+
+// The aligned table, line by line to `emit`.
+template <class Emit>
+void emitTable(const QueryResult& result, const std::vector<size_t>& width, Emit&& emit) {
+  const size_t n = result.columns.size();
+  if (n == 0) return;
+  std::vector<bool> numeric(n, true);
+  for (const auto& row : result.rows)
+    for (size_t j = 0; j < n; ++j)
       if (row[j].type != QueryCell::Type::kNull && !isNumber(row[j])) numeric[j] = false;
-    }
+  std::string out;
   const auto line = [&](const auto& cell_text) {
-    std::string out;
+    out.clear();
     for (size_t j = 0; j < n; ++j) {
-      const std::string text = cell_text(j);
-      const std::string pad(width[j] - displayWidth(text), ' ');
-      out += (j ? "  " : "") + (numeric[j] ? pad + text : text + pad);
+      const std::string& text = cell_text(j);
+      if (j) out += "  ";
+      const size_t pad = width[j] - displayWidth(text);
+      if (numeric[j]) out.append(pad, ' ');
+      out += text;
+      if (!numeric[j]) out.append(pad, ' ');
     }
     while (!out.empty() && out.back() == ' ') out.pop_back();
-    return out + "\n";
+    out += '\n';
+    emit(out);
   };
-  std::string out = line([&](size_t j) { return result.columns[j]; });
-  out += line([&](size_t j) { return std::string(width[j], '-'); });
-  for (const auto& row : result.rows) out += line([&](size_t j) { return row[j].text; });
+  line([&](size_t j) -> const std::string& { return result.columns[j]; });
+  std::vector<std::string> rules(n);
+  for (size_t j = 0; j < n; ++j) rules[j].assign(width[j], '-');
+  line([&](size_t j) -> const std::string& { return rules[j]; });
+  for (const auto& row : result.rows) line([&](size_t j) -> const std::string& { return row[j].text; });
+}
+
+std::string formatTable(const QueryResult& result) {
+  std::string out;
+  emitTable(result, columnWidths(result), [&](const std::string& line) { out += line; });
   return out;
+}
+
+// One CSV line of `cells` (their text) appended to `out`.
+template <class Text>
+void appendCsvLine(std::string& out, size_t n, Text&& text) {
+  for (size_t j = 0; j < n; ++j) {
+    if (j) out += ',';
+    const std::string& t = text(j);
+    if (t.find_first_of(",\"\r\n") == std::string::npos) {
+      out += t;
+      continue;
+    }
+    out += '"';
+    for (const char c : t) {
+      if (c == '"') out += '"';
+      out += c;
+    }
+    out += '"';
+  }
+  out += '\n';
+}
+
+void appendCsvHeader(std::string& out, const std::vector<std::string>& columns) {
+  appendCsvLine(out, columns.size(), [&](size_t j) -> const std::string& { return columns[j]; });
+}
+
+void appendCsvRow(std::string& out, const std::vector<QueryCell>& row) {
+  appendCsvLine(out, row.size(), [&](size_t j) -> const std::string& { return row[j].text; });
+}
+
+// One JSON object of the row (no separator, no newline) appended to `out`.
+void appendJsonRow(std::string& out, const std::vector<std::string>& columns, const std::vector<QueryCell>& row) {
+  out += "  {";
+  for (size_t j = 0; j < columns.size(); ++j) {
+    if (j) out += ", ";
+    out += jsonString(columns[j]);
+    out += ": ";
+    out += jsonValue(row[j]);
+  }
+  out += '}';
 }
 
 std::string formatCsv(const QueryResult& result) {
   std::string out;
-  const auto line = [&](const auto& cell_text) {
-    for (size_t j = 0; j < result.columns.size(); ++j) {
-      if (j) out += ',';
-      out += csvField(cell_text(j));
-    }
-    out += "\n";
-  };
-  line([&](size_t j) { return result.columns[j]; });
-  for (const auto& row : result.rows) line([&](size_t j) { return row[j].text; });
+  appendCsvHeader(out, result.columns);
+  for (const auto& row : result.rows) appendCsvRow(out, row);
   return out;
 }
 
@@ -90,15 +153,78 @@ std::string formatJson(const QueryResult& result) {
   if (result.rows.empty()) return "[]\n";
   std::string out = "[\n";
   for (size_t i = 0; i < result.rows.size(); ++i) {
-    out += "  {";
-    for (size_t j = 0; j < result.columns.size(); ++j)
-      out += (j ? ", " : "") + jsonString(result.columns[j]) + ": " + jsonValue(result.rows[i][j]);
-    out += i + 1 < result.rows.size() ? "},\n" : "}\n";
+    if (i) out += ",\n";
+    appendJsonRow(out, result.columns, result.rows[i]);
   }
-  return out + "]\n";
+  return out + "\n]\n";
 }
 
+// stdout written as a query's rows come, in pieces, the query's deadline checked before each: a
+// pipe or terminal is waited for (poll) only until the deadline, and there a piece is at most
+// PIPE_BUF bytes, which a writable pipe takes without blocking. A failed write is a StorageError
+// ("stdout: cannot write: REASON", exit 3); a reader gone raises SIGPIPE as for any tool.
+class StdoutWriter {
+ public:
+  explicit StdoutWriter(const QueryDeadline& deadline) : deadline_(deadline) {
+    std::cout.flush();
+    std::fflush(stdout);
+    struct stat st {};
+    waits_ = ::fstat(STDOUT_FILENO, &st) != 0 || S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode) || S_ISCHR(st.st_mode);
+    piece_ = waits_ ? PIPE_BUF : kBufferBytes;
+    buffer_.reserve(kBufferBytes);
+  }
+  // `text` is buffered; whole pieces go out when the buffer is full.
+  void write(const std::string& text) {
+    if (buffer_.size() + text.size() < kBufferBytes) {
+      buffer_ += text;
+      return;
+    }
+    flush();
+    if (text.size() >= kBufferBytes) writeOut(text.data(), text.size());
+    else buffer_ = text;
+  }
+  void flush() {
+    writeOut(buffer_.data(), buffer_.size());
+    buffer_.clear();
+  }
+
+ private:
+  static constexpr size_t kBufferBytes = 64 * 1024;
+
+  void writeOut(const char* data, size_t size) {
+    while (size > 0) {
+      deadline_.check();
+      if (waits_ && deadline_.limited()) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline_.at() - std::chrono::steady_clock::now());
+        pollfd fd{STDOUT_FILENO, POLLOUT, 0};
+        const int ready = ::poll(&fd, 1, static_cast<int>(std::clamp<int64_t>(left.count() + 1, 0, 1 << 30)));
+        if (ready < 0 && errno == EINTR) continue;
+        if (ready == 0) deadline_.fail();
+      }
+      const ssize_t n = ::write(STDOUT_FILENO, data, std::min(size, piece_));
+      if (n < 0) {
+        if (errno == EINTR || errno == EAGAIN) continue;
+        throw StorageError(cannotWrite("-", "", std::strerror(errno)));
+      }
+      data += n;
+      size -= static_cast<size_t>(n);
+    }
+  }
+
+  const QueryDeadline& deadline_;
+  std::string buffer_;
+  bool waits_ = false;
+  size_t piece_ = kBufferBytes;
+};
+
+// The limits of `query` and `export`: their deadline, the value cap (QueryCommands.h).
+QueryLimits queryLimits(const QueryDeadline& deadline) { return QueryLimits{&deadline, kMaxQueryValueBytes}; }
+
 int fail(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e) != nullptr) {
+    std::cerr << "stairlab: out of memory (std::bad_alloc)\n";
+    return kExitStorageFailed;
+  }
   std::cerr << "stairlab: " << e.what() << "\n";
   const auto* db_error = dynamic_cast<const ResultsDatabaseError*>(&e);
   const bool storage = dynamic_cast<const StorageError*>(&e) != nullptr || (db_error && db_error->storageFailed());
@@ -220,10 +346,63 @@ std::string formatQueryResult(const QueryResult& result, const std::string& form
 int runQueryCommand(const std::string& db_path, const std::string& sql, const std::string& format, double timeout_s) {
   try {
     requireWallClockSeconds("--timeout", timeout_s);
+    if (format != "table" && format != "csv" && format != "json")
+      throw std::invalid_argument("query format: " + format + " (expected table, csv or json)");
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
-    QueryResult result = db.query(sql, QueryScope::kReadOnly, timeout_s);
-    if (format == "table") roundMetricColumns(db, result);  // metrics at their unit's decimals (ValueFormat.h)
-    std::cout << formatQueryResult(result, format) << std::flush;
+    const QueryDeadline deadline(db_path, timeout_s);
+    StdoutWriter out(deadline);
+    if (format == "table") {
+      // Aligned columns need every width first: the rows are held, up to kMaxQueryTableBytes.
+      QueryResult result;
+      size_t held = 0;
+      const auto over = [&](size_t bytes) {
+        return ResultsDatabaseError(db_path + ": the result is over " + std::to_string(kMaxQueryTableBytes >> 20) +
+                                    " MiB as an aligned table (at least " + std::to_string(bytes >> 20) +
+                                    " MiB): use --csv or --json, which stream it");
+      };
+      db.forEachRow(
+          sql, QueryScope::kReadOnly, queryLimits(deadline),
+          [&](const std::vector<std::string>& columns) { result.columns = columns; },
+          [&](std::vector<QueryCell>& row) {
+            for (const QueryCell& cell : row) held += sizeof(QueryCell) + cell.text.size();
+            if (held > kMaxQueryTableBytes) throw over(held);
+            result.rows.push_back(std::move(row));
+          });
+      roundMetricColumns(db, result);  // metrics at their unit's decimals (ValueFormat.h)
+      const std::vector<size_t> width = columnWidths(result);
+      if (const size_t bytes = tableBytes(result, width); bytes > kMaxQueryTableBytes) throw over(bytes);
+      emitTable(result, width, [&](const std::string& line) {
+        out.write(line);
+        deadline.check();
+      });
+    } else {
+      // Streamed: each row written as it is stepped; the JSON array's brackets around them.
+      std::vector<std::string> names;
+      std::string line;
+      int64_t rows = 0;
+      db.forEachRow(
+          sql, QueryScope::kReadOnly, queryLimits(deadline),
+          [&](const std::vector<std::string>& columns) {
+            names = columns;
+            if (format == "csv") {
+              appendCsvHeader(line, names);
+              out.write(line);
+            }
+          },
+          [&](std::vector<QueryCell>& row) {
+            line.clear();
+            if (format == "csv") {
+              appendCsvRow(line, row);
+            } else {
+              line += rows == 0 ? "[\n" : ",\n";
+              appendJsonRow(line, names, row);
+            }
+            ++rows;
+            out.write(line);
+          });
+      if (format == "json") out.write(rows == 0 ? "[]\n" : "\n]\n");
+    }
+    out.flush();
     return 0;
   } catch (const std::exception& e) {
     return fail(e);
@@ -240,10 +419,28 @@ int runExportCommand(const std::string& db_path, const std::string& csv_path, co
     // text that closes the parenthesis and appends a UNION can at most select results rows.
     const std::string sql =
         "SELECT * FROM results" + (where_expr.empty() ? std::string() : " WHERE (" + where_expr + "\n)") + " ORDER BY run_id";
-    const QueryResult result = db.query(sql, QueryScope::kResultsView, timeout_s);
-    writeOutputFile(csv_path, formatCsv(result));
-    std::fprintf(printoutStream({csv_path}), "%s: %zu runs, %zu columns\n", outputName(csv_path).c_str(), result.rows.size(),
-                 result.columns.size());
+    const QueryDeadline deadline(db_path, timeout_s);
+    // Streamed into the output (a temporary file renamed over the target at commit: whole or
+    // nothing), each row as it is stepped.
+    std::optional<OutputFile> out;
+    std::string line;
+    size_t rows = 0, columns = 0;
+    db.forEachRow(
+        sql, QueryScope::kResultsView, queryLimits(deadline),
+        [&](const std::vector<std::string>& names) {
+          out.emplace(csv_path, OutputOptions{.create_folders = true});
+          columns = names.size();
+          appendCsvHeader(line, names);
+          out->write(line);
+        },
+        [&](std::vector<QueryCell>& row) {
+          line.clear();
+          appendCsvRow(line, row);
+          out->write(line);
+          ++rows;
+        });
+    out->commit();
+    std::fprintf(printoutStream({csv_path}), "%s: %zu runs, %zu columns\n", outputName(csv_path).c_str(), rows, columns);
     return 0;
   } catch (const std::exception& e) {
     return fail(e);

@@ -2,14 +2,22 @@
 // (see ResultsDatabase.h for the schema and the `results` view).
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "runner/store/ResultsDatabase.h"
 
 namespace stairlab {
 
-// Time limit of `query` and `export` unless --timeout says otherwise [s].
+// Time limit of `query` and `export` unless --timeout says otherwise [s]: it covers the statement
+// and the writing of its rows.
 inline constexpr double kDefaultQueryTimeoutS = 60.0;
+// The largest text or blob value `query` and `export` print; a longer one stops the command with
+// a line naming its column (exit 2). A value built inside the query is held to 4 times this.
+inline constexpr size_t kMaxQueryValueBytes = size_t{16} << 20;
+// The largest aligned table `query` prints (its rows are held to size the columns); larger: exit
+// 2 with a line suggesting --csv or --json, which stream and have no such limit.
+inline constexpr size_t kMaxQueryTableBytes = size_t{128} << 20;
 
 // A query result as text. "table": aligned columns (widths from the data, numbers right-aligned,
 // NULL empty) under a header and a dash rule (`query` and `runs` first round metric columns to their
@@ -20,10 +28,14 @@ std::string formatQueryResult(const QueryResult& result, const std::string& form
 
 // Each command prints its output on stdout and returns the exit code: 0, or 2 with one line
 // "stairlab: ..." on stderr (bad database, SQL error with SQLite's message, refused statement, a
-// time limit that is no positive finite number of seconds up to a week), 3 when the file system or
-// the CSV's write failed. The database is opened read-only (immutable on a read-only file system).
+// time limit that is no positive finite number of seconds up to a week, the time limit reached, a
+// value or table over the limits above), 3 when the file system or the CSV's write failed or
+// memory ran out. The database is opened read-only (immutable on a read-only file system).
 // `query` runs one read-only statement (no ATTACH, VACUUM INTO, PRAGMA writes); `export --where` is
-// a condition over the results view, which is all it may read. Both stop after timeout_s seconds.
+// a condition over the results view, which is all it may read. Both stop after timeout_s seconds
+// of stepping and writing. `query --csv`/`--json` and `export` write each row as it is stepped
+// (no whole result in memory; a stop part-way leaves the rows before it on stdout, and no file for
+// `export`); the table holds its rows to align them.
 // `export` refuses a target that is the database, one of its -wal/-shm/-journal files or any
 // SQLite file, and writes it as runner/common/OutputFile.h says ("-": stdout, the summary line
 // then on stderr; a device or FIFO written through; a file or a link's target replaced whole).

@@ -998,17 +998,59 @@ extern "C" int authorizeQuery(void* data, int action, const char* a, const char*
   }
 }
 
-struct Deadline {
-  std::chrono::steady_clock::time_point at;
-};
+extern "C" int pastDeadline(void* data) { return static_cast<const QueryDeadline*>(data)->passed() ? 1 : 0; }
 
-extern "C" int pastDeadline(void* data) {
-  return std::chrono::steady_clock::now() > static_cast<Deadline*>(data)->at ? 1 : 0;
+// "16 MiB" for a whole number of MiB, else the bytes.
+std::string byteSize(size_t bytes) {
+  if (bytes % (1u << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
 }
 
 }  // namespace
 
+QueryDeadline::QueryDeadline(std::string path, double timeout_s)
+    : path_(std::move(path)), timeout_s_(timeout_s),
+      at_(std::chrono::steady_clock::now() +
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s > 0.0 ? timeout_s : 0.0))) {}
+
+void QueryDeadline::check() const {
+  if (passed()) fail();
+}
+
+void QueryDeadline::fail() const {
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%g", timeout_s_);
+  throw ResultsDatabaseError(path_ + ": query stopped after " + std::string(limit) + " s (the time limit, --timeout)");
+}
+
 QueryResult ResultsDatabase::query(const std::string& sql, QueryScope scope, double timeout_s) {
+  QueryResult result;
+  const QueryDeadline deadline(path_, timeout_s);
+  forEachRow(
+      sql, scope, QueryLimits{&deadline, 0}, [&](const std::vector<std::string>& columns) { result.columns = columns; },
+      [&](std::vector<QueryCell>& row) { result.rows.push_back(std::move(row)); });
+  return result;
+}
+
+void ResultsDatabase::forEachRow(const std::string& sql, QueryScope scope, const QueryLimits& limits,
+                                 const std::function<void(const std::vector<std::string>& columns)>& on_columns,
+                                 const std::function<void(std::vector<QueryCell>& row)>& on_row) {
+  // SQLite's own length limit for this statement, restored after it.
+  struct LengthLimit {
+    sqlite3* db;
+    int previous = -1;
+    ~LengthLimit() {
+      if (previous >= 0) sqlite3_limit(db, SQLITE_LIMIT_LENGTH, previous);
+    }
+  } length_limit{db_};
+  const size_t built_limit = limits.max_value_bytes * QueryLimits::kLengthFactor;
+  if (limits.max_value_bytes > 0 && built_limit < static_cast<size_t>(sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, -1)))
+    length_limit.previous = sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, static_cast<int>(built_limit));
+  const auto too_big = [&] {
+    return ResultsDatabaseError(path_ + ": the query builds a value over " + byteSize(built_limit) +
+                                " (the limit of a value inside a query; one printed holds at most " +
+                                byteSize(limits.max_value_bytes) + ")");
+  };
   QueryGuard guard{scope, ""};
   if (scope != QueryScope::kInternal) sqlite3_set_authorizer(db_, authorizeQuery, &guard);
   sqlite3_stmt* raw = nullptr;
@@ -1018,6 +1060,7 @@ QueryResult ResultsDatabase::query(const std::string& sql, QueryScope scope, dou
   std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> stmt(raw, sqlite3_finalize);
   const char* scope_name = scope == QueryScope::kResultsView ? "a condition on the results view" : "a read-only query";
   if (!guard.refused.empty()) throw ResultsDatabaseError(path_ + ": not allowed in " + scope_name + ": " + guard.refused);
+  if (prepared == SQLITE_TOOBIG && length_limit.previous >= 0) throw too_big();
   if (prepared != SQLITE_OK) throw ResultsDatabaseError(path_ + ": " + sqlite3_errmsg(db_), sqlite3_extended_errcode(db_));
   if (scope != QueryScope::kInternal && raw && !sqlite3_stmt_readonly(raw))
     throw ResultsDatabaseError(path_ + ": not allowed in " + scope_name + ": a statement that writes (" +
@@ -1027,30 +1070,31 @@ QueryResult ResultsDatabase::query(const std::string& sql, QueryScope scope, dou
       throw ResultsDatabaseError(path_ + ": one SQL statement expected, found more after '" +
                                  std::string(sql.c_str(), tail) + "'");
   if (!stmt) throw ResultsDatabaseError(path_ + ": empty SQL statement");
-  QueryResult result;
   const int n = sqlite3_column_count(raw);
-  for (int i = 0; i < n; ++i) result.columns.emplace_back(sqlite3_column_name(raw, i));
-  Deadline deadline{std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                            std::chrono::duration<double>(timeout_s))};
+  std::vector<std::string> columns;
+  for (int i = 0; i < n; ++i) columns.emplace_back(sqlite3_column_name(raw, i));
+  on_columns(columns);
+  const QueryDeadline* deadline = limits.deadline && limits.deadline->limited() ? limits.deadline : nullptr;
   struct ClearHandler {
     sqlite3* db;
     ~ClearHandler() { sqlite3_progress_handler(db, 0, nullptr, nullptr); }
   } clear{db_};
-  if (timeout_s > 0.0) sqlite3_progress_handler(db_, 10000, pastDeadline, &deadline);
-  for (;;) {
+  if (deadline) sqlite3_progress_handler(db_, 10000, pastDeadline, const_cast<QueryDeadline*>(deadline));
+  std::vector<QueryCell> row;
+  for (int64_t row_number = 1;; ++row_number) {
     const int rc = sqlite3_step(raw);
     if (rc == SQLITE_DONE) break;
-    if (rc == SQLITE_INTERRUPT && timeout_s > 0.0) {
-      char limit[32];
-      std::snprintf(limit, sizeof limit, "%g", timeout_s);
-      throw ResultsDatabaseError(path_ + ": query stopped after " + std::string(limit) + " s (the time limit, --timeout)");
-    }
+    if (rc == SQLITE_INTERRUPT && deadline) deadline->fail();
+    if (rc == SQLITE_TOOBIG && length_limit.previous >= 0) throw too_big();
     if (rc != SQLITE_ROW) throw ResultsDatabaseError(path_ + ": " + sqlite3_errmsg(db_), sqlite3_extended_errcode(db_));
-    std::vector<QueryCell> row(n);
+    row.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
-      QueryCell& cell = row[i];
+      QueryCell& cell = row[static_cast<size_t>(i)];
       switch (sqlite3_column_type(raw, i)) {
-        case SQLITE_NULL: cell.type = QueryCell::Type::kNull; break;
+        case SQLITE_NULL:
+          cell.type = QueryCell::Type::kNull;
+          cell.text.clear();
+          break;
         case SQLITE_INTEGER:
           cell.type = QueryCell::Type::kInteger;
           cell.text = std::to_string(sqlite3_column_int64(raw, i));
@@ -1061,15 +1105,23 @@ QueryResult ResultsDatabase::query(const std::string& sql, QueryScope scope, dou
           break;
         default: {
           cell.type = sqlite3_column_type(raw, i) == SQLITE_BLOB ? QueryCell::Type::kBlob : QueryCell::Type::kText;
+          // The size first: a zeroblob(1e9) is not materialised to be refused.
+          const size_t bytes = static_cast<size_t>(cell.type == QueryCell::Type::kBlob ? sqlite3_column_bytes(raw, i)
+                                                                                         : (sqlite3_column_text(raw, i), sqlite3_column_bytes(raw, i)));
+          if (limits.max_value_bytes > 0 && bytes > limits.max_value_bytes)
+            throw ResultsDatabaseError(path_ + ": column '" + columns[static_cast<size_t>(i)] + "' of row " +
+                                       std::to_string(row_number) + " holds " + std::to_string(bytes) + " bytes, more than the " +
+                                       byteSize(limits.max_value_bytes) + " a query prints (select substr() or length() of it)");
           const void* data = cell.type == QueryCell::Type::kBlob ? sqlite3_column_blob(raw, i)
                                                                  : static_cast<const void*>(sqlite3_column_text(raw, i));
-          if (data) cell.text.assign(static_cast<const char*>(data), sqlite3_column_bytes(raw, i));
+          if (data) cell.text.assign(static_cast<const char*>(data), bytes);
+          else cell.text.clear();
         }
       }
     }
-    result.rows.push_back(std::move(row));
+    on_row(row);
+    if (deadline) deadline->check();
   }
-  return result;
 }
 
 // Gives every parameter key and metric name not yet in result_columns a column name and, when

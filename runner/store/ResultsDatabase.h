@@ -74,7 +74,10 @@
 // Every file is opened through a URI (sqliteFileUri), so a path is never taken for one.
 #pragma once
 
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -165,6 +168,32 @@ class ResultsDatabaseError : public std::runtime_error {
 // view only (`stairlab export --where`).
 enum class QueryScope { kInternal, kReadOnly, kResultsView };
 
+// The wall-clock limit of a query of the query commands, over its steps and what is done with its
+// rows (writing them out): check() throws ResultsDatabaseError "PATH: query stopped after S s (the
+// time limit, --timeout)" once it has passed. timeout_s <= 0: no limit.
+class QueryDeadline {
+ public:
+  QueryDeadline(std::string path, double timeout_s);
+  bool limited() const { return timeout_s_ > 0.0; }
+  bool passed() const { return limited() && std::chrono::steady_clock::now() > at_; }
+  std::chrono::steady_clock::time_point at() const { return at_; }
+  void check() const;
+  [[noreturn]] void fail() const;
+
+ private:
+  std::string path_;
+  double timeout_s_;
+  std::chrono::steady_clock::time_point at_;
+};
+
+// What forEachRow lets one statement take. A value the statement builds inside SQLite is held to
+// kLengthFactor times max_value_bytes (SQLite's length limit, SQLITE_LIMIT_LENGTH, for the call).
+struct QueryLimits {
+  const QueryDeadline* deadline = nullptr;  // checked by SQLite's progress handler and between rows
+  size_t max_value_bytes = 0;               // > 0: a longer text or blob value is refused, naming its column
+  static constexpr size_t kLengthFactor = 4;
+};
+
 // A table of the schema above, as SQLite reports it from the schema's own SQL: its name and
 // columns, and whether a valid database may lack it (the tuning tables).
 struct SchemaTable {
@@ -243,6 +272,15 @@ class ResultsDatabase {
   // scope forbids is refused ("not allowed in ...: ..."), and one running longer than timeout_s
   // (> 0) is stopped ("query stopped after S s").
   QueryResult query(const std::string& sql, QueryScope scope = QueryScope::kInternal, double timeout_s = 0.0);
+  // The same statement checks, then each row handed to on_row as it is stepped, nothing of the
+  // result kept: on_columns once with the column names, on_row per row (it may move the cells out;
+  // they are refilled for the next row). The deadline is checked by SQLite every 10000 virtual
+  // machine steps and after each on_row; a text or blob over max_value_bytes is refused before it
+  // is read ("PATH: column 'C' of row N holds B bytes, more than the M MiB ..."), and a value built
+  // over kLengthFactor times that is refused by SQLite ("PATH: the query builds a value over ...").
+  void forEachRow(const std::string& sql, QueryScope scope, const QueryLimits& limits,
+                  const std::function<void(const std::vector<std::string>& columns)>& on_columns,
+                  const std::function<void(std::vector<QueryCell>& row)>& on_row);
 
   // SHA-256 (hex) of the config JSON with every "<dataRoot()>/" prefix removed, so the same
   // config hashes alike in any checkout or installation.

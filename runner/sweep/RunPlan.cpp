@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <string>
 #include <stdexcept>
 #include <utility>
 
@@ -27,23 +28,6 @@ std::string stripSourceDir(std::string text) {
   return text;
 }
 
-// Hashes each file once per sweep, however many points read it.
-class FileHashes {
- public:
-  const std::string& of(const std::string& path, const std::string& source, const std::string& key) {
-    auto found = hashes_.find(path);
-    if (found != hashes_.end()) return found->second;
-    try {
-      return hashes_.emplace(path, sha256OfFile(path)).first->second;
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(source + ": key '" + key + "': " + e.what());
-    }
-  }
-
- private:
-  std::map<std::string, std::string> hashes_;
-};
-
 // The simulated time of a run: its duration, or a bound of the plan's (both feet on every tread
 // and the landing, plus the start and end double supports; no swing for a stand) + the 2 s a run
 // stands at the end.
@@ -55,7 +39,55 @@ double simulatedTimeBound(const ExperimentConfig& c) {
   return g.initial_double_support_s + g.final_double_support_s + swings * (g.single_support_s + g.double_support_s) + 2.0;
 }
 
+// Thrown through the expansion by RunStream::forEachRun's visitor when its caller says stop.
+struct StopExpansion {};
+
 }  // namespace
+
+const std::string& PointResolver::FileHashes::of(const std::string& path, const std::string& source, const std::string& key) {
+  auto found = hashes_.find(path);
+  if (found != hashes_.end()) return found->second;
+  try {
+    return hashes_.emplace(path, sha256OfFile(path)).first->second;
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(source + ": key '" + key + "': " + e.what());
+  }
+}
+
+PointResolver::Files PointResolver::filesOf(const ExperimentConfig& config) {
+  const std::string files_key = config.robot.urdf + "\n" + config.robot.half_sitting + "\n" + config.scene_file;
+  Files& files = files_by_key_[files_key];
+  if (files.model) return files;
+  auto hashes_of_model = std::make_shared<std::vector<std::pair<std::string, std::string>>>();
+  hashes_of_model->emplace_back("robot.urdf", hashes_.of(config.robot.urdf, experiment_path_, "robot.urdf"));
+  hashes_of_model->emplace_back("robot.half_sitting",
+                                hashes_.of(config.robot.half_sitting, experiment_path_, "robot.half_sitting"));
+  std::string json;  // one line of JSON
+  const auto add = [&](const char* key, const std::string& path, const std::string& hash) {
+    json += std::string(json.empty() ? "{" : ", ") + jsonString(key) + ": {\"path\": " + jsonString(stripSourceDir(path)) +
+            ", \"sha256\": " + jsonString(hash) + "}";
+  };
+  add("robot.urdf", config.robot.urdf, (*hashes_of_model)[0].second);
+  add("robot.half_sitting", config.robot.half_sitting, (*hashes_of_model)[1].second);
+  if (!config.scene_file.empty())
+    add("scene.file", config.scene_file, hashes_.of(config.scene_file, experiment_path_, "scene.file"));
+  files.assets = std::make_shared<const RunAssets>(RunAssets{(*hashes_of_model)[0].second, json + "}"});
+  files.model = std::move(hashes_of_model);
+  return files;
+}
+
+PlannedRun PointResolver::resolve(const SweepPoint& point, const ExperimentConfig& config) {
+  const Files files = filesOf(config);
+  PlannedRun run;
+  run.config_json = resolvedConfigJson(config);
+  run.config_hash = ResultsDatabase::runHash(stripSourceDir(run.config_json), *files.model);
+  run.description = describePoint(point);
+  run.seed = point.seed;
+  run.simulated_s = simulatedTimeBound(config);
+  run.assets = files.assets;
+  run.model_hashes = files.model;
+  return run;
+}
 
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, PlanDetail detail,
                  const Shard& shard, double progress_s) {
@@ -69,10 +101,7 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
   using Clock = std::chrono::steady_clock;
   const Clock::time_point started = Clock::now();
   Clock::time_point next_report = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_s));
-  FileHashes files;
-  // The assets of the points that read the same files, shared.
-  std::map<std::string, std::shared_ptr<const RunAssets>> assets_by_files;
-  std::map<std::string, std::shared_ptr<const std::vector<std::pair<std::string, std::string>>>> model_by_files;
+  PointResolver resolver(experiment_path);
   std::set<std::string> hashes;
   // Each run's resolved config comes from the expansion itself: no experiment is loaded per point.
   const auto add_run = [&](const SweepPoint& point, const ExperimentConfig& config) {
@@ -84,44 +113,23 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
     }
     if (!shard.contains(point.index)) return;
     if (detail == PlanDetail::kCount && !plan.runs.empty()) {
-      // Counted only: no resolved config, no hash (repeats are not looked for).
-      if (plan.runs.size() < kCountedRunsKept) plan.runs.push_back(PlannedRun{describePoint(point)});
+      // Counted only: no resolved config, no hash (repeats are not looked for); the model files
+      // of each distinct set are hashed, so an unreadable one is bad input now.
+      resolver.filesOf(config);
+      if (plan.runs.size() < kCountedRunsKept) {
+        PlannedRun counted;
+        counted.description = describePoint(point);
+        plan.runs.push_back(std::move(counted));
+      }
       ++plan.planned;
       return;
     }
-    PlannedRun run;
-    const std::string files_key = config.robot.urdf + "\n" + config.robot.half_sitting + "\n" + config.scene_file;
-    auto& model = model_by_files[files_key];
-    auto& assets = assets_by_files[files_key];
-    if (!model) {
-      auto hashes_of_model = std::make_shared<std::vector<std::pair<std::string, std::string>>>();
-      hashes_of_model->emplace_back("robot.urdf", files.of(config.robot.urdf, experiment_path, "robot.urdf"));
-      hashes_of_model->emplace_back("robot.half_sitting",
-                                    files.of(config.robot.half_sitting, experiment_path, "robot.half_sitting"));
-      std::string json;  // one line of JSON
-      const auto add = [&](const char* key, const std::string& path, const std::string& hash) {
-        json += std::string(json.empty() ? "{" : ", ") + jsonString(key) + ": {\"path\": " +
-                jsonString(stripSourceDir(path)) + ", \"sha256\": " + jsonString(hash) + "}";
-      };
-      add("robot.urdf", config.robot.urdf, (*hashes_of_model)[0].second);
-      add("robot.half_sitting", config.robot.half_sitting, (*hashes_of_model)[1].second);
-      if (!config.scene_file.empty())
-        add("scene.file", config.scene_file, files.of(config.scene_file, experiment_path, "scene.file"));
-      assets = std::make_shared<const RunAssets>(RunAssets{(*hashes_of_model)[0].second, json + "}"});
-      model = std::move(hashes_of_model);
-    }
-    run.config_json = resolvedConfigJson(config);
-    run.config_hash = ResultsDatabase::runHash(stripSourceDir(run.config_json), *model);
+    PlannedRun run = resolver.resolve(point, config);
     // Points resolving to the same config (e.g. a swept value equal to a fixed one) are one run.
     if (!hashes.insert(run.config_hash).second) {
       ++plan.duplicates;
       return;
     }
-    run.description = describePoint(point);
-    run.seed = point.seed;
-    run.simulated_s = simulatedTimeBound(config);
-    run.assets = assets;
-    run.model_hashes = model;
     // The first point is loaded back as its child will: a config that does not survive the trip
     // is refused here rather than in every run.
     if (plan.runs.empty()) loadResolvedConfig(runDocument(plan.name, run), experiment_path + " (resolved)");
@@ -129,10 +137,37 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
     plan.runs.push_back(std::move(run));
     ++plan.planned;
   };
-  const SweepSpec spec = expandSweep(base, args, experiment_path, add_run);
+  const SweepSpec spec = streamSweep(base, args, experiment_path, add_run);
   plan.mode = spec.mode;
   plan.fixed_overrides = spec.fixed_overrides;
   return plan;
+}
+
+RunStream::RunStream(std::string experiment_path, std::vector<std::string> args, Shard shard)
+    : experiment_path_(std::move(experiment_path)), args_(std::move(args)), shard_(shard),
+      base_(loadExperiment(experiment_path_)), resolver_(experiment_path_) {}
+
+const RunPlan& RunStream::validate(double progress_s) {
+  plan_ = planRuns(base_, experiment_path_, args_, PlanDetail::kCount, shard_, progress_s);
+  return plan_;
+}
+
+void RunStream::forEachRun(const std::function<bool(PlannedRun&&)>& on_run) {
+  try {
+    streamSweep(base_, args_, experiment_path_, [&](const SweepPoint& point, const ExperimentConfig& config) {
+      if (!shard_.contains(point.index)) return;
+      PlannedRun run = resolver_.resolve(point, config);
+      // 128 bits of the SHA-256 tell configs apart (a collision among 10^6 has odds ~1e-27).
+      const HashKey key{std::stoull(run.config_hash.substr(0, 16), nullptr, 16),
+                        std::stoull(run.config_hash.substr(16, 16), nullptr, 16)};
+      if (!seen_.insert(key).second) {
+        ++duplicates_;
+        return;
+      }
+      if (!on_run(std::move(run))) throw StopExpansion{};
+    });
+  } catch (const StopExpansion&) {
+  }
 }
 
 std::string storedConfigJson(const PlannedRun& run) { return stripSourceDir(run.config_json); }

@@ -1,10 +1,16 @@
-// The runs of a sweep, planned once by the parent before anything is written: each point
-// resolved, validated, given its database identity (config hash over the config and the model
-// files) and the resolved-config document its child runs, so what the database stores is what ran.
+// The runs of a sweep, planned by the parent before anything is written: each point validated,
+// resolved, given its database identity (config hash over the config and the model files) and the
+// resolved-config document its child runs, so what the database stores is what ran. A sweep that
+// runs streams them (RunStream): every point is validated first, then resolved and hashed only
+// when the sweep is about to claim it, so memory does not grow with the number of points.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -54,6 +60,68 @@ RunPlan planRuns(const std::string& experiment_path, const std::vector<std::stri
 // `sweep` member is the section expanded (`stairlab tune` clears it and passes its own axes).
 RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
                  PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0);
+
+struct SweepPoint;
+
+// Makes the PlannedRun of a point from its resolved config; hashes each model file once and shares
+// the assets of the points that read the same files. Throws std::invalid_argument naming the
+// experiment file and the key when a model file cannot be read.
+class PointResolver {
+ public:
+  explicit PointResolver(std::string experiment_path) : experiment_path_(std::move(experiment_path)) {}
+
+  struct Files {
+    std::shared_ptr<const RunAssets> assets;
+    std::shared_ptr<const std::vector<std::pair<std::string, std::string>>> model;
+  };
+  // The hashes of the files `config` reads (computed once per distinct set of files).
+  Files filesOf(const ExperimentConfig& config);
+  PlannedRun resolve(const SweepPoint& point, const ExperimentConfig& config);
+
+ private:
+  class FileHashes {
+   public:
+    const std::string& of(const std::string& path, const std::string& source, const std::string& key);
+
+   private:
+    std::map<std::string, std::string> hashes_;
+  };
+  std::string experiment_path_;
+  FileHashes hashes_;
+  std::map<std::string, Files> files_by_key_;  // urdf, half-sitting and scene file paths -> hashes
+};
+
+// A sweep that runs, point by point. validate() expands and checks every point as the dry run does
+// (planRuns with kCount: counts, the model files of each distinct set hashed, the first point
+// read back as its child will), keeping nothing per point. forEachRun() expands again and hands
+// each point of the shard, resolved and hashed, to on_run as it comes; on_run returns false to
+// stop. A point whose config an earlier point of this expansion has is not handed on but counted
+// (duplicates()): 16 bytes of each config hash are kept for that (~40 MB per 10^6 points), the
+// configs themselves never. Resume needs nothing more: the database is asked per claimed point.
+class RunStream {
+ public:
+  RunStream(std::string experiment_path, std::vector<std::string> args, Shard shard);
+  const RunPlan& validate(double progress_s = 0.0);
+  void forEachRun(const std::function<bool(PlannedRun&&)>& on_run);
+  int duplicates() const { return duplicates_; }
+
+ private:
+  struct HashKey {
+    uint64_t high = 0, low = 0;
+    bool operator==(const HashKey& o) const { return high == o.high && low == o.low; }
+  };
+  struct HashKeyHash {
+    size_t operator()(const HashKey& k) const noexcept { return static_cast<size_t>(k.high); }
+  };
+  std::string experiment_path_;
+  std::vector<std::string> args_;
+  Shard shard_;
+  ExperimentConfig base_;
+  RunPlan plan_;
+  PointResolver resolver_;
+  std::unordered_set<HashKey, HashKeyHash> seen_;
+  int duplicates_ = 0;
+};
 
 // The config as the database stores it: repository root stripped from every path.
 std::string storedConfigJson(const PlannedRun& run);

@@ -13,7 +13,9 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -213,18 +215,22 @@ auto timedCall(SweepSummary& s, F&& call) {
   return call();
 }
 
-// Runs the planned points through the child pool into the database: claims, starts, records,
-// waits for points another sweep holds, and stops on a signal, --fail-fast or a storage failure.
+// Runs the points handed to it through the child pool into the database: claims, starts,
+// records, waits for points another sweep holds, and stops on a signal, --fail-fast or a storage
+// failure. The points come one at a time (offer(), from a RunStream or a plan's list): only the
+// runs in flight and those another sweep holds are kept.
 class SweepExecution {
  public:
-  SweepExecution(const SweepOptions& options, const RunPlan& plan, const std::string& executable, int jobs,
+  SweepExecution(const SweepOptions& options, const std::string& name, const std::string& executable, int jobs,
                  ResultsDatabase& db, StorageReserve& reserve, int64_t experiment, SweepSummary& s)
-      : options_(options), name_(plan.name), runs_(plan.runs), executable_(executable), jobs_(jobs), db_(db),
-        reserve_(reserve), experiment_(experiment), s_(s), pool_(signals_.readFd()), progress_(s.total) {}
+      : options_(options), name_(name), executable_(executable), jobs_(jobs), db_(db), reserve_(reserve),
+        experiment_(experiment), s_(s), pool_(signals_.readFd()) {}
 
-  // Returns the exit code.
-  int run(Clock::time_point t0) {
+  // `feed` hands every point to offer() (stopping when it returns false). Returns the exit code.
+  int run(Clock::time_point t0, const std::function<void()>& feed) {
     try {
+      feed();
+      fed_all_ = true;
       loop();
     } catch (const ResultsDatabaseError& e) {
       if (!e.storageFailed()) {
@@ -237,9 +243,28 @@ class SweepExecution {
       throw;
     }
     progress_.end(s_);
-    s_.not_started = static_cast<int>(runs_.size() - next_);
+    s_.not_started = std::max(0, s_.total - offered_);
     s_.wall_s = secondsSince(t0);
     return summarise(name_, s_, interrupted_, static_cast<int>(waiting_.size()));
+  }
+
+  // The next point: claimed and started once a job slot is free (the children meanwhile polled
+  // and recorded), or skipped. False when the sweep stops (signal, --fail-fast): the point and
+  // those after it are not started.
+  bool offer(PlannedRun&& run) {
+    // Points skipped in a row (done earlier) take no slot: the children are still looked at every
+    // 100 ms meanwhile, so their results are recorded and their time limits kept.
+    if (inFlight() > 0 && Clock::now() - last_poll_ >= std::chrono::milliseconds(100)) pollChildren(0);
+    while (true) {
+      checkStopSignal();
+      if (stopping()) return false;
+      if (inFlight() < jobs_) break;
+      pollChildren(100);
+    }
+    ++offered_;
+    if (!claimAndStart(run, false)) waiting_.push_back(std::move(run));
+    progress_.update(s_, inFlight(), waiting(), "");
+    return !stopping();
   }
 
  private:
@@ -251,47 +276,50 @@ class SweepExecution {
     return timedCall(s_, std::forward<F>(call));
   }
 
+  void checkStopSignal() {
+    if (signals_.stopRequested() && !interrupted_) {
+      interrupted_ = true;
+      pool_.terminateAll();
+    }
+  }
+
+  void pollChildren(int wait_ms) {
+    for (const FinishedChild& c : pool_.poll(wait_ms)) record(c);
+    last_poll_ = Clock::now();
+    signals_.drain();
+    progress_.update(s_, inFlight(), waiting(), "");
+  }
+
+  // After the last point: waits for the children and for the points other sweeps hold.
   void loop() {
     while (true) {
-      if (signals_.stopRequested() && !interrupted_) {
-        interrupted_ = true;
-        pool_.terminateAll();
-      }
-      while (!stopping() && inFlight() < jobs_ && next_ < runs_.size()) {
-        const size_t index = next_++;
-        if (!claimAndStart(index, false)) waiting_.push_back(index);
-        progress_.update(s_, inFlight(), waiting(), "");
-      }
-      if (!explained_wait_ && next_ >= runs_.size() && !waiting_.empty()) {
+      checkStopSignal();
+      if (!explained_wait_ && !waiting_.empty()) {
         explained_wait_ = true;
         timed([&] { explainOtherHostsWait(db_, experiment_, db_.provenance().host); });
       }
       recheckWaiting();
-      if (pool_.size() == 0 && (stopping() || (next_ >= runs_.size() && waiting_.empty()))) return;
-      for (const FinishedChild& c : pool_.poll(100)) record(c);
-      signals_.drain();
-      progress_.update(s_, inFlight(), waiting(), "");
+      if (pool_.size() == 0 && (stopping() || waiting_.empty())) return;
+      pollChildren(100);
     }
   }
 
   // Points of another sweep: done or failed there, or run here once that sweep is gone.
   void recheckWaiting() {
-    if (stopping() || next_ < runs_.size() || waiting_.empty() || inFlight() >= jobs_ ||
-        Clock::now() - last_recheck_ < kRecheckPeriod)
+    if (stopping() || !fed_all_ || waiting_.empty() || inFlight() >= jobs_ || Clock::now() - last_recheck_ < kRecheckPeriod)
       return;
     last_recheck_ = Clock::now();
     for (size_t n = waiting_.size(); n > 0 && inFlight() < jobs_; --n) {
-      const size_t index = waiting_.front();
+      PlannedRun run = std::move(waiting_.front());
       waiting_.pop_front();
-      if (!claimAndStart(index, true)) waiting_.push_back(index);
+      if (!claimAndStart(run, true)) waiting_.push_back(std::move(run));
     }
     progress_.update(s_, inFlight(), waiting(), "");
   }
 
-  // Claims point `index` and starts its child; false when another live sweep runs it. A point
-  // skipped for another reason is counted (`recheck`: a waited-for point, never retried here).
-  bool claimAndStart(size_t index, bool recheck) {
-    const PlannedRun& run = runs_[index];
+  // Claims `run` and starts its child; false when another live sweep runs it. A point skipped
+  // for another reason is counted (`recheck`: a waited-for point, never retried here).
+  bool claimAndStart(const PlannedRun& run, bool recheck) {
     const RunClaim claim = timed([&] {
       return db_.claimRun(experiment_, run.config_hash, storedConfigJson(run), run.seed, options_.retry_failed && !recheck,
                           *run.assets);
@@ -304,8 +332,9 @@ class SweepExecution {
       return true;
     }
     const double timeout = options_.run_timeout_s > 0.0 ? options_.run_timeout_s : defaultRunTimeout(run);
+    const size_t tag = next_tag_++;
     try {
-      pool_.start(index, {executable_, "run", "--resolved", "-", "--json"}, runDocument(name_, run), timeout);
+      pool_.start(tag, {executable_, "run", "--resolved", "-", "--json"}, runDocument(name_, run), timeout);
     } catch (const std::exception& e) {
       timed([&] {
         db_.failRun(claim.run_id, e.what());
@@ -315,26 +344,26 @@ class SweepExecution {
       if (options_.fail_fast) fail_stop_ = true;
       return true;
     }
-    run_of_[index] = claim.run_id;
+    in_flight_[tag] = InFlight{run.description, claim.run_id};
     progress_.started();
     return true;
   }
 
   void record(const FinishedChild& c) {
-    const PlannedRun& run = runs_[c.tag];
-    const int64_t run_id = run_of_.at(c.tag);
+    const auto found = in_flight_.find(c.tag);
+    const InFlight run = found->second;
     const std::string error = failureReason(c);
     timed([&] {
       if (error.empty()) {
-        db_.finishRun(run_id, c.out);
+        db_.finishRun(run.run_id, c.out);
       } else if (c.stopped) {
-        db_.interruptRun(run_id);
+        db_.interruptRun(run.run_id);
       } else {
-        db_.failRun(run_id, error);
+        db_.failRun(run.run_id, error);
       }
       return 0;
     });
-    run_of_.erase(c.tag);
+    in_flight_.erase(found);
     if (error.empty()) {
       ++s_.done;
       ++s_.executed;
@@ -356,7 +385,7 @@ class SweepExecution {
 
   std::vector<int64_t> inFlightRuns() const {
     std::vector<int64_t> ids;
-    for (const auto& [index, run_id] : run_of_) ids.push_back(run_id);
+    for (const auto& [tag, run] : in_flight_) ids.push_back(run.run_id);
     return ids;
   }
 
@@ -387,9 +416,13 @@ class SweepExecution {
     progress_.end(s_);
   }
 
+  struct InFlight {
+    std::string description;
+    int64_t run_id = 0;
+  };
+
   const SweepOptions& options_;
   const std::string& name_;
-  const std::vector<PlannedRun>& runs_;
   const std::string& executable_;
   const int jobs_;
   ResultsDatabase& db_;
@@ -399,11 +432,14 @@ class SweepExecution {
   StopSignals signals_;
   ChildPool pool_;
   SweepProgress progress_;
-  std::map<size_t, int64_t> run_of_;  // point index -> run id, for the children in flight
-  size_t next_ = 0;
-  std::deque<size_t> waiting_;        // points another live sweep is running
-  bool explained_wait_ = false;       // the other hosts' hold has been reported
+  std::map<size_t, InFlight> in_flight_;  // child tag -> its run, for the children in flight
+  size_t next_tag_ = 0;
+  int offered_ = 0;                       // points handed to offer() and claimed (or skipped)
+  bool fed_all_ = false;                  // every point has been offered
+  std::deque<PlannedRun> waiting_;        // points another live sweep is running
+  bool explained_wait_ = false;           // the other hosts' hold has been reported
   Clock::time_point last_recheck_ = Clock::now();
+  Clock::time_point last_poll_ = Clock::now();
   bool interrupted_ = false, fail_stop_ = false;
 };
 
@@ -429,18 +465,26 @@ void printDryRun(const RunPlan& plan) {
   std::fflush(stdout);
 }
 
+// A real sweep streams its points (RunStream): validated all first, then resolved, hashed and
+// claimed one at a time. A dry run plans them (kCount, or kHashes to find repeated configs).
 int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   checkOptions(options);
   // Everything is validated before the database is opened.
   const Shard shard = options.shard.empty() ? Shard{} : parseShard(options.shard);
-  const PlanDetail detail = !options.dry_run ? PlanDetail::kConfigs
-                            : options.dry_run_hashes ? PlanDetail::kHashes : PlanDetail::kCount;
-  const RunPlan plan = planRuns(options.experiment_path, options.args, detail, shard, options.dry_run ? 1.0 : 0.0);
+  std::optional<RunStream> stream;
+  RunPlan dry_plan;
+  if (options.dry_run) {
+    dry_plan = planRuns(options.experiment_path, options.args, options.dry_run_hashes ? PlanDetail::kHashes : PlanDetail::kCount,
+                        shard, 1.0);
+  } else {
+    stream.emplace(options.experiment_path, options.args, shard);
+  }
+  const RunPlan& plan = options.dry_run ? dry_plan : stream->validate();
   s.total = plan.planned;
   if (shard.active())
     std::fprintf(stderr, "sweep: shard %d/%d: %d of the sweep's %d points\n", shard.index, shard.count, plan.planned,
                  plan.points);
-  if (detail == PlanDetail::kCount && plan.planned > 1)
+  if (options.dry_run && !options.dry_run_hashes && plan.planned > 1)
     std::fprintf(stderr, "sweep: dry run: points validated and counted; repeated configs are looked for with --hashes\n");
   if (plan.duplicates > 0)
     std::fprintf(stderr, "sweep: %d points repeat an earlier point's resolved config; each config runs once\n", plan.duplicates);
@@ -470,8 +514,19 @@ int sweep(const SweepOptions& options, SweepSummary& s, Clock::time_point t0) {
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   if (!plan.fixed_overrides.empty())  // once the database is open: bad input stays one line
     std::fprintf(stderr, "sweep: every run: %s\n", joinWords(plan.fixed_overrides).c_str());
-  SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, s);
-  return execution.run(t0);
+  const int planned = plan.planned;
+  SweepExecution execution(options, plan.name, executable, jobs, db, reserve, experiment, s);
+  const int code = execution.run(t0, [&] {
+    stream->forEachRun([&](PlannedRun&& run) {
+      s.total = planned - stream->duplicates();  // repeats are found as the points come
+      return execution.offer(std::move(run));
+    });
+    s.total = planned - stream->duplicates();
+  });
+  if (stream->duplicates() > 0)
+    std::fprintf(stderr, "sweep: %d points repeated an earlier point's resolved config; each config ran once\n",
+                 stream->duplicates());
+  return code;
 }
 
 }  // namespace
@@ -497,8 +552,11 @@ int runPlannedSweep(const SweepOptions& options, const RunPlan& plan, ResultsDat
   const std::string executable = sweepExecutable(options);
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   StorageReserve reserve(db.path(), StorageReserve::kDefaultBytes);
-  SweepExecution execution(options, plan, executable, jobs, db, reserve, experiment, summary);
-  return execution.run(t0);
+  SweepExecution execution(options, plan.name, executable, jobs, db, reserve, experiment, summary);
+  return execution.run(t0, [&] {
+    for (const PlannedRun& run : plan.runs)
+      if (!execution.offer(PlannedRun(run))) break;
+  });
 }
 
 int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
@@ -511,6 +569,12 @@ int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s%s\n", e.storageFailed() ? "storage failed: " : "", e.what());
     return e.storageFailed() ? kExitStorageFailed : kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // Out of memory is the machine's limit, not bad input (the runs in flight are marked interrupted).
+    summary.wall_s = secondsSince(t0);
+    std::fflush(stdout);
+    std::fprintf(stderr, "stairlab: sweep: out of memory (std::bad_alloc); finished runs are kept\n");
+    return kExitStorageFailed;
   } catch (const std::exception& e) {
     summary.wall_s = secondsSince(t0);
     std::fflush(stdout);

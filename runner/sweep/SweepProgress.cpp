@@ -19,7 +19,7 @@ std::string formatDuration(double seconds) {
 
 }  // namespace
 
-SweepProgress::SweepProgress(int total) : total_(total), tty_(isatty(STDERR_FILENO) == 1) {}
+SweepProgress::SweepProgress() : tty_(isatty(STDERR_FILENO) == 1) {}
 
 void SweepProgress::update(const SweepSummary& s, int running, int waiting, const std::string& what, bool force) {
   if (!tty_ && what.empty()) return;
@@ -29,10 +29,10 @@ void SweepProgress::update(const SweepSummary& s, int running, int waiting, cons
   const int finished = s.done + s.failed + s.interrupted;
   double eta = -1.0;
   if (runs_finished_ > 0 && started_)
-    eta = std::chrono::duration<double>(now - first_start_).count() / runs_finished_ * (total_ - finished);
+    eta = std::chrono::duration<double>(now - first_start_).count() / runs_finished_ * (s.total - finished);
   char line[320];
   int n = std::snprintf(line, sizeof line, "[%d/%d] done %d (fell %d) failed %d interrupted %d skipped %d running %d",
-                        finished, total_, s.done, s.fell, s.failed, s.interrupted, s.skipped, running);
+                        finished, s.total, s.done, s.fell, s.failed, s.interrupted, s.skipped, running);
   if (waiting > 0 && n > 0 && n < static_cast<int>(sizeof line))
     n += std::snprintf(line + n, sizeof line - n, " waiting %d", waiting);
   if (n > 0 && n < static_cast<int>(sizeof line)) std::snprintf(line + n, sizeof line - n, " ETA %s", formatDuration(eta).c_str());

@@ -12,9 +12,10 @@ namespace stairlab {
 
 class SweepProgress {
  public:
-  explicit SweepProgress(int total);
+  SweepProgress();
 
-  // Plain mode: one line per finished run (with `what`); terminal: the line is redrawn.
+  // Plain mode: one line per finished run (with `what`); terminal: the line is redrawn. The total
+  // is s.total (a streamed sweep lowers it as repeated configs are found).
   void update(const SweepSummary& s, int running, int waiting, const std::string& what, bool force = false);
   // A failed run: its reason, printed once per distinct text on a terminal.
   void failed(const SweepSummary& s, int running, int waiting, const std::string& description, const std::string& reason);
@@ -25,7 +26,6 @@ class SweepProgress {
 
  private:
   using Clock = std::chrono::steady_clock;
-  int total_;
   bool tty_;
   bool started_ = false, drawn_ = false;
   int runs_finished_ = 0;

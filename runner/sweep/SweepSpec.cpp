@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -319,8 +320,8 @@ std::string keyOf(const std::string& word) { return word.substr(0, word.find('='
 
 class Expander {
  public:
-  Expander(const ExperimentConfig& base, std::string source, const SweepPointVisitor& on_point)
-      : base_(base), source_(std::move(source)), on_point_(on_point) {
+  Expander(const ExperimentConfig& base, std::string source, const SweepPointVisitor& on_point, bool keep_points)
+      : base_(base), source_(std::move(source)), on_point_(on_point), keep_points_(keep_points) {
     if (source_.empty()) source_ = base.source;
     keys_ = experimentKeys();
   }
@@ -683,25 +684,30 @@ class Expander {
     }
     const int k = spec.replicates;
     const std::vector<unsigned> seeds = k > 1 ? replicateSeeds(seed, k) : std::vector<unsigned>{seed};
-    const size_t first = spec.points.size();
+    std::vector<SweepPoint> made(static_cast<size_t>(k));
     for (int r = 0; r < k; ++r) {
-      SweepPoint p;
+      SweepPoint& p = made[static_cast<size_t>(r)];
       p.overrides = r + 1 < k ? overrides : std::move(overrides);
       if (k > 1) p.overrides.push_back("simulation.seed=" + std::to_string(seeds[r]));
       p.seed = seeds[r];
       p.replicate = r;
-      p.index = static_cast<int>(spec.points.size());
+      p.index = spec.runs++;
       p.design = static_cast<int>(d);
-      spec.points.push_back(std::move(p));
     }
-    if (!on_point_) return;
-    ExperimentConfig& config = full_load_per_point_ ? *loaded : point_config_;
-    const unsigned design_seed = config.simulation.seed;
-    for (int r = 0; r < k; ++r) {
-      config.simulation.seed = seeds[r];
-      on_point_(spec.points[first + r], config);
+    if (on_point_) {
+      ExperimentConfig& config = full_load_per_point_ ? *loaded : point_config_;
+      const unsigned design_seed = config.simulation.seed;
+      struct RestoreSeed {
+        ExperimentConfig& config;
+        unsigned seed;
+        ~RestoreSeed() { config.simulation.seed = seed; }
+      } restore{config, design_seed};
+      for (int r = 0; r < k; ++r) {
+        config.simulation.seed = seeds[r];
+        on_point_(made[static_cast<size_t>(r)], config);
+      }
     }
-    config.simulation.seed = design_seed;
+    if (keep_points_) std::move(made.begin(), made.end(), std::back_inserter(spec.points));
   }
 
   // How a point sets an axis's leaves (one per key): a copier per distinct list value, else from
@@ -714,6 +720,7 @@ class Expander {
   const ExperimentConfig& base_;
   std::string source_;
   const SweepPointVisitor& on_point_;
+  bool keep_points_ = true;  // false: points are handed to on_point_ only (streamSweep)
   std::vector<std::string> keys_;
   Options options_;
   std::vector<Axis> axes_;
@@ -728,7 +735,12 @@ class Expander {
 
 SweepSpec expandSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args,
                       const std::string& source, const SweepPointVisitor& on_point) {
-  return Expander(base, source, on_point).expand(cli_args);
+  return Expander(base, source, on_point, true).expand(cli_args);
+}
+
+SweepSpec streamSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args, const std::string& source,
+                      const SweepPointVisitor& on_point) {
+  return Expander(base, source, on_point, false).expand(cli_args);
 }
 
 std::vector<std::string> runOverrides(const SweepSpec& spec, const SweepPoint& point) {

@@ -125,7 +125,8 @@ struct SweepPoint {
 struct SweepSpec {
   std::string mode;                          // grid | zip | random | lhs
   std::vector<std::string> fixed_overrides;  // applied to every run, before the point's overrides
-  std::vector<SweepPoint> points;
+  std::vector<SweepPoint> points;  // empty from streamSweep
+  int runs = 0;                     // points expanded, replicates included (points.size() when kept)
   int replicates = 1;
 };
 
@@ -139,6 +140,11 @@ struct SweepSpec {
 using SweepPointVisitor = std::function<void(const SweepPoint&, const ExperimentConfig&)>;
 SweepSpec expandSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args,
                       const std::string& source, const SweepPointVisitor& on_point = {});
+// The same, keeping no point: each is handed to `on_point` and forgotten (spec.points stays empty,
+// spec.runs counts them), so a 10^6-point sweep expands in constant memory. An exception thrown by
+// on_point ends the expansion and propagates.
+SweepSpec streamSweep(const ExperimentConfig& base, const std::vector<std::string>& cli_args, const std::string& source,
+                      const SweepPointVisitor& on_point);
 
 // The overrides of one run: the fixed overrides, then the point's.
 std::vector<std::string> runOverrides(const SweepSpec& spec, const SweepPoint& point);

@@ -968,6 +968,103 @@ TEST(QueryCommands, RunawayQueryStopsAtTheTimeLimit) {
   EXPECT_FALSE(fs::exists(dir.file("x.csv")));
 }
 
+// --csv and --json write each row as it is stepped: the same bytes as the whole result formatted
+// at once, for many rows with quoting, NULLs, reals and a blob.
+TEST(QueryCommands, StreamedCsvAndJsonEqualTheWholeResultFormatted) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string sql =
+      "WITH RECURSIVE c(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM c LIMIT 20000) SELECT i, 'a,\"b' || i AS t,"
+      " i * 0.1 AS r, NULL AS n, x'00ff' AS b FROM c";
+  const QueryResult whole = ResultsDatabase::openReadOnly(path).query(sql);
+  ASSERT_EQ(whole.rows.size(), 20000u);
+  int code = -1;
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "csv"); }, code), formatQueryResult(whole, "csv"));
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "json"); }, code), formatQueryResult(whole, "json"));
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql + " LIMIT 0", "json"); }, code), "[]\n");
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql + " LIMIT 0", "csv"); }, code), "i,t,r,n,b\n");
+}
+
+// A text or blob value over 16 MiB is refused before it is read, naming its column and row; a
+// value over 64 MiB is refused while SQLite builds it (zeroblob(1e9) is never materialised).
+TEST(QueryCommands, AValueOverTheCapIsAOneLineErrorNamingItsColumn) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  for (const std::string format : {"table", "csv", "json"}) {
+    SCOPED_TRACE(format);
+    int code = -1;
+    testing::internal::CaptureStderr();
+    const std::string out = captured(
+        [&] { return runQueryCommand(path, "SELECT 1 AS small, zeroblob(20000000) AS big UNION ALL SELECT 2, 'x'", format); },
+        code);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(code, 2);
+    EXPECT_EQ(err, "stairlab: " + path +
+                       ": column 'big' of row 1 holds 20000000 bytes, more than the 16 MiB a query prints (select substr() or "
+                       "length() of it)\n");
+    EXPECT_LT(out.size(), 100u);
+    testing::internal::CaptureStderr();
+    captured([&] { return runQueryCommand(path, "SELECT zeroblob(1e9) AS huge", format); }, code);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(),
+              "stairlab: " + path +
+                  ": the query builds a value over 64 MiB (the limit of a value inside a query; one printed holds at most "
+                  "16 MiB)\n");
+    EXPECT_EQ(code, 2);
+  }
+  // Up to the cap a value prints whole.
+  int code = -1;
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT length(CAST(zeroblob(16777216) AS BLOB)) AS n", "csv"); }, code),
+            "n\n16777216\n");
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT zeroblob(16777216) AS b", "csv"); }, code).size(),
+            2u + 16777216u + 1u);
+  EXPECT_EQ(code, 0);
+}
+
+// The aligned table holds its rows to size the columns, up to 128 MiB (one wide value pads every
+// row of its column); beyond, one line suggesting --csv, which streams the same rows.
+TEST(QueryCommands, ATableOverItsCapSuggestsCsv) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string sql =
+      "WITH RECURSIVE c(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM c LIMIT 200)"
+      " SELECT CASE WHEN i = 1 THEN printf('%.*c', 1000000, 'x') ELSE 'y' END AS t FROM c";
+  int code = -1;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "table"); }, code), "");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, 2);
+  EXPECT_EQ(err.rfind("stairlab: " + path + ": the result is over 128 MiB as an aligned table (at least ", 0), 0u) << err;
+  EXPECT_NE(err.find(" MiB): use --csv or --json, which stream it\n"), std::string::npos) << err;
+  EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "csv"); }, code).size(), 2u + 1000001u + 199u * 2u);
+  EXPECT_EQ(code, 0);
+}
+
+// --timeout covers the writing of the rows: with stdout a pipe nobody reads, a 1 MB value fills it
+// and the query stops at the limit instead of waiting for the reader.
+TEST(QueryCommands, TheTimeLimitCoversWritingTheRows) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  for (const std::string format : {"table", "csv", "json"}) {
+    SCOPED_TRACE(format);
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    std::fflush(stdout);
+    const int saved = dup(STDOUT_FILENO);
+    dup2(fds[1], STDOUT_FILENO);
+    testing::internal::CaptureStderr();
+    const int code = runQueryCommand(path, "SELECT zeroblob(1000000) AS b", format, 0.3);
+    const std::string err = testing::internal::GetCapturedStderr();
+    dup2(saved, STDOUT_FILENO);
+    close(saved);
+    close(fds[0]);
+    close(fds[1]);
+    EXPECT_EQ(code, 2);
+    EXPECT_EQ(err, "stairlab: " + path + ": query stopped after 0.3 s (the time limit, --timeout)\n");
+  }
+}
+
 // `--where` is a condition over the results view and can read nothing else.
 TEST(QueryCommands, ExportWhereCannotReadOutsideTheResultsView) {
   TempDir dir;

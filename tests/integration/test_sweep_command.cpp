@@ -240,6 +240,52 @@ TEST_F(SweepCommandTest, GridCompletesAndResumeRunsNothingTwice) {
   EXPECT_EQ(larger.done, 6);
 }
 
+// A sweep streams its points: each resolved and hashed when it is claimed. It stores the configs
+// and hashes the whole plan (planRuns) gives, with the same metrics bit for bit as running that
+// plan's list, and runs a repeated config once (the total drops by the repeats).
+TEST_F(SweepCommandTest, StreamedPointsStoreThePlansHashesAndMetrics) {
+  const std::vector<std::string> args = grid("4,5,5");  // 6 points, 2 repeating earlier ones
+  SweepSummary streamed;
+  ASSERT_EQ(runSweepCommand(options("streamed.db", args), streamed), 0);
+  EXPECT_EQ(streamed.total, 4);
+  EXPECT_EQ(streamed.executed, 4);
+  EXPECT_EQ(streamed.not_started, 0);
+
+  const RunPlan plan = planRuns(kExperiment, args);
+  EXPECT_EQ(plan.duplicates, 2);
+  ASSERT_EQ(plan.runs.size(), 4u);
+  std::map<std::string, std::string> planned;  // config hash -> stored config
+  for (const PlannedRun& run : plan.runs) planned[run.config_hash] = storedConfigJson(run);
+  std::map<std::string, std::string> stored;
+  {
+    ResultsDatabase r = ResultsDatabase::openReadOnly(path("streamed.db"));
+    for (const auto& row : r.query("SELECT config_hash, config_json FROM runs").rows) stored[row[0].text] = row[1].text;
+  }
+  EXPECT_EQ(stored, planned);
+
+  SweepSummary listed;
+  {
+    ResultsDatabase db = ResultsDatabase::open(path("listed.db"));
+    ExperimentInfo info;
+    info.name = plan.name;
+    info.file_path = kExperiment;
+    info.file_content = readExperimentText(kExperiment);
+    const int64_t experiment = db.ensureExperiment(info);
+    ASSERT_EQ(runPlannedSweep(options("", args), plan, db, experiment, listed), 0);
+  }
+  EXPECT_EQ(listed.executed, 4);
+  const auto streamed_metrics = metricsByHash(path("streamed.db"));
+  EXPECT_EQ(streamed_metrics.size(), 4u);
+  EXPECT_EQ(streamed_metrics, metricsByHash(path("listed.db")));
+
+  // Resumed: every point skipped by its stored hash, the repeats still found.
+  SweepSummary again;
+  ASSERT_EQ(runSweepCommand(options("streamed.db", args), again), 0);
+  EXPECT_EQ(again.total, 4);
+  EXPECT_EQ(again.executed, 0);
+  EXPECT_EQ(again.skipped, 4);
+}
+
 // A fall is a result: the progress line names it, with its reason and time, instead of "done".
 TEST(SweepProgressText, AFallSaysSo) {
   EXPECT_EQ(runOutcomeText(R"({"status": "done", "metrics": {"fell": 0, "fall_reason": ""}})"), "done");

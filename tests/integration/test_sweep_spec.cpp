@@ -504,6 +504,26 @@ TEST(SweepSpec, PointConfigsEqualWhatARunLoads) {
   }
 }
 
+// streamSweep hands on the points expandSweep lists, in order with the same configs, keeping none.
+TEST(SweepSpec, StreamedPointsAreTheListedOnes) {
+  const std::string path = writeExperiment("sweep:\n  mode: lhs\n  samples: 5\n  replicates: 2\n  parameters:\n    " + kKp +
+                                           ": {low: 1, high: 20}\n");
+  const std::vector<std::string> words = {kHeight + "=0.1,0.15"};
+  std::vector<std::string> listed, streamed;
+  const SweepSpec spec = expandSweep(loadExperiment(path), words, path, [&](const SweepPoint& p, const ExperimentConfig& c) {
+    listed.push_back(describePoint(p) + " " + resolvedConfigJson(c));
+  });
+  const SweepSpec stream = streamSweep(loadExperiment(path), words, path, [&](const SweepPoint& p, const ExperimentConfig& c) {
+    streamed.push_back(describePoint(p) + " " + resolvedConfigJson(c));
+  });
+  EXPECT_EQ(spec.points.size(), 10u);
+  EXPECT_EQ(spec.runs, 10);
+  EXPECT_TRUE(stream.points.empty());
+  EXPECT_EQ(stream.runs, 10);
+  EXPECT_EQ(stream.fixed_overrides, spec.fixed_overrides);
+  EXPECT_EQ(streamed, listed);
+}
+
 TEST(SweepSpec, EmptySweepsAreRejected) {
   const std::string list = writeExperiment("sweep:\n  parameters:\n    " + kKp + ": []\n");
   EXPECT_EQ(expandError(list), list + ": sweep parameter 'stabilizer.dcm.kp': empty sweep: expected at least one value");
