@@ -10,6 +10,23 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitized builds (fuzz/sanitize.sh, fuzz/run.sh; docs/fuzzing.md), never the default: every target
+# with AddressSanitizer and UndefinedBehaviorSanitizer (a report aborts), and with STAIRLAB_FUZZ
+# (clang only) libFuzzer's coverage too, plus the fuzz targets of fuzz/.
+option(STAIRLAB_SANITIZE "Build every target with ASan and UBSan" OFF)
+option(STAIRLAB_FUZZ "Build the libFuzzer targets of fuzz/ (clang; implies STAIRLAB_SANITIZE)" OFF)
+if(STAIRLAB_SANITIZE OR STAIRLAB_FUZZ)
+  set(STAIRLAB_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  if(STAIRLAB_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      message(FATAL_ERROR "STAIRLAB_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+    endif()
+    list(APPEND STAIRLAB_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${STAIRLAB_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
@@ -114,6 +131,10 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-matplotlib, libjs-three")  # plot/repo
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 include(CPack)
+
+if(STAIRLAB_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Tests and benchmarks need GoogleTest, Google Benchmark and ALGLIB; `make run` builds without them.
 option(STAIRLAB_TESTS "Build the tests and benchmarks" ON)

@@ -27,6 +27,7 @@ elif [ "${1:-all}" != run ]; then
     slurmctld slurmd slurm-client munge  # tests/slurm: a single-node Slurm on localhost
     chromium                             # replay page tests (headless)
     dpkg-dev                             # tests/install/deb.sh (make deb, run by CI)
+    clang-14 libclang-rt-14-dev          # fuzz/run.sh, fuzz/sanitize.sh: libFuzzer, ASan, UBSan
   )
 fi
 missing=()

@@ -16,6 +16,10 @@
 //  - glibc only: the forwarding targets __libc_malloc & co. are glibc's. Elsewhere nothing is
 //    interposed, AllocationScope::supported() is false and count() returns -1; a test starts with
 //      if (!stairlab::testing::AllocationScope::supported()) GTEST_SKIP() << "needs glibc";
+//  - Under AddressSanitizer (fuzz/sanitize.sh) ASan owns malloc and operator new: nothing is
+//    interposed (the functions below would hand ASan's free() glibc's blocks); the count comes
+//    from ASan's allocation hook (__sanitizer_install_malloc_and_free_hooks) instead, which sees
+//    the same calls: malloc, calloc, realloc, aligned_alloc, posix_memalign and operator new.
 //  - Allocations from every thread are counted while any scope is active (relaxed atomics: the
 //    count is exact once the threads that allocated have been joined). Scopes may nest.
 //  - Not seen: valloc, pvalloc, memalign, reallocarray and direct mmap (unused by Eigen and
@@ -37,6 +41,18 @@
 #include <cstddef>
 #include <cstdlib>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define STAIRLAB_ALLOCATION_COUNTER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define STAIRLAB_ALLOCATION_COUNTER_ASAN 1
+#endif
+#endif
+
+#ifdef STAIRLAB_ALLOCATION_COUNTER_ASAN
+#include <sanitizer/allocator_interface.h>
+#endif
+
 namespace stairlab::testing {
 
 namespace detail {
@@ -53,14 +69,23 @@ inline void noteAllocation() noexcept {
   if (g_active_scopes.load(std::memory_order_relaxed) > 0) recordAllocation();
 }
 
+#ifdef STAIRLAB_ALLOCATION_COUNTER_ASAN
+inline void asanMallocHook(const volatile void*, std::size_t) { noteAllocation(); }
+inline void asanFreeHook(const volatile void*) {}
+// Installed before main (this header is included once per executable); nonzero when ASan took it.
+inline const int g_asan_hooks_installed = __sanitizer_install_malloc_and_free_hooks(asanMallocHook, asanFreeHook);
+#endif
+
 }  // namespace detail
 
 // Counts the heap allocations made between its construction and count().
 class AllocationScope {
  public:
   // True where allocations can be counted (glibc); otherwise count() is -1.
-  static constexpr bool supported() noexcept {
-#ifdef __GLIBC__
+  static bool supported() noexcept {
+#ifdef STAIRLAB_ALLOCATION_COUNTER_ASAN
+    return detail::g_asan_hooks_installed != 0;
+#elif defined(__GLIBC__)
     return true;
 #else
     return false;
@@ -87,7 +112,7 @@ class AllocationScope {
 
 }  // namespace stairlab::testing
 
-#ifdef __GLIBC__
+#if defined(__GLIBC__) && !defined(STAIRLAB_ALLOCATION_COUNTER_ASAN)
 
 extern "C" {
 
@@ -128,4 +153,4 @@ int posix_memalign(void** ptr, std::size_t alignment, std::size_t size) noexcept
 
 }  // extern "C"
 
-#endif  // __GLIBC__
+#endif  // __GLIBC__ && !STAIRLAB_ALLOCATION_COUNTER_ASAN

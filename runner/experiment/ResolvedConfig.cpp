@@ -98,11 +98,18 @@ ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& 
     if (!node) throw YamlConfigError(source + ": not a resolved config: no '" + key + "'");
     return node;
   };
-  if (field("stairlab_resolved_config").as<std::string>() != std::to_string(kDocumentVersion))
-    throw YamlConfigError(source + ": resolved config version " + field("stairlab_resolved_config").as<std::string>() +
-                          ", expected " + std::to_string(kDocumentVersion));
-  const std::string name = field("name").as<std::string>();
-  const std::string config_json = field("config_json").as<std::string>();
+  // A value that must be a JSON string or number (its text); `what` names it in the message.
+  const auto scalar = [&](const YAML::Node& node, const std::string& what) {
+    if (!node.IsScalar())
+      throw YamlConfigError(source + ": not a resolved config: " + what + " must be a string or a number, got " +
+                            yaml_detail::describeNode(node));
+    return node.Scalar();
+  };
+  const std::string version = scalar(field("stairlab_resolved_config"), "'stairlab_resolved_config'");
+  if (version != std::to_string(kDocumentVersion))
+    throw YamlConfigError(source + ": resolved config version " + version + ", expected " + std::to_string(kDocumentVersion));
+  const std::string name = scalar(field("name"), "'name'");
+  const std::string config_json = scalar(field("config_json"), "'config_json'");
   const YAML::Node files = field("model_files");
   YAML::Node leaves;
   try {
@@ -116,14 +123,16 @@ ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& 
   // Each leaf as the override text `flattenedParameters` would print for it.
   std::vector<std::string> overrides;
   for (const auto& item : leaves) {
-    std::string text;
+    const std::string key = scalar(item.first, "a key of 'config_json'");
+    const std::string what = "config_json's '" + key + "'";
+    std::string value;
     if (item.second.IsSequence()) {
-      for (const auto& element : item.second) text += (text.empty() ? "[" : ", ") + jsonString(element.as<std::string>());
-      text = text.empty() ? "[]" : text + "]";
+      for (const auto& element : item.second) value += (value.empty() ? "[" : ", ") + jsonString(scalar(element, what + " items"));
+      value = value.empty() ? "[]" : value + "]";
     } else {
-      text = item.second.as<std::string>();
+      value = scalar(item.second, what);
     }
-    overrides.push_back(item.first.as<std::string>() + "=" + text);
+    overrides.push_back(key + "=" + value);
   }
   const NameOnlyExperiment base(name);
   ExperimentConfig config;
@@ -138,9 +147,10 @@ ExperimentConfig loadResolvedConfig(const std::string& text, const std::string& 
   for (const auto& [key, hash] : modelFileHashes(config)) {
     const YAML::Node expected = files[key];
     if (!expected) throw YamlConfigError(source + ": not a resolved config: no model_files '" + key + "'");
-    if (expected.as<std::string>() != hash)
+    const std::string planned = scalar(expected, "model_files '" + key + "'");
+    if (planned != hash)
       throw YamlConfigError(source + ": key '" + key + "': the file changed since the run was planned (sha256 " +
-                            hash.substr(0, 12) + ", planned " + expected.as<std::string>().substr(0, 12) + ")");
+                            hash.substr(0, 12) + ", planned " + planned.substr(0, 12) + ")");
   }
   if (resolvedConfigJson(config) != config_json)
     throw YamlConfigError(source + ": the parameters do not resolve to the planned config_json");

@@ -7,7 +7,8 @@ namespace stairlab {
 namespace {
 
 // yaml-cpp keeps the first of two equal keys and drops the second silently: refuse them, in every
-// map of the document, naming the dotted key and both lines.
+// map of the document, naming the dotted key and both lines. A key that is a map or a list
+// (`? [a, b]: 1`, `{[1]: 2}`) names nothing: refused too, so readers may take every key as text.
 void rejectDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& prefix) {
   if (node.IsSequence()) {
     for (const auto& item : node) rejectDuplicateKeys(item, path, prefix);
@@ -16,6 +17,10 @@ void rejectDuplicateKeys(const YAML::Node& node, const std::string& path, const 
   if (!node.IsMap()) return;
   std::map<std::string, int> lines;
   for (const auto& item : node) {
+    if (item.first.IsMap() || item.first.IsSequence())
+      throw YamlConfigError(path + ": line " + std::to_string(item.first.Mark().line + 1) + ": a key " +
+                            (prefix.empty() ? "" : "under '" + prefix + "' ") + "that is " +
+                            yaml_detail::describeNode(item.first) + " (expected a name)");
     const std::string key = item.first.Scalar();
     const std::string dotted = yaml_detail::joinKey(prefix, key.c_str());
     const int line = item.first.Mark().line + 1;

@@ -1,0 +1,1 @@
+gait: {? [single_support_s]: 0.7}
