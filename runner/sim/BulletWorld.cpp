@@ -2,6 +2,7 @@
 
 #include "runner/sim/AnkleBush.h"
 #include "runner/sim/ContactSums.h"
+#include "runner/sim/JointSpaceInertia.h"
 #include "runner/sim/PdServoMotor.h"
 #include "runner/sim/SceneGeometry.h"
 #include "stabilizer/Pendulum.h"
@@ -115,6 +116,7 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // per sim body (0 = base)
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;        // per joint
   std::vector<PdServoMotor*> pd_motors;                              // per joint, realistic plant's pd law
+  std::unique_ptr<JointSpaceInertia> inertia;                        // their responses, once per step
   double position_gain = 0.0;                                        // of the other motors, per step
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::vector<PrincipalFrame> principal;  // per sim body
@@ -265,11 +267,13 @@ void BulletWorld::Impl::addServosAndLimits(const RobotModel& model, const ServoM
   const MotorStepGains realistic_gains = realistic_servo != nullptr ? motorStepGains(*realistic_servo, dt) : MotorStepGains{};
   position_gain = realistic_servo != nullptr ? realistic_gains.kp : ideal_servo.servo_position_gain;
   const double velocity_gain = realistic_servo != nullptr ? realistic_gains.kd : ideal_servo.servo_velocity_gain;
+  if (pd_law) inertia = std::make_unique<JointSpaceInertia>(*body);
   for (int j = 0; j < model.numJoints(); ++j) {
     const auto& joint = model.joints[j];
     std::unique_ptr<btMultiBodyJointMotor> motor;
     if (pd_law) {
-      auto pd = std::make_unique<PdServoMotor>(body.get(), joint_link[j], pdServoGains(*realistic_servo, joint.effort_limit_nm), dt);
+      auto pd = std::make_unique<PdServoMotor>(body.get(), joint_link[j], pdServoGains(*realistic_servo, joint.effort_limit_nm),
+                                               dt, inertia.get());
       pd_motors.push_back(pd.get());
       motor = std::move(pd);
     } else {
@@ -345,6 +349,7 @@ void BulletWorld::advance() {
     if (b == 0) w.body->addBaseForce(toBt(p.force_W()));
     else w.body->addLinkForce(b - 1, toBt(p.force_W()));
   });
+  if (w.inertia) w.inertia->invalidate();  // the servos' first row of this step refactorises M
   w.world.stepSimulation(dt_, 0, dt_);
 }
 

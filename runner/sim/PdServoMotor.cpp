@@ -2,10 +2,13 @@
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
+#include "runner/sim/JointSpaceInertia.h"
+
 namespace stairlab {
 
-PdServoMotor::PdServoMotor(btMultiBody* body, int link, const PdServoGains& gains, double dt_s)
-    : btMultiBodyJointMotor(body, link, 0.0, gains.effort_limit_nm * dt_s), gains_(gains), dt_s_(dt_s) {
+PdServoMotor::PdServoMotor(btMultiBody* body, int link, const PdServoGains& gains, double dt_s,
+                           JointSpaceInertia* inertia)
+    : btMultiBodyJointMotor(body, link, 0.0, gains.effort_limit_nm * dt_s), gains_(gains), dt_s_(dt_s), inertia_(inertia) {
   setPositionTarget(0.0, 0.0);
   setVelocityTarget(0.0, 0.0);
 }
@@ -46,7 +49,12 @@ void PdServoMotor::createConstraintRows(btMultiBodyConstraintArray& rows, btMult
   for (int i = 0; i < ndof; ++i) data.m_jacobians[row.m_jacAindex + i] = jacobian[i];
   data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
   btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-  m_bodyA->calcAccelerationDeltasMultiDof(&data.m_jacobians[row.m_jacAindex], response, data.scratch_r, data.scratch_v);
+  if (inertia_ != nullptr) {
+    if (!inertia_->current()) inertia_->update(*m_bodyA);
+    inertia_->unitResponse(6 + m_bodyA->getLink(m_linkA).m_dofOffset, response);
+  } else {
+    m_bodyA->calcAccelerationDeltasMultiDof(&data.m_jacobians[row.m_jacAindex], response, data.scratch_r, data.scratch_v);
+  }
   btScalar denominator = 0.0;
   for (int i = 0; i < ndof; ++i) denominator += data.m_jacobians[row.m_jacAindex + i] * response[i];
   const btScalar bullet_jac_diag_inv = denominator > SIMD_EPSILON ? 1.0 / denominator : 0.0;

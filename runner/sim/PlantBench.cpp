@@ -34,13 +34,15 @@ PlantStepCost measurePlantStepCost(const SceneConfig& scene, double seconds) {
   PlantStepCost cost;
   PlantConfig realistic;
   realistic.model = PlantModel::kRealistic;
+  PlantConfig ideal;  // PlantConfig{} is the realistic plant: the ideal one must be asked for
+  ideal.model = PlantModel::kIdeal;
   SceneConfig bullet = scene;
   bullet.engine = "bullet";
-  cost.ideal_median_us = medianStepUs(bullet, PlantConfig{}, seconds, cost.steps);
+  cost.ideal_median_us = medianStepUs(bullet, ideal, seconds, cost.steps);
   cost.realistic_median_us = medianStepUs(bullet, realistic, seconds, cost.steps);
   SceneConfig mujoco = scene;
   mujoco.engine = "mujoco";
-  cost.mujoco_ideal_median_us = medianStepUs(mujoco, PlantConfig{}, seconds, cost.steps);
+  cost.mujoco_ideal_median_us = medianStepUs(mujoco, ideal, seconds, cost.steps);
   return cost;
 }
 
