@@ -39,6 +39,7 @@ Command registerSlurmCommand(CLI::App& app);      // SweepCommands.cpp (runner/c
 Command registerReplayCommand(CLI::App& app);     // FigureCommands.cpp (runner/replay)
 Command registerFilmstripCommand(CLI::App& app);  // FigureCommands.cpp (runner/replay)
 Command registerTuneCommand(CLI::App& app);       // SweepCommands.cpp (runner/tune)
+Command registerPushLimitCommand(CLI::App& app);  // SweepCommands.cpp (runner/tune)
 Command registerRerunCommand(CLI::App& app);      // RerunCommand.cpp
 Command registerCompareCommand(CLI::App& app);    // StoreCommands.cpp
 

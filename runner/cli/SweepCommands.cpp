@@ -1,5 +1,5 @@
 // The command lines of the commands that plan and run many runs: sweep (runner/sweep), slurm
-// (runner/cluster) and tune (runner/tune), one registration each.
+// (runner/cluster), tune and push-limit (runner/tune), one registration each.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -8,6 +8,7 @@
 #include "runner/cluster/SlurmCommand.h"
 #include "runner/common/ExitCode.h"
 #include "runner/sweep/SweepCommand.h"
+#include "runner/tune/PushLimitCommand.h"
 #include "runner/tune/TuneCommand.h"
 
 namespace stairlab {
@@ -72,12 +73,31 @@ Command registerTuneCommand(CLI::App& app) {
   tune_cmd->add_option("--db", o->tune.db_path, "results database, e.g. results/NAME.db")->required();
   o->budget_option = tune_cmd->add_option("--budget", o->budget, "objective evaluations at most, >= 1 (default: tune.budget, 40)");
   tune_cmd->add_option("--algorithm", o->tune.algorithm, "NLopt algorithm (default: tune.algorithm, LN_BOBYQA)");
+  tune_cmd->add_option("--objective", o->tune.objective_metric,
+                       "the metric minimised, or push_impulse_survived_ns (maximise the smallest push limit; default: "
+                       "tune.objective.metric)");
   tune_cmd->add_option("--jobs", o->tune.jobs, "parallel runs of one evaluation (default: the number of cores)");
   tune_cmd->add_option("--run-timeout", o->tune.run_timeout_s, "wall-clock limit of one run in s (as sweep)");
   return {tune_cmd, [o] {
             if (o->budget_option->count() > 0) o->tune.budget = o->budget;
             return runTuneCommand(o->tune);
           }};
+}
+
+Command registerPushLimitCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "push-limit", "Bisect the largest push impulse survived per direction and noise seed into a results database, resumable");
+  auto o = std::make_shared<PushLimitOptions>();
+  cmd->add_option("experiment", o->experiment_path, "experiment file (YAML); the push's place: simulation.plant.push_*")->required();
+  cmd->add_option("overrides", o->overrides, "fixed overrides key=value of every run");
+  cmd->add_option("--db", o->db_path, "results database, e.g. results/NAME.db")->required();
+  cmd->add_option("--directions", o->directions, "comma-separated: forward, backward, left, right")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds, "simulation.noise_seed values, comma-separated")->capture_default_str();
+  cmd->add_option("--max-impulse", o->max_impulse_ns, "top of the bisected range [0, max] in N·s")->capture_default_str();
+  cmd->add_option("--tolerance", o->tolerance_ns, "bisection tolerance in N·s")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "parallel runs of one round (default: the number of cores)");
+  cmd->add_option("--run-timeout", o->run_timeout_s, "wall-clock limit of one run in s (as sweep)");
+  return {cmd, [o] { return runPushLimitCommand(*o); }};
 }
 
 }  // namespace stairlab

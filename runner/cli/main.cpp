@@ -72,6 +72,7 @@ int runCommandLine(int argc, char** argv) {
       registerExportCommand(app), registerRunsCommand(app),    registerReportCommand(app),  registerKeysCommand(app),
       registerMergeCommand(app),  registerSlurmCommand(app),   registerReplayCommand(app),  registerFilmstripCommand(app),
       registerTuneCommand(app),   registerRerunCommand(app),   registerCompareCommand(app),
+      registerPushLimitCommand(app),
   };
 
   try {

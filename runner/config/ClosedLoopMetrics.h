@@ -23,6 +23,8 @@ struct ClosedLoopMetrics {
   double landing_error_max_m = 0.0;
   double landing_drift_max_m = 0.0;
   double plan_duration_s = 0.0;
+  double push_time_s = 0.0;
+  double push_impulse_applied_ns = 0.0;
   double dcm_error_rms_m = 0.0;
   double dcm_error_max_m = 0.0;
   double zmp_error_rms_m = 0.0;
@@ -81,6 +83,12 @@ void visitFields(M& m, auto&& v) {
               "largest 3-D distance of a swing sole from its planned contact in the world at the end of its single "
               "support (truth): the drift the open-loop plan accumulates"});
   v("plan_duration_s", m.plan_duration_s, FieldInfo{"s", nonNegative(), "duration of the footstep plan"});
+  v("push_time_s", m.push_time_s,
+    FieldInfo{"s", nonNegative(), "start of the gait-placed push (simulation.plant.push_*) resolved on the plan (0 without one)"});
+  v("push_impulse_applied_ns", m.push_impulse_applied_ns,
+    FieldInfo{"N·s", nonNegative(),
+              "impulse of the gait-placed push the run applied: its force x the physics steps it covered x the step "
+              "(less than push_impulse_ns after an earlier fall; 0 without one)"});
   v("dcm_error_rms_m", m.dcm_error_rms_m, FieldInfo{"m", nonNegative(), "RMS of ‖ξ_d − ξ_m‖ (pattern vs observer DCM)"});
   v("dcm_error_max_m", m.dcm_error_max_m, FieldInfo{"m", nonNegative(), "max of ‖ξ_d − ξ_m‖"});
   v("zmp_error_rms_m", m.zmp_error_rms_m,

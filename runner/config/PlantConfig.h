@@ -8,6 +8,7 @@
 #include "runner/config/AnkleFlexibility.h"
 #include "runner/config/Push.h"
 #include "runner/config/SensorModel.h"
+#include "runner/config/StairPush.h"
 #include "runner/config/ServoModel.h"
 #include "stabilizer/FieldInfo.h"
 
@@ -65,13 +66,14 @@ inline bool parse(std::string_view text, PlantModel& m) {
 }
 
 // `simulation.plant.*`: the plant switch, the realistic plant's parts (ignored by `ideal`) and
-// the pushes (both models).
+// the pushes (both models): a list at absolute times, and one placed by the gait (StairPush).
 struct PlantConfig {
   PlantModel model = PlantModel::kRealistic;
   AnkleFlexibilityConfig ankle;
   ServoModelConfig servo;
   SensorModelConfig sensors;
   std::vector<Push> pushes;  // applied with either model
+  StairPush stair_push;      // flat keys push_*: one more push, placed by the gait
 };
 
 template <class V>
@@ -84,6 +86,7 @@ void visitFields(PlantConfig& c, V&& v) {
   v("servo", c.servo);
   v("sensors", c.sensors);
   v("pushes", c.pushes, FieldInfo{"", {}, "external pushes: a list of {time_s, duration_s, force_x_n, force_y_n, force_z_n, link}"});
+  visitFields(c.stair_push, v);
 }
 
 }  // namespace stairlab

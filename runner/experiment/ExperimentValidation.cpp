@@ -10,6 +10,7 @@
 #include "runner/experiment/HalfSitting.h"
 #include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/Kinematics.h"
+#include "stabilizer/TreadSupport.h"
 #include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
@@ -155,11 +156,31 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
              " N), got " + jsonNumber(c.stabilizer.wrench.min_pressure_n));
 
   // The plan and its CoM height profile build (the rules above are what their builders check).
+  FootstepPlan plan;
   try {
-    const FootstepPlan plan = makeWalkingPlan(scene, g);
+    plan = makeWalkingPlan(scene, g);
     makeComHeightPlan(plan, g.plan.com_height_m, g.com_lift);
   } catch (const std::invalid_argument& e) {
     fail(sources, "gait.footsteps", std::string("cannot build the footstep plan (") + e.what() + ")");
+  }
+
+  // The gait-placed push falls in a single support of the plan, and within the run.
+  const StairPush& push = c.simulation.plant.stair_push;
+  if (push.impulse_ns > 0.0) {
+    if (firstStepStandingOn(plan, push.tread) == 0) {
+      std::set<int> treads;
+      for (int step = 1; step <= plan.numSteps(); ++step) treads.insert(plan.contacts[step].surface_id);
+      std::string stood;
+      for (const int t : treads) stood += (stood.empty() ? "" : ", ") + std::to_string(t);
+      fail(sources, "simulation.plant.push_tread",
+           "expected a tread some single support of the plan stands on (" + (stood.empty() ? "none" : stood) + "), got " +
+               std::to_string(push.tread));
+    }
+    const double start = resolveStairPush(push, plan)->time_s;
+    if (c.simulation.duration_s > 0.0 && !(start + push.duration_s <= c.simulation.duration_s))
+      fail(sources, "simulation.duration_s",
+           "expected a run that lasts past the gait-placed push (it ends at " + jsonNumber(start + push.duration_s) +
+               " s), got " + jsonNumber(c.simulation.duration_s));
   }
 }
 

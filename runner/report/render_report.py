@@ -18,7 +18,9 @@ Definitions used throughout:
 - "the paper's" value of a key is its default (paper-tuning.json);
 - the oscillation onset at one A_cop and seed is the first kp (ascending) whose dcm_error_hf_rms_m
   exceeds ONSET_RATIO (1.5) times that of the seed's lowest kp there, or whose run failed (fell or
-  missed a step): report_analysis.oscillation_onset.
+  missed a step): report_analysis.oscillation_onset;
+- a push limit is the largest impulse of simulation.plant.push_impulse_ns a point survived by
+  bisection (table push_limits, `stairlab push-limit`), per direction and noise seed.
 
 Usage: render_report.py --db DB --out DIR --defaults FILE --outputs FILE
 Exit status: 0 on success, 2 on bad input.
@@ -34,8 +36,8 @@ sys.dont_write_bytecode = True  # no __pycache__ beside the sources of the check
 
 from report_analysis import (ERROR_METRICS, HF_METRIC, ONSET_RATIO, TIMING_KEYS, com_admittance, highest_step,
                              rank_and_front, stability_boundary, use_outputs)
-from report_data import (HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Outputs, Run, Study, canonical, fmt, load, mm, same,
-                         short)
+from report_data import (HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Outputs, Run, Study, canonical, fmt, load,
+                         load_push_limits, mm, same, short)
 from report_document import Document, write_atomically
 from report_plots import (MAX_MAP_PAIRS, Plots, plot_boundary, plot_com_admittance, plot_pareto, plot_success_maps,
                           plot_tracking)
@@ -256,6 +258,49 @@ def tunings_section(tunings):
     return doc, {"tunings": tunings}
 
 
+def push_limits_section(push_limits):
+    """The largest impulse survived per point, direction and noise seed (table push_limits)."""
+    doc = Document()
+    if not push_limits:
+        return doc, {}
+    doc.h(2, "Push limits")
+    points = {}
+    for r in push_limits:
+        points.setdefault((r["experiment"], r["point_hash"]), []).append(r)
+    doc.p("The largest push impulse survived (no fall to the run's end), found by bisection over "
+          "`simulation.plant.push_impulse_ns` with one run per probe (`stairlab push-limit`, or the push objective of "
+          "`stairlab tune`); the smallest impulse that fell in brackets, `>=` when the largest probed was survived. "
+          "Directions in W: forward is up the stairs, left is +y.")
+    summary = []
+    for (name, _), rows in points.items():
+        first = rows[0]
+        seeds = sorted({r["noise_seed"] for r in rows})
+        directions = list(dict.fromkeys(r["direction"] for r in rows))
+        doc.p(f"{name}, {('`' + first['overrides'] + '`') if first['overrides'] else 'the file’s values'}: push at "
+              f"phase {fmt(first['push_phase'])} of the first single support on tread {first['push_tread']}, "
+              f"{fmt(first['push_duration_s'])} s; impulse in [0, {fmt(first['max_impulse_ns'])}] N·s to "
+              f"{fmt(first['tolerance_ns'])} N·s.")
+        table = []
+        for d in directions:
+            cells, limits = [], []
+            for seed in seeds:
+                r = next((x for x in rows if x["direction"] == d and x["noise_seed"] == seed), None)
+                if r is None:
+                    cells.append("–")
+                    continue
+                limits.append(r["survived_ns"])
+                if r["fell_ns"] is None:
+                    cells.append(f">= {fmt(r['survived_ns'])}")
+                elif r["fell_ns"] == 0:
+                    cells.append("fell unpushed")
+                else:
+                    cells.append(f"{fmt(r['survived_ns'])} ({fmt(r['fell_ns'])})")
+            table.append([d] + cells + [fmt(min(limits)) if limits else "–"])
+        doc.table(["direction"] + [f"noise seed {s} [N·s]" for s in seeds] + ["smallest [N·s]"], table)
+        summary.append({"experiment": name, "overrides": first["overrides"], "rows": rows})
+    return doc, {"push_limits": summary}
+
+
 def com_admittance_section(fig4, plots):
     doc = Document()
     doc.h(2, "Fig. 4: CoM admittance on against off")
@@ -405,7 +450,7 @@ def cannot_say_section(study, runs, replicates, plants, fig4, boundary, paper_st
     return doc, {"cannot_say": cannot}
 
 
-def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_experiments=(), chosen=None):
+def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_experiments=(), chosen=None, push_limits=()):
     """The report's document and its report.json summary: the sections in order."""
     doc = Document()
     summary = {"database": db, "status_counts": status_counts, "done_runs": len(runs)}
@@ -422,6 +467,7 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
         return doc, summary
     if len(runs) == 1:
         add(single_run_section(db, runs[0], outputs))
+        add(push_limits_section(push_limits))
         return doc, summary
 
     study = Study(runs, defaults)
@@ -442,6 +488,7 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
     add(tracking_section(study, plots))
     add(ranks_section(study, ranks, plots))
     add(tunings_section(tunings))
+    add(push_limits_section(push_limits))
     add(com_admittance_section(fig4, plots))
     add(boundary_section(boundary, plots))
     add(highest_step_section(paper_step, tuned_step, tuned_designs))
@@ -475,8 +522,9 @@ def main():
         out_dir = args.out
         os.makedirs(out_dir, exist_ok=True)
         status_counts, runs, tunings, experiments = load(args.db, args.experiment)
+        push_limits = load_push_limits(args.db, args.experiment)
         doc, summary = build(args.db, out_dir, status_counts, runs, tunings, defaults, outputs, experiments,
-                             args.experiment)
+                             args.experiment, push_limits)
     except (InputError, OSError, sqlite3.Error, json.JSONDecodeError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2

@@ -254,3 +254,28 @@ class Study:
         if not self.groups:
             return "(no design axis)"
         return ", ".join(f"{short(g[0])} {fmt(v)}" for g, v in zip(self.groups, design))
+
+
+def load_push_limits(path, experiment=None):
+    """The push_limits rows (`stairlab push-limit`, the push objective of `tune`), oldest first; [] without the table."""
+    con = connect_read_only(path)
+    try:
+        tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if "push_limits" not in tables:
+            return []
+        rows = []
+        for (pid, name, point, overrides, direction, seed, tread, phase, duration, max_ns, tol, survived, fell, probes,
+             survived_run, fell_run) in con.execute(
+                "SELECT id, experiment, point_hash, overrides, direction, noise_seed, push_tread, push_phase,"
+                " push_duration_s, max_impulse_ns, tolerance_ns, survived_ns, fell_ns, probes, survived_run_id,"
+                " fell_run_id FROM push_limits ORDER BY id"):
+            if experiment and name != experiment:
+                continue
+            rows.append({"id": pid, "experiment": name, "point_hash": point, "overrides": overrides or "",
+                         "direction": direction, "noise_seed": seed, "push_tread": tread, "push_phase": phase,
+                         "push_duration_s": duration, "max_impulse_ns": max_ns, "tolerance_ns": tol,
+                         "survived_ns": survived, "fell_ns": fell, "probes": probes,
+                         "survived_run_id": survived_run, "fell_run_id": fell_run})
+        return rows
+    finally:
+        con.close()

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
+#include "runner/config/StairPush.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/HalfSitting.h"
 #include "runner/sim/FallDetector.h"
@@ -50,13 +52,16 @@ struct LoopRig {
         model(loadRobotModel(setup.urdf_path, RobotModelOptions{{}, locked})),
         half_sitting(loadHalfSitting(model, setup.half_sitting_path)),
         plan(makeWalkingPlan(setup.scene, setup.gait)),
+        stair_push(resolveStairPush(setup.plant.stair_push, plan)),
         q0(startConfiguration(model, half_sitting, plan, setup)),
         world_ptr(makeSimWorld(setup.urdf_path, setup.scene, setup.noise, setup.servo, locked, setup.plant)),
         world(*world_ptr),
         controller(model, plan, half_sitting, setup.gait, setup.stabilizer, setup.control_period_s),
         physics_per_control(std::max(1, static_cast<int>(std::lround(setup.control_period_s / world.physicsStep())))) {
     world.reset(q0);
-    world.setPushes(setup.plant.pushes);
+    std::vector<Push> pushes = setup.plant.pushes;
+    if (stair_push) pushes.push_back(*stair_push);
+    world.setPushes(pushes);
     controller.setCalibratedGyroBias(world.calibratedGyroBias(setup.control_period_s));
     controller.reset(q0);
   }
@@ -67,6 +72,7 @@ struct LoopRig {
   const RobotModel model;
   const Eigen::VectorXd half_sitting;
   const FootstepPlan plan;
+  const std::optional<Push> stair_push;  // simulation.plant.push_*, resolved on the plan
   const Configuration q0;
   const std::unique_ptr<SimWorld> world_ptr;
   SimWorld& world;
@@ -83,15 +89,27 @@ void readSensors(const SensorReadings& s, ControllerInput& input) {
   input.right_ankle_wrench = s.right_ankle_wrench;
 }
 
+// Counts the physics steps that apply the gait-placed push (the world applies a push on each step
+// whose start time it covers), for the impulse the run actually received.
+struct PushStepCounter {
+  const std::optional<Push>& push;
+  int steps = 0;
+  void beforeStep(double t_s) {
+    if (push && push->activeAt(t_s)) ++steps;
+  }
+};
+
 // The servos interpolate each new target linearly over the control period (1 kHz servo loop):
 // physics_per_control physics steps from `previous_targets` to `targets`, each one's wall time
 // appended to `physics_ms`. `previous_targets` becomes `targets`; `interpolated` is scratch.
 void driveServos(SimWorld& world, const Eigen::VectorXd& targets, int physics_per_control,
-                 Eigen::VectorXd& previous_targets, Eigen::VectorXd& interpolated, std::vector<double>& physics_ms) {
+                 Eigen::VectorXd& previous_targets, Eigen::VectorXd& interpolated, std::vector<double>& physics_ms,
+                 PushStepCounter* push_steps = nullptr) {
   for (int p = 0; p < physics_per_control; ++p) {
     const double s = static_cast<double>(p + 1) / physics_per_control;
     interpolated = previous_targets + s * (targets - previous_targets);
     world.setJointTargets(interpolated);
+    if (push_steps) push_steps->beforeStep(world.time());
     const auto p0 = Clock::now();
     world.step();
     physics_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
@@ -134,13 +152,15 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   ControllerInput input;
   input.joint_positions_rad = world.sensors().joint_positions_rad;
   Eigen::VectorXd previous_targets = rig.q0.joints_rad, interpolated = rig.q0.joints_rad;
+  PushStepCounter push_steps{rig.stair_push};
 
   for (int k = 0; k < control_steps && fall_reason.empty(); ++k) {
     readSensors(world.sensors(), input);
     const auto t0 = Clock::now();
     const Eigen::VectorXd& targets = controller.step(input);
     const double cycle_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    driveServos(world, targets, rig.physics_per_control, previous_targets, interpolated, metrics.physicsStepTimes());
+    driveServos(world, targets, rig.physics_per_control, previous_targets, interpolated, metrics.physicsStepTimes(),
+                &push_steps);
     metrics.addCycle(cycle_ms, controller.diagnostics());
     if (trace) {
       world.readConfiguration(truth_q);
@@ -151,7 +171,12 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   }
   if (trace) trace->commit();
   const double wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  return metrics.finish(fall_reason, controller.diagnostics(), wall_time_s);
+  ClosedLoopMetrics result = metrics.finish(fall_reason, controller.diagnostics(), wall_time_s);
+  if (rig.stair_push) {
+    result.push_time_s = rig.stair_push->time_s;
+    result.push_impulse_applied_ns = rig.stair_push->force_W().norm() * push_steps.steps * world.physicsStep();
+  }
+  return result;
 }
 
 ClosedLoopSetup closedLoopSetup(const ExperimentConfig& e) {

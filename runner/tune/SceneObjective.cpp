@@ -9,6 +9,7 @@
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
 #include "runner/store/RunQueries.h"
+#include "runner/tune/PushLimit.h"
 
 namespace stairlab {
 namespace {
@@ -76,6 +77,35 @@ int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>
     out.runs.push_back(std::move(s));
   }
   out.evaluation.objective = aggregateValues(setup.spec.objective.aggregate, contributions);
+  return kExitDone;
+}
+
+int evaluatePushLimits(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
+                       int64_t experiment, SceneEvaluation& out) {
+  PushLimitSetup push;
+  push.base = setup.base;
+  push.experiment_path = setup.experiment_path;
+  push.fixed_overrides = evaluationArgs(setup, values);
+  push.spec = setup.spec.objective.push_limit;
+  push.sweep = setup.sweep;
+  std::vector<PushLimitResult> limits;
+  PushLimitCounts counts;
+  const int code = findPushLimits(push, db, experiment, limits, counts);
+  if (code != kExitDone) return code;
+  out = SceneEvaluation{};
+  out.evaluation.values = values;
+  out.evaluation.objective = -smallestLimit(limits);
+  out.evaluation.falls = counts.falls;
+  out.evaluation.runs = counts.runs;
+  for (const PushLimitResult& r : limits) {
+    SceneRun s;
+    s.scene = r.direction + " noise_seed=" + std::to_string(r.noise_seed);
+    s.run_id = r.survived_run_id;
+    s.fell = r.unpushed_fell ? 1 : 0;
+    s.metric = r.survived_ns;
+    s.value = -r.survived_ns;
+    out.runs.push_back(std::move(s));
+  }
   return kExitDone;
 }
 

@@ -47,6 +47,13 @@ RunPlan planEvaluation(const SceneObjectiveSetup& setup, const std::vector<doubl
 int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
                      int64_t experiment, SceneEvaluation& out);
 
+// The push objective (spec.objective.pushLimit()): the point's push limits per direction and noise
+// seed (PushLimit.h), one SceneRun each ("forward noise_seed=0": metric the largest impulse
+// survived, run_id its run, fell 1 when the unpushed run fell), objective minus the smallest.
+// Returns the exit code as evaluateOnScenes does.
+int evaluatePushLimits(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
+                       int64_t experiment, SceneEvaluation& out);
+
 // The aggregate of the runs' values: mean or max.
 double aggregateValues(const std::string& aggregate, const std::vector<double>& values);
 // A run's contribution: the metric, plus fall_penalty after a fall (the penalty alone for a

@@ -12,6 +12,7 @@
 #include "runner/experiment/YamlConfig.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/SweepCommand.h"
+#include "runner/tune/PushLimitCommand.h"
 #include "runner/tune/SceneObjective.h"
 #include "runner/tune/TuneDriver.h"
 #include "runner/store/TuningStore.h"
@@ -85,7 +86,10 @@ void printComparison(const TuneSpec& spec, const std::string& baseline_name, con
                 jsonNumber(best.evaluation.values[i]).c_str());
   std::printf("%-32s %14.6g %14.6g\n", "objective", baseline.evaluation.objective, best.evaluation.objective);
   const std::string& m = spec.objective.metric;
-  std::printf("\n%s per scene (fell: 1 after a fall)\n%-32s %14s %5s %14s %5s\n", m.c_str(), "scene", baseline_name.c_str(),
+  const bool push = spec.objective.pushLimit();
+  std::printf("\n%s per %s\n%-32s %14s %5s %14s %5s\n", m.c_str(),
+              push ? "direction and noise seed (fell: 1 when the unpushed run fell)" : "scene (fell: 1 after a fall)",
+              push ? "push" : "scene", baseline_name.c_str(),
               "fell", "best", "fell");
   for (size_t i = 0; i < baseline.runs.size() && i < best.runs.size(); ++i)
     std::printf("%-32s %14.6g %5d %14.6g %5d\n", baseline.runs[i].scene.c_str(), baseline.runs[i].metric, baseline.runs[i].fell,
@@ -93,6 +97,13 @@ void printComparison(const TuneSpec& spec, const std::string& baseline_name, con
   std::printf("(%s: %s; best: run ids", m.c_str(), baseline_name == "paper" ? "the paper's gains" : "the file's values");
   for (const SceneRun& r : best.runs) std::printf(" %lld", static_cast<long long>(r.run_id));
   std::printf("; `stairlab rerun DB RUN_ID` reproduces one)\n");
+}
+
+// One evaluation: the push limits (push objective) or the runs on the objective's scenes.
+int evaluate(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db, int64_t experiment,
+             SceneEvaluation& out) {
+  return setup.spec.objective.pushLimit() ? evaluatePushLimits(setup, values, db, experiment, out)
+                                          : evaluateOnScenes(setup, values, db, experiment, out);
 }
 
 int tune(const TuneOptions& options) {
@@ -105,8 +116,9 @@ int tune(const TuneOptions& options) {
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
   SceneObjectiveSetup setup;
-  setup.spec = parseTuneSpec(configured, options.experiment_path, {options.algorithm, options.budget});
+  setup.spec = parseTuneSpec(configured, options.experiment_path, {options.algorithm, options.budget, options.objective_metric});
   checkOverrides(options.overrides, setup.spec);
+  if (setup.spec.objective.pushLimit()) checkPushLimitOverrides(options.overrides);
   setup.base = loadExperiment(options.experiment_path);
   setup.base.sweep = YAML::Node();
   setup.base.sweep_text.clear();
@@ -149,7 +161,7 @@ int tune(const TuneOptions& options) {
   int stop_code = kExitDone;
   const TuneObjectiveFunction objective = [&](const std::vector<double>& values, TuneEvaluation& out) {
     SceneEvaluation e;
-    stop_code = evaluateOnScenes(setup, values, db, experiment, e);
+    stop_code = evaluate(setup, values, db, experiment, e);
     if (stop_code != kExitDone) return false;
     out = e.evaluation;
     return true;
@@ -184,9 +196,9 @@ int tune(const TuneOptions& options) {
   if (result.best < 0) return kExitDone;
   // Best point and the file's own values, each on every scene (read back from the database).
   SceneEvaluation best, baseline;
-  if (int code = evaluateOnScenes(setup, result.evaluations[result.best].values, db, experiment, best); code != kExitDone)
+  if (int code = evaluate(setup, result.evaluations[result.best].values, db, experiment, best); code != kExitDone)
     return code;
-  if (int code = evaluateOnScenes(setup, file_values, db, experiment, baseline); code != kExitDone) return code;
+  if (int code = evaluate(setup, file_values, db, experiment, baseline); code != kExitDone) return code;
   printComparison(spec, baselineName(spec, file_values), baseline, best, result.best);
   return kExitDone;
 }

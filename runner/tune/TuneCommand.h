@@ -19,6 +19,7 @@ struct TuneOptions {
   std::string db_path;
   std::optional<int> budget;           // evaluations (>= 1); absent = the spec's (default 40)
   std::string algorithm;               // empty = the spec's (default LN_BOBYQA)
+  std::string objective_metric;        // --objective; empty = tune.objective.metric
   int jobs = 0;                        // runs of one evaluation at once; 0 = the number of cores
   std::string executable;              // the stairlab binary of the runs; empty = this process's
   double run_timeout_s = 0.0;          // as sweep --run-timeout

@@ -36,6 +36,7 @@ TuneSection sectionOf(const TuneSpec& spec) {
   TuneSection section;
   section.objective.metric = spec.objective.metric;
   section.objective.aggregate = spec.objective.aggregate;
+  section.objective.push_limit = spec.objective.push_limit;
   section.fall_penalty = spec.fall_penalty;
   section.algorithm = spec.algorithm;
   section.budget = spec.budget;
@@ -152,8 +153,9 @@ TuneSpec parseTuneSpec(const ExperimentConfig& base, const std::string& source, 
   TuneSection section;
   readYaml(base.tune, section, source, "tune");
   TuneSpec spec;
-  spec.objective.metric = section.objective.metric;
+  spec.objective.metric = command_line.metric.empty() ? section.objective.metric : command_line.metric;
   spec.objective.aggregate = section.objective.aggregate;
+  spec.objective.push_limit = section.objective.push_limit;
   spec.fall_penalty = section.fall_penalty;
   spec.algorithm = command_line.algorithm.empty() ? section.algorithm : command_line.algorithm;
   spec.budget = command_line.budget.value_or(section.budget);
@@ -194,9 +196,20 @@ void checkTuneSpec(const TuneSpec& spec, const std::string& source, const TuneCo
   TuneSection section = sectionOf(spec);
   checkDomains(section, "tune", [&](const std::string&) { return source; });
   const std::vector<std::string> metrics = metricNames();
-  if (std::find(metrics.begin(), metrics.end(), spec.objective.metric) == metrics.end())
-    fail(source, "tune.objective.metric",
-         "expected a numeric run metric that is not a timing (" + joined(metrics) + "), got '" + spec.objective.metric + "'");
+  if (spec.objective.pushLimit()) {
+    checkPushLimitSpec(spec.objective.push_limit, source, "tune.objective.push_limit");
+    if (!spec.objective.scenes.empty())
+      fail(source, "tune.objective.scenes",
+           std::string("expected no scenes with ") + kPushLimitMetric + " (the push's place is simulation.plant.push_*)");
+    for (const TuneVariable& v : spec.variables)
+      if (v.key == "simulation.plant.push_impulse_ns" || v.key == "simulation.plant.push_direction" ||
+          v.key == "simulation.noise_seed")
+        fail(source, "tune.variables." + v.key, "expected a key the push bisection does not set");
+  } else if (std::find(metrics.begin(), metrics.end(), spec.objective.metric) == metrics.end()) {
+    failAt(!command_line.metric.empty(), "--objective", source, "tune.objective.metric",
+           "expected a numeric run metric that is not a timing (" + joined(metrics) + "), or " + kPushLimitMetric + ", got '" +
+               spec.objective.metric + "'");
+  }
   if (spec.algorithm == "LN_BOBYQA" && spec.variables.size() < 2)
     failAt(algorithm_given, "--algorithm", source, "tune.algorithm",
            "expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA needs 2 or more)");
@@ -215,6 +228,8 @@ std::string variablesJson(const std::vector<TuneVariable>& variables) {
 }
 
 std::string describeObjective(const TuneObjective& objective, double fall_penalty) {
+  if (objective.pushLimit())
+    return std::string("-smallest ") + kPushLimitMetric + " over " + describePushLimitSpec(objective.push_limit);
   std::string text = objective.aggregate + " " + objective.metric + " over ";
   if (objective.scenes.empty()) text += "the file's scene";
   for (size_t i = 0; i < objective.scenes.size(); ++i)

@@ -13,10 +13,15 @@
 //       aggregate: mean                # mean | max over the scenes (mean)
 //       scenes:                        # experiment keys -> values, a grid (the file's own scene)
 //         scene.step_height_m: [0.10, 0.14, 0.18, 0.22]   # or "range(...)", "linspace(...)"
+//       push_limit: {directions: [forward, left], noise_seeds: [0], max_impulse_ns: 64, tolerance_ns: 1}
 //     fall_penalty: 1.0                # added to a fallen run's metric, in the metric's unit (1)
 //     algorithm: LN_BOBYQA             # see kTuneAlgorithms (LN_BOBYQA)
 //     budget: 40                       # objective evaluations at most (40)
 //     seed: 0                          # NLopt's seed, for the stochastic algorithms (0)
+// metric: push_impulse_survived_ns (kPushLimitMetric) is no run metric: each evaluation bisects the
+// largest push impulse survived per direction and noise seed of objective.push_limit (PushLimit.h)
+// and the objective is minus the smallest of them (NLopt minimises), so the tuning maximises the
+// worst-case push limit; aggregate, scenes and fall_penalty do not apply to it (no scenes allowed).
 // A run that fell counts as fall_penalty plus its metric (the penalty alone when the metric is not
 // finite). The optimiser works on each variable scaled to [0, 1] (logarithmically with log: true)
 // and starts from the experiment's own values clipped into the bounds; each value it proposes is
@@ -32,6 +37,7 @@
 
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/YamlConfig.h"
+#include "runner/tune/PushLimit.h"
 #include "stabilizer/FieldInfo.h"
 
 namespace stairlab {
@@ -47,20 +53,26 @@ bool isTuneAlgorithm(const std::string& name);
 // experiment key) and `stairlab keys` prints it. `variables` and `objective.scenes` stay open maps
 // (dotted experiment key -> bounds, or -> values), checked entry by entry by parseTuneSpec. These
 // keys are no parameters of a run: they are not in resolved configs or hashes.
+inline constexpr const char* kPushLimitMetric = "push_impulse_survived_ns";
+
 struct TuneObjectiveSection {
   std::string metric = "dcm_error_rms_m";
   std::string aggregate = "mean";
   YamlMap scenes;
+  PushLimitSpec push_limit;
 };
 
 template <class V>
 void visitFields(TuneObjectiveSection& c, V&& v) {
   v("metric", c.metric,
-    FieldInfo{"", anyValue(), "the run metric minimised: a numeric metric of `stairlab outputs` that is no timing"});
+    FieldInfo{"", anyValue(),
+              "the run metric minimised: a numeric metric of `stairlab outputs` that is no timing, or "
+              "push_impulse_survived_ns (maximise the smallest push limit of push_limit)"});
   v("aggregate", c.aggregate, FieldInfo{"", oneOf("mean|max"), "how the metric of the scenes combines"});
   v("scenes", c.scenes,
     FieldInfo{"", anyValue(),
               "scenes of each evaluation: experiment key -> [values] or \"range(...)\", a grid (absent: the file's scene)"});
+  v("push_limit", c.push_limit);
 }
 
 struct TuneSection {
@@ -97,6 +109,9 @@ struct TuneObjective {
   std::string aggregate = "mean";  // mean | max
   // Scene axes in file order: key -> values as override texts (one axis word "k=v1,v2" each).
   std::vector<std::pair<std::string, std::string>> scenes;
+  PushLimitSpec push_limit;  // metric kPushLimitMetric only
+
+  bool pushLimit() const { return metric == kPushLimitMetric; }
 };
 
 struct TuneSpec {
@@ -116,6 +131,7 @@ std::vector<TuneVariable> defaultTuneVariables();
 struct TuneCommandLine {
   std::string algorithm;      // --algorithm; empty: tune.algorithm
   std::optional<int> budget;  // --budget; absent: tune.budget
+  std::string metric;         // --objective; empty: tune.objective.metric
 };
 
 // The spec of `base` (loaded with the command line's overrides) from its `tune:` section, or the

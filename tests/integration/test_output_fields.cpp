@@ -99,7 +99,7 @@ TEST(OutputFields, JsonKeysAreTheFieldLists) {
   EXPECT_EQ(listKeys<ClosedLoopMetrics>(),
             (std::vector<std::string>{"fell", "fall_time_s", "fall_reason", "steps_planned", "steps_completed",
                                       "climb_time_s", "touchdown_force_peak_n", "feet_on_final_contacts",
-                                      "landing_error_max_m", "landing_drift_max_m", "plan_duration_s", "dcm_error_rms_m", "dcm_error_max_m", "zmp_error_rms_m",
+                                      "landing_error_max_m", "landing_drift_max_m", "plan_duration_s", "push_time_s", "push_impulse_applied_ns", "dcm_error_rms_m", "dcm_error_max_m", "zmp_error_rms_m",
                                       "zmp_error_max_m", "zmp_offset_rms_m", "dcm_error_rms_walking_m",
                                       "zmp_error_rms_walking_m", "dcm_error_hf_rms_m", "dcm_error_peak_hz", "com_error_rms_m", "foot_slip_max_m", "base_tilt_max_rad", "max_knee_torque_nm", "peak_mech_power_w",
                                       "qp_failures", "mpc_failures", "ik_failures", "ctrl_cycle_median_ms",

@@ -23,6 +23,7 @@
 #include "runner/common/Json.h"
 #include "runner/config/ClosedLoopMetrics.h"
 #include "runner/report/ReportCommand.h"
+#include "runner/store/PushLimitStore.h"
 #include "runner/store/ResultsDatabase.h"
 
 namespace stairlab {
@@ -335,6 +336,66 @@ TEST(ReportCommand, MarksTheTunedOptimumOfATuningTable) {
   const std::string md = readFile(out + "/report.md");
   EXPECT_NE(md.find("tuned optimum, 0.185 m"), std::string::npos) << md;
   EXPECT_NE(md.find("Tuning 1 (synthetic, LN_BOBYQA"), std::string::npos);
+}
+
+// Push limits (`stairlab push-limit`) are a section of their own: a table per point, one row per
+// direction, a column per noise seed, the smallest limit last; none without the table.
+TEST(ReportCommand, ShowsThePushLimitsOfEachPoint) {
+  TempDir tmp;
+  {
+    SyntheticDatabase db(tmp.file("push.db"));
+    for (const double kp : {3.0, 5.0}) {
+      SyntheticRun r;
+      r.kp = kp;
+      db.add(r);
+    }
+  }
+  {
+    ResultsDatabase db = ResultsDatabase::open(tmp.file("push.db"));
+    PushLimitStore store(db);
+    PushLimitRow row;
+    row.experiment = "synthetic";
+    row.point_hash = "p";
+    row.push_tread = 3;
+    row.push_phase = 0.5;
+    row.push_duration_s = 0.1;
+    row.max_impulse_ns = 32;
+    row.tolerance_ns = 1;
+    const struct {
+      const char* direction;
+      unsigned seed;
+      double survived, fell;
+    } limits[] = {{"forward", 0, 12.5, 13.5}, {"forward", 1, 11, 12}, {"left", 0, 32, INFINITY}, {"left", 1, 0, 0}};
+    for (const auto& l : limits) {
+      row.direction = l.direction;
+      row.noise_seed = l.seed;
+      row.survived_ns = l.survived;
+      row.fell_ns = l.fell;
+      store.record(row);
+    }
+    store.record(row);  // the same key again replaces the row
+  }
+  const std::string out = tmp.file("report");
+  ASSERT_EQ(runReportCommand({tmp.file("push.db"), out}), 0);
+  const std::string md = readFile(out + "/report.md");
+  EXPECT_NE(md.find("## Push limits"), std::string::npos) << md;
+  EXPECT_NE(md.find("| forward | 12.5 (13.5) | 11 (12) | 11 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| left | >= 32 | fell unpushed | 0 |"), std::string::npos) << md;
+  const YAML::Node json = YAML::LoadFile(out + "/report.json");
+  ASSERT_EQ(json["push_limits"].size(), 1u);
+  EXPECT_EQ(json["push_limits"][0]["rows"].size(), 4u);
+  // Without the table, no section.
+  TempDir bare;
+  {
+    SyntheticDatabase db(bare.file("bare.db"));
+    for (const double kp : {3.0, 5.0}) {
+      SyntheticRun r;
+      r.kp = kp;
+      db.add(r);
+    }
+  }
+  ASSERT_EQ(runReportCommand({bare.file("bare.db"), bare.file("report")}), 0);
+  EXPECT_EQ(readFile(bare.file("report") + "/report.md").find("Push limits"), std::string::npos);
 }
 
 TEST(ReportCommand, EmptyDatabaseGivesAReportSayingSo) {
