@@ -45,9 +45,14 @@ struct Batch {
     args.insert(args.end(), words.begin(), words.end());
     RunPlan one = planRuns(setup.base, setup.experiment_path, args);
     std::string label;  // the probe's own words, for the progress line
-    for (const std::string& w : words) label += (label.empty() ? "" : " ") + w.substr(w.rfind('.', w.find('=')) + 1);
+    for (const std::string& w : words) {
+      if (!label.empty()) label.push_back(' ');
+      label.append(w, w.rfind('.', w.find('=')) + 1, std::string::npos);
+    }
     for (PlannedRun& r : one.runs) {
-      r.description = "#" + std::to_string(plan.runs.size()) + " " + label;
+      r.description = std::to_string(plan.runs.size());
+      r.description.insert(0, 1, '#');
+      r.description.append(1, ' ').append(label);
       plan.runs.push_back(std::move(r));
     }
     plan.points = plan.planned = static_cast<int>(plan.runs.size());
