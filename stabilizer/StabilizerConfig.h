@@ -69,6 +69,9 @@ void visitFields(StabilizerConfig& c, V&& v) {
 // The walking pattern: footstep timing, swing-foot shape and CoM height profile.
 struct GaitSection {
   std::string footsteps = "stairs";  // "stairs": from the scene's staircase; "flat": num_flat_steps of step_length_m; "stand": none
+  // "lipm_mpc": the paper's LIPM MPC with the delayed CoM lift (ComHeightPlan); "dcm_vrp": the 3-D
+  // DCM with a VRP Δz = com_height_m above the contacts (VrpDcmPlan), the paper's future work.
+  std::string pattern = "lipm_mpc";
   GaitConfig plan;
   SwingFootConfig swing;
   ComLiftConfig com_lift;
@@ -81,6 +84,10 @@ void visitFields(GaitSection& c, V&& v) {
     FieldInfo{"", oneOf("stairs|flat|stand"),
               "'stairs': on the scene's staircase; 'flat': num_flat_steps of flat_step_length_m; 'stand': no step, both "
               "feet at x = 0 with the ZMP and DCM references at their midpoint for the whole run"});
+  v("pattern", c.pattern,
+    FieldInfo{"", oneOf("lipm_mpc|dcm_vrp"),
+              "walking pattern: 'lipm_mpc', the paper's LIPM MPC with the delayed CoM lift; 'dcm_vrp', the 3-D DCM "
+              "with a virtual repellent point com_height_m above the contacts (CoM height from its dynamics)"});
   visitFields(c.plan, v);
   visitFields(c.swing, v);
   visitFields(c.com_lift, v);

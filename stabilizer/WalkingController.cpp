@@ -52,6 +52,8 @@ WalkingController::WalkingController(const RobotModel& model, const FootstepPlan
         return ik;
       }(), Configuration(model)),
       com_height_(makeComHeightPlan(plan, gait.plan.com_height_m, gait.com_lift)),
+      vrp_pattern_(gait.pattern == "dcm_vrp"),
+      vrp_plan_(vrp_pattern_ ? makeVrpDcmPlan(plan, gait.plan.com_height_m) : VrpDcmPlan{}),
       estimated_contacts_(plan.contacts.size()),
       model_contacts_(plan.contacts.size()),
       landed_(plan.contacts.size(), 0),
@@ -130,6 +132,12 @@ void WalkingController::reset(const Configuration& q) {
   forwardKinematics(model_, q, data);
   preview_.initial = HorizontalComState{};
   preview_.initial.com_W = centerOfMass(data).head<2>();
+  if (vrp_pattern_) {
+    // At rest with the measured CoM horizontally, at the VRP's height (as the LIPM pattern's CoM).
+    const Eigen::Vector3d start(preview_.initial.com_W.x(), preview_.initial.com_W.y(),
+                                vrp_plan_.segments.front().vrp_start_W.z());
+    startVrpDcmPlan(vrp_plan_, start);
+  }
   next_mpc_time_s_ = 0.0;
   diag_ = ControllerDiagnostics{};
 }
@@ -171,6 +179,18 @@ void WalkingController::beginCycle() {
 // Walking pattern: MPC re-solved every sampling period, read open-loop in between.
 void WalkingController::updatePattern() {
   Cycle& c = cycle_;
+  if (vrp_pattern_) {
+    // 3-D DCM (VrpDcmPlan): the ZMP reference is where the planned force line meets the surface
+    // plane of z_ideal, which is the eCMP (the VRP lowered by h); the DCM is c + ċ/ω as observed.
+    const VrpDcmState s = vrpDcmStateAt(vrp_plan_, time_s_);
+    c.com_ref = s.com_W;
+    c.comd_ref = s.comd_W;
+    c.comdd_ref = s.comdd_W;
+    c.surface_z = zmpReferenceAt(time_s_).zmp_W.z();
+    c.zmp_ref = zmpOnPlane(s, c.surface_z);
+    c.dcm_ref = s.dcm_W;
+    return;
+  }
   if (time_s_ >= next_mpc_time_s_ - 1e-9) {
     solvePattern();
     next_mpc_time_s_ += config_.mpc.mpc_sampling_s;

@@ -26,6 +26,7 @@
 #include "stabilizer/StabilizerConfig.h"
 #include "stabilizer/SwingFootTrajectory.h"
 #include "stabilizer/TouchdownDetector.h"
+#include "stabilizer/VrpDcmPlan.h"
 #include "stabilizer/WholeBodyIk.h"
 
 namespace stairlab {
@@ -232,6 +233,9 @@ class WalkingController {
   SwingFootTrajectory swing_;
   int swing_phase_index_ = -1;
   ComHeightPlan com_height_;
+  // gait.pattern dcm_vrp: the 3-D DCM plan replaces the MPC and the CoM height plan (empty otherwise).
+  bool vrp_pattern_ = false;
+  VrpDcmPlan vrp_plan_;
 
   ComAdmittanceState com_admittance_;
   // Touchdown: the single support whose landing is awaited (-1: none), its foot and contact; the

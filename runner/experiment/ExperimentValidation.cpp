@@ -10,6 +10,7 @@
 #include "runner/experiment/HalfSitting.h"
 #include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/Kinematics.h"
+#include "stabilizer/VrpDcmPlan.h"
 #include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
@@ -155,11 +156,21 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
              " N), got " + jsonNumber(c.stabilizer.wrench.min_pressure_n));
 
   // The plan and its CoM height profile build (the rules above are what their builders check).
+  FootstepPlan plan;
   try {
-    const FootstepPlan plan = makeWalkingPlan(scene, g);
+    plan = makeWalkingPlan(scene, g);
     makeComHeightPlan(plan, g.plan.com_height_m, g.com_lift);
   } catch (const std::invalid_argument& e) {
     fail(sources, "gait.footsteps", std::string("cannot build the footstep plan (") + e.what() + ")");
+  }
+
+  // The height-aware pattern plans its DCM over that footstep plan.
+  if (g.pattern == "dcm_vrp") {
+    try {
+      makeVrpDcmPlan(plan, g.plan.com_height_m);
+    } catch (const std::invalid_argument& e) {
+      fail(sources, "gait.pattern", std::string("cannot plan the 3-D DCM over the footsteps (") + e.what() + ")");
+    }
   }
 }
 
