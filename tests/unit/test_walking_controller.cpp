@@ -69,6 +69,40 @@ TEST(WalkingController, StepAllocatesNothingAfterStartUp) {
   }
 }
 
+// gait.pattern dcm_vrp: the same cycle allocates nothing either, and its references are the 3-D DCM
+// plan's (VrpDcmPlan started at the measured CoM): CoM, DCM and the ZMP on the contact plane.
+TEST(WalkingController, VrpDcmPatternStepAllocatesNothingAndFollowsItsPlan) {
+  if (!testing::AllocationScope::supported()) GTEST_SKIP() << "needs glibc";
+  Fixture f;
+  GaitSection gait;
+  gait.pattern = "dcm_vrp";
+  WalkingController controller(f.model, f.plan, f.half_sitting, gait, StabilizerConfig{}, 0.005);
+  controller.reset(f.q0);
+  KinematicsData data(f.model);
+  forwardKinematics(f.model, f.q0, data);
+  VrpDcmPlan plan = makeVrpDcmPlan(f.plan, gait.plan.com_height_m);
+  startVrpDcmPlan(plan, Eigen::Vector3d(centerOfMass(data).x(), centerOfMass(data).y(), gait.plan.com_height_m));
+  ControllerInput in = f.input(f.q0.joints_rad);
+  controller.step(in);
+  testing::AllocationScope scope;
+  double worst = 0.0, zmp_vrp = 0.0;
+  for (int k = 1; k < 600; ++k) {
+    const Eigen::VectorXd& targets = controller.step(in);
+    in.joint_positions_rad = targets;
+    const ControllerDiagnostics& d = controller.diagnostics();
+    const VrpDcmState s = vrpDcmStateAt(plan, d.time_s);
+    worst = std::max({worst, (d.com_ref_W - s.com_W).norm(), (d.dcm_ref_W - s.dcm_W).norm(),
+                      (d.zmp_ref_W - zmpOnPlane(s, d.zmp_ref_W.z())).norm()});
+    // The ZMP on the contact plane is the VRP's horizontal position, up to the VRP's height off
+    // Δz above that plane in the first phase (its VRP follows from the cubic DCM; 1e-5 m here).
+    zmp_vrp = std::max(zmp_vrp, (d.zmp_ref_W.head<2>() - s.vrp_W.head<2>()).norm());
+  }
+  EXPECT_EQ(scope.count(), 0);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(zmp_vrp, 1e-4);
+  EXPECT_EQ(controller.diagnostics().mpc_failures, 0);
+}
+
 TEST(WalkingController, TargetsStayInsideJointLimitsAndAreDeterministic) {
   Fixture f;
   WalkingController a(f.model, f.plan, f.half_sitting, GaitSection{}, StabilizerConfig{}, 0.005);
