@@ -17,6 +17,7 @@
 #include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/Kinematics.h"
 #include "stabilizer/TreadSupport.h"
+#include "stabilizer/VrpDcmPlan.h"
 #include "stabilizer/WalkingPlan.h"
 
 namespace stairlab {
@@ -299,6 +300,15 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
       fail(sources, "simulation.duration_s",
            "expected a run that lasts past the gait-placed push (it ends at " + jsonNumber(start + push.duration_s) +
                " s), got " + jsonNumber(c.simulation.duration_s));
+  }
+
+  // The height-aware pattern plans its DCM over that footstep plan.
+  if (g.pattern == "dcm_vrp") {
+    try {
+      makeVrpDcmPlan(plan, g.plan.com_height_m);
+    } catch (const std::invalid_argument& e) {
+      fail(sources, "gait.pattern", std::string("cannot plan the 3-D DCM over the footsteps (") + e.what() + ")");
+    }
   }
 }
 
