@@ -23,7 +23,7 @@ from findings_common import fmt  # noqa: E402
 
 CLIMB_FILE = "experiments/paper-airbus-staircase.yaml"
 PLANT = "realistic"
-PATTERNS = [("lipm_mpc", "the paper's LIPM MPC, delayed CoM lift"), ("dcm_vrp", "3-D DCM with VRP (height-aware)")]
+PATTERNS = [("lipm_mpc", "the paper's LIPM MPC, delayed CoM lift"), ("dcm_vrp", "3-D DCM with VRP, height-aware")]
 PATTERN_KEY = "gait.pattern"
 SEEDS = [0, 1, 2]
 # 0.18 .. 0.23: the paper's 0.24 m swing apex clears rises below it (validation refuses 0.24 and up).
