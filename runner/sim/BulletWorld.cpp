@@ -267,7 +267,11 @@ void BulletWorld::Impl::addServosAndLimits(const RobotModel& model, const ServoM
   const MotorStepGains realistic_gains = realistic_servo != nullptr ? motorStepGains(*realistic_servo, dt) : MotorStepGains{};
   position_gain = realistic_servo != nullptr ? realistic_gains.kp : ideal_servo.servo_position_gain;
   const double velocity_gain = realistic_servo != nullptr ? realistic_gains.kd : ideal_servo.servo_velocity_gain;
-  if (pd_law) inertia = std::make_unique<JointSpaceInertia>(*body);
+  if (pd_law) {
+    std::vector<int> servo_rows;  // the velocity coordinate of each servo's dof
+    for (int j = 0; j < model.numJoints(); ++j) servo_rows.push_back(6 + body->getLink(joint_link[j]).m_dofOffset);
+    inertia = std::make_unique<JointSpaceInertia>(*body, servo_rows);
+  }
   for (int j = 0; j < model.numJoints(); ++j) {
     const auto& joint = model.joints[j];
     std::unique_ptr<btMultiBodyJointMotor> motor;

@@ -36,8 +36,10 @@ Eigen::Matrix<double, 6, 6> inertiaAboutOrigin(double m, const Eigen::Vector3d& 
 
 }  // namespace
 
-JointSpaceInertia::JointSpaceInertia(const btMultiBody& body)
-    : size_(6 + body.getNumDofs()), num_links_(body.getNumLinks()) {
+JointSpaceInertia::JointSpaceInertia(const btMultiBody& body, const std::vector<int>& rows)
+    : size_(6 + body.getNumDofs()), num_links_(body.getNumLinks()), rows_(rows) {
+  if (rows_.empty())
+    for (int k = 0; k < size_; ++k) rows_.push_back(k);
   parent_dof_.assign(size_, -1);
   dof_body_.assign(size_, 0);
   body_parent_.assign(num_links_ + 1, -1);
@@ -60,6 +62,7 @@ JointSpaceInertia::JointSpaceInertia(const btMultiBody& body)
   motion_.setZero(6, size_);
   mass_.setZero(size_, size_);
   factor_.setZero(size_, size_);
+  factor_inverse_.setZero(size_, size_);
   inverse_.setZero(size_, size_);
 }
 
@@ -118,19 +121,26 @@ void JointSpaceInertia::factorise() {
   }
 }
 
-// M⁻¹ = L⁻¹ L⁻ᵀ, all columns at once, row by row (each row operation one vectorised axpy): first
-// L⁻ᵀ, upper triangular (row i nonzero from column i on), then L⁻¹ applied to it.
+// The asked rows of M⁻¹ = L⁻¹ L⁻ᵀ. L⁻¹ first, entry by entry along each coordinate's path to the
+// root (L L⁻¹ = I: L⁻¹_ij = −Σ L_im L⁻¹_mj / L_ii over m from i's parent up to j), then row k of
+// M⁻¹ = Σ over j on k's path of L⁻¹_kj times column j of L⁻¹ (nonzero from row j on).
 void JointSpaceInertia::invert() {
-  inverse_.setIdentity();
-  for (int i = size_ - 1; i >= 0; --i) {
-    const int tail = size_ - i;
-    inverse_.row(i).tail(tail) /= factor_(i, i);
-    for (int j = parent_dof_[i]; j != -1; j = parent_dof_[j])
-      inverse_.row(j).tail(tail) -= factor_(i, j) * inverse_.row(i).tail(tail);
-  }
   for (int i = 0; i < size_; ++i) {
-    for (int j = parent_dof_[i]; j != -1; j = parent_dof_[j]) inverse_.row(i) -= factor_(i, j) * inverse_.row(j);
-    inverse_.row(i) /= factor_(i, i);
+    const double d = factor_(i, i);
+    factor_inverse_(i, i) = 1.0 / d;
+    for (int j = parent_dof_[i]; j != -1; j = parent_dof_[j]) {
+      double sum = 0.0;
+      for (int m = parent_dof_[i];; m = parent_dof_[m]) {
+        sum += factor_(i, m) * factor_inverse_(m, j);
+        if (m == j) break;
+      }
+      factor_inverse_(i, j) = -sum / d;
+    }
+  }
+  for (const int k : rows_) {
+    inverse_.row(k).setZero();
+    for (int j = k; j != -1; j = parent_dof_[j])
+      inverse_.row(k).tail(size_ - j) += factor_inverse_(k, j) * factor_inverse_.col(j).tail(size_ - j).transpose();
   }
 }
 
