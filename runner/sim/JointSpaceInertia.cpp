@@ -1,5 +1,7 @@
 #include "runner/sim/JointSpaceInertia.h"
 
+#include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -157,6 +159,7 @@ void JointSpaceInertia::solveInPlace(double* x) const {
 }
 
 void JointSpaceInertia::unitResponse(int index, double* x) const {
+  assert(std::find(rows_.begin(), rows_.end(), index) != rows_.end() && "a row the constructor was not given");
   for (int i = 0; i < size_; ++i) x[i] = inverse_(index, i);
 }
 
