@@ -20,6 +20,7 @@
 #include "runner/common/OutputFile.h"
 #include "runner/common/Sha256.h"
 #include "runner/common/StorageError.h"
+#include "runner/experiment/BoundedYaml.h"
 #include "runner/experiment/ResolvedConfig.h"
 #include "runner/experiment/YamlConfig.h"
 #include "runner/plot/PlotCommand.h"
@@ -77,7 +78,7 @@ std::vector<std::string> provenanceChanges(const StoredRun& run) {
   if (run.git_commit != now.git_commit) lines.push_back("commit: " + shortHash(run.git_commit) + " -> " + shortHash(now.git_commit));
   if (run.binary_sha256 != now.binary_sha256)
     lines.push_back("binary sha256: " + shortHash(run.binary_sha256) + " -> " + shortHash(now.binary_sha256));
-  const YAML::Node assets = YAML::Load(run.assets_json);
+  const YAML::Node assets = loadBoundedYaml(run.assets_json, "assets_json");
   for (const auto& item : assets) {
     const std::string key = item.first.as<std::string>();
     const std::string path = item.second["path"] ? item.second["path"].Scalar() : "";
@@ -112,7 +113,7 @@ int rerun(const RerunOptions& o) {
   // The config as it ran, with the model files' hashes as they are now (a changed file is a
   // provenance change reported, not a refusal).
   const std::string config_json = rootedConfigJson(run.config_json);
-  const YAML::Node config = YAML::Load(config_json);
+  const YAML::Node config = loadBoundedYaml(config_json, source + ": config_json");
   std::vector<std::pair<std::string, std::string>> model;
   for (const char* key : {"robot.urdf", "robot.half_sitting"}) {
     const std::string path = config[key] ? config[key].Scalar() : "";
@@ -207,6 +208,8 @@ int runRerunCommand(const RerunOptions& options) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitStorageFailed;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s\n", e.what());

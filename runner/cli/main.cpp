@@ -92,6 +92,8 @@ int runCommandLine(int argc, char** argv) {
   } catch (const StorageError& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitStorageFailed;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitBadInput;

@@ -281,6 +281,8 @@ int runSlurmCommand(const SlurmOptions& options) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "stairlab: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stairlab: slurm: %s\n", e.what());
     return kExitStorageFailed;

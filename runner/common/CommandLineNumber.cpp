@@ -1,5 +1,8 @@
 #include "runner/common/CommandLineNumber.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -27,6 +30,15 @@ void requireWallClockSeconds(const char* option, double value, const char* note)
   throw CommandLineError(std::string("command line: option '") + option +
                          "': expected a positive finite number of seconds, at most " + printedValue(kMaxWallClock_s) +
                          " (a week)" + note + ", got " + printedValue(value));
+}
+
+void requireJobCount(const char* option, int jobs) {
+  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  const long most = kJobsPerCore * cores;
+  if (jobs >= 0 && jobs <= most) return;
+  throw CommandLineError(std::string("command line: option '") + option + "': expected a count in [0, " +
+                         std::to_string(most) + "] (0: one per core; at most " + std::to_string(kJobsPerCore) +
+                         " per core, " + std::to_string(cores) + " cores here), got " + std::to_string(jobs));
 }
 
 }  // namespace stairlab

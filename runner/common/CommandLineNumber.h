@@ -25,4 +25,9 @@ void requireInRange(const char* option, double value, const Domain& domain, cons
 // " (0: the default)" where the caller lets 0 through.
 void requireWallClockSeconds(const char* option, double value, const char* note = "");
 
+// Parallel runs (--jobs of sweep and tune): 0 for one per core, else at most kJobsPerCore per
+// core (each run is a process with its own simulation: more only thrash the machine).
+inline constexpr int kJobsPerCore = 4;
+void requireJobCount(const char* option, int jobs);
+
 }  // namespace stairlab

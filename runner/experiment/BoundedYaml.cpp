@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <filesystem>
 #include <unordered_map>
 #include <vector>
 
@@ -132,8 +132,7 @@ std::string bytesText(size_t bytes) {
 
 YAML::Node loadBoundedYaml(const std::string& text, const std::string& where, const YamlBounds& bounds) {
   if (text.size() > bounds.max_bytes)
-    throw YamlConfigError(where + ": " + std::to_string(text.size()) + " bytes of YAML (expected at most " +
-                          bytesText(bounds.max_bytes) + ")");
+    throw YamlConfigError(where + ": more than " + bytesText(bounds.max_bytes) + " of YAML (expected at most that)");
   {
     std::istringstream stream(text);
     YAML::Parser parser(stream);
@@ -161,7 +160,8 @@ std::string readBoundedYamlFile(const std::string& path, const YamlBounds& bound
     bytes.append(chunk, static_cast<size_t>(in.gcount()));
   }
   if (in.bad()) throw YamlConfigError(path + ": cannot read file (expected a YAML file)");
-  if (bytes.size() > bounds.max_bytes) throw YamlConfigError(path + ": file of more than " + bytesText(bounds.max_bytes) + " (" + limit + ")");
+  if (bytes.size() > bounds.max_bytes)
+    throw YamlConfigError(path + ": file of more than " + bytesText(bounds.max_bytes) + " (expected a YAML file of at most that)");
   return bytes;
 }
 

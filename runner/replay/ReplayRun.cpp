@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <new>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "runner/experiment/BoundedYaml.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/HalfSitting.h"
 
@@ -26,6 +29,8 @@ ExperimentConfig experimentOfRun(const YAML::Node& params, const std::string& pa
     if (index < 0) continue;  // a key of another version: replay needs only robot and scene
     try {
       setParameter(config, index, key, item.second.as<std::string>());
+    } catch (const std::bad_alloc&) {
+      throw;
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ": params key '" + key + "': " + e.what());
     }
@@ -73,12 +78,12 @@ ReplayRun loadReplayRun(const std::string& trace_path, const std::string& run_js
   ReplayRun run;
   run.trace = readTraceTable(trace_path);
   run.run_json_path = run_json_path;
-  YAML::Node doc;
-  try {
-    doc = YAML::LoadFile(run_json_path);
-  } catch (const YAML::BadFile&) {
+  if (!std::ifstream(run_json_path))
     throw std::runtime_error(run_json_path + ": cannot open the run's JSON (write it with `stairlab run --out FILE`, "
                              "or give it with --run FILE)");
+  YAML::Node doc;
+  try {
+    doc = loadBoundedYaml(readBoundedYamlFile(run_json_path), run_json_path);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(run_json_path + ": not JSON (" + e.msg + ")");
   }

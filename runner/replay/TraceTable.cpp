@@ -23,6 +23,23 @@ std::vector<std::string> splitLine(const std::string& line) {
   return fields;
 }
 
+// The longest line a trace may have: a row of every column is a few kB. A file without line ends
+// (a copy of /dev/zero, or /dev/zero itself) is refused at this length, not read whole.
+constexpr size_t kMaxLineBytes = size_t{1} << 20;
+
+// std::getline with a bound: false at the end of the file with nothing read.
+bool readLine(std::istream& in, std::string& line, const std::string& path, int line_number) {
+  line.clear();
+  for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+    if (c == '\n') return true;
+    line.push_back(static_cast<char>(c));
+    if (line.size() > kMaxLineBytes)
+      throw std::runtime_error(path + ": line " + std::to_string(line_number) + ": longer than " +
+                               std::to_string(kMaxLineBytes) + " bytes (expected a trace CSV of `stairlab run --trace`)");
+  }
+  return !line.empty();
+}
+
 }  // namespace
 
 int TraceTable::columnIndex(const std::string& name) const {
@@ -45,7 +62,7 @@ TraceTable readTraceTable(const std::string& path) {
   TraceTable t;
   t.source = path;
   std::string line;
-  if (!std::getline(in, line) || line.empty())
+  if (!readLine(in, line, path, 1) || line.empty())
     throw std::runtime_error(path + ": empty file, expected a trace CSV of `stairlab run --trace`");
   if (line.back() == '\r') line.pop_back();
   t.format = traceFormatOf(line);
@@ -54,7 +71,7 @@ TraceTable readTraceTable(const std::string& path) {
                              " (a trace of a newer stairlab?)");
   int line_number = 1;  // of `line`
   if (t.format > 1) {
-    if (!std::getline(in, line) || line.empty())
+    if (!readLine(in, line, path, 2) || line.empty())
       throw std::runtime_error(path + ": no header after the format line, expected a trace CSV of `stairlab run --trace`");
     if (line.back() == '\r') line.pop_back();
     line_number = 2;
@@ -65,7 +82,7 @@ TraceTable readTraceTable(const std::string& path) {
   if (phase < 0 || t.columnIndex("time_s") < 0)
     throw std::runtime_error(path + ": not a trace of `stairlab run --trace` (no time_s and phase columns)");
   t.values.assign(t.columns.size(), {});
-  for (int row = line_number; std::getline(in, line); ++row) {
+  for (int row = line_number; readLine(in, line, path, row + 1); ++row) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     const std::vector<std::string> fields = splitLine(line);

@@ -141,6 +141,8 @@ int runCompareCommand(const CompareOptions& o) {
     for (size_t i = 0; i < lines.size() && static_cast<int>(i) < o.max_lines; ++i) std::printf("%s\n", lines[i].c_str());
     if (static_cast<int>(lines.size()) > o.max_lines) std::printf("... and %zu more differences\n", lines.size() - o.max_lines);
     return kExitDone;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s\n", e.what());

@@ -105,6 +105,8 @@ int runMergeCommand(const MergeOptions& options) {
   } catch (const StorageError& e) {
     std::fprintf(stderr, "stairlab: merge: storage failed: %s\n", e.what());
     return kExitStorageFailed;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stairlab: merge: %s\n", e.what());
     return kExitBadInput;

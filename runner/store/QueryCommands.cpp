@@ -99,6 +99,7 @@ std::string formatJson(const QueryResult& result) {
 }
 
 int fail(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e) != nullptr) return exitOutOfMemory();
   std::cerr << "stairlab: " << e.what() << "\n";
   const auto* db_error = dynamic_cast<const ResultsDatabaseError*>(&e);
   const bool storage = dynamic_cast<const StorageError*>(&e) != nullptr || (db_error && db_error->storageFailed());
@@ -217,6 +218,26 @@ std::string formatQueryResult(const QueryResult& result, const std::string& form
   throw std::invalid_argument("query format: " + format + " (expected table, csv or json)");
 }
 
+namespace {
+
+const std::string kResultsWhere = "SELECT * FROM results";
+
+// A --where condition SQLite refused, quoting what the user typed: SQLite points at the closing
+// parenthesis stairlab adds when the condition is incomplete ("fell =").
+ResultsDatabaseError whereError(const ResultsDatabaseError& e, const std::string& db_path, const std::string& where_expr) {
+  if (e.sqlOffset() < 0) return e;
+  const int start = static_cast<int>(kResultsWhere.size() + std::string(" WHERE (").size());
+  const int at = e.sqlOffset() - start;
+  const std::string reason = at >= 0 && at < static_cast<int>(where_expr.size())
+                                 ? e.sqlMessage() + " (at '" + where_expr.substr(static_cast<size_t>(at)) + "')"
+                                 : std::string("incomplete condition (a syntax error at its end)");
+  return ResultsDatabaseError(db_path + ": option '--where' '" + where_expr + "': " + reason +
+                                  ": expected an SQL condition on the results view's columns, e.g. \"fell = 0 AND kp > 5\"",
+                              e.sqliteCode(), e.sqlMessage(), e.sqlOffset());
+}
+
+}  // namespace
+
 int runQueryCommand(const std::string& db_path, const std::string& sql, const std::string& format, double timeout_s) {
   try {
     requireWallClockSeconds("--timeout", timeout_s);
@@ -239,8 +260,13 @@ int runExportCommand(const std::string& db_path, const std::string& csv_path, co
     // The condition may read the results view only (the authorizer refuses anything else), so
     // text that closes the parenthesis and appends a UNION can at most select results rows.
     const std::string sql =
-        "SELECT * FROM results" + (where_expr.empty() ? std::string() : " WHERE (" + where_expr + "\n)") + " ORDER BY run_id";
-    const QueryResult result = db.query(sql, QueryScope::kResultsView, timeout_s);
+        kResultsWhere + (where_expr.empty() ? std::string() : " WHERE (" + where_expr + "\n)") + " ORDER BY run_id";
+    QueryResult result;
+    try {
+      result = db.query(sql, QueryScope::kResultsView, timeout_s);
+    } catch (const ResultsDatabaseError& e) {
+      throw whereError(e, db_path, where_expr);
+    }
     writeOutputFile(csv_path, formatCsv(result));
     std::fprintf(printoutStream({csv_path}), "%s: %zu runs, %zu columns\n", outputName(csv_path).c_str(), result.rows.size(),
                  result.columns.size());

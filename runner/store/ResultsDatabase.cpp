@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -998,6 +1000,25 @@ extern "C" int authorizeQuery(void* data, int action, const char* a, const char*
   }
 }
 
+// True when `text` holds no further statement: only white space, semicolons and SQL comments
+// ("-- to the end of the line", "/* ... */", an unclosed one running to the end, as SQLite reads it).
+bool onlySeparators(const char* text) {
+  for (const char* c = text; *c;) {
+    if (std::isspace(static_cast<unsigned char>(*c)) || *c == ';') {
+      ++c;
+    } else if (c[0] == '-' && c[1] == '-') {
+      while (*c && *c != '\n') ++c;
+    } else if (c[0] == '/' && c[1] == '*') {
+      const char* end = std::strstr(c + 2, "*/");
+      if (!end) return true;
+      c = end + 2;
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
 struct Deadline {
   std::chrono::steady_clock::time_point at;
 };
@@ -1018,14 +1039,15 @@ QueryResult ResultsDatabase::query(const std::string& sql, QueryScope scope, dou
   std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> stmt(raw, sqlite3_finalize);
   const char* scope_name = scope == QueryScope::kResultsView ? "a condition on the results view" : "a read-only query";
   if (!guard.refused.empty()) throw ResultsDatabaseError(path_ + ": not allowed in " + scope_name + ": " + guard.refused);
-  if (prepared != SQLITE_OK) throw ResultsDatabaseError(path_ + ": " + sqlite3_errmsg(db_), sqlite3_extended_errcode(db_));
+  if (prepared != SQLITE_OK)
+    throw ResultsDatabaseError(path_ + ": " + sqlite3_errmsg(db_), sqlite3_extended_errcode(db_), sqlite3_errmsg(db_),
+                               sqlite3_error_offset(db_));
   if (scope != QueryScope::kInternal && raw && !sqlite3_stmt_readonly(raw))
     throw ResultsDatabaseError(path_ + ": not allowed in " + scope_name + ": a statement that writes (" +
                                sql.substr(0, sql.find_first_of(" \t\n")) + ")");
-  for (const char* c = tail; c && *c; ++c)
-    if (!std::isspace(static_cast<unsigned char>(*c)) && *c != ';')
-      throw ResultsDatabaseError(path_ + ": one SQL statement expected, found more after '" +
-                                 std::string(sql.c_str(), tail) + "'");
+  if (tail && !onlySeparators(tail))
+    throw ResultsDatabaseError(path_ + ": one SQL statement expected, found more after '" +
+                               std::string(sql.c_str(), tail) + "'");
   if (!stmt) throw ResultsDatabaseError(path_ + ": empty SQL statement");
   QueryResult result;
   const int n = sqlite3_column_count(raw);

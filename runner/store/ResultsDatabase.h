@@ -78,6 +78,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runner/common/Sha256.h"
@@ -153,11 +154,18 @@ class ResultsDatabaseError : public std::runtime_error {
  public:
   explicit ResultsDatabaseError(const std::string& message, int sqlite_code = 0)
       : std::runtime_error(message), sqlite_code_(sqlite_code) {}
+  // An SQL text SQLite refused: its own message and the byte of the text it points at (-1: none).
+  ResultsDatabaseError(const std::string& message, int sqlite_code, std::string sql_message, int sql_offset)
+      : std::runtime_error(message), sqlite_code_(sqlite_code), sql_message_(std::move(sql_message)), sql_offset_(sql_offset) {}
   int sqliteCode() const { return sqlite_code_; }
   bool storageFailed() const;
+  const std::string& sqlMessage() const { return sql_message_; }
+  int sqlOffset() const { return sql_offset_; }
 
  private:
   int sqlite_code_;
+  std::string sql_message_;
+  int sql_offset_ = -1;
 };
 
 // Which statements `query` accepts. kInternal: any (the commands' own SQL). kReadOnly: reads of

@@ -409,7 +409,7 @@ class SweepExecution {
 
 void checkOptions(const SweepOptions& options) {
   if (options.experiment_path.empty()) throw std::invalid_argument("sweep: expected an experiment file");
-  if (options.jobs < 0) throw std::invalid_argument("sweep: --jobs " + std::to_string(options.jobs) + ": expected a count >= 0");
+  requireJobCount("--jobs", options.jobs);
   checkRunTimeout(options.run_timeout_s);
   if (!options.dry_run && options.db_path.empty()) throw std::invalid_argument("sweep: --db: expected a results database path");
 }
@@ -511,6 +511,8 @@ int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s%s\n", e.storageFailed() ? "storage failed: " : "", e.what());
     return e.storageFailed() ? kExitStorageFailed : kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     summary.wall_s = secondsSince(t0);
     std::fflush(stdout);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
 #include "runner/experiment/ResolvedConfig.h"
@@ -20,6 +21,8 @@ namespace stairlab {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr size_t kMaxTuneRuns = 1000000;  // runs of a tuning in all, as a sweep's
 
 std::string lastComponent(const std::string& key) {
   const size_t dot = key.rfind('.');
@@ -99,7 +102,7 @@ int tune(const TuneOptions& options) {
   const auto t0 = Clock::now();
   if (options.experiment_path.empty()) throw std::invalid_argument("tune: expected an experiment file");
   if (options.db_path.empty()) throw std::invalid_argument("command line: --db: expected a results database path");
-  if (options.jobs < 0) throw std::invalid_argument("command line: --jobs: expected a count >= 0");
+  requireJobCount("--jobs", options.jobs);
   checkRunTimeout(options.run_timeout_s);
 
   // Everything is validated before the database is opened.
@@ -120,8 +123,15 @@ int tune(const TuneOptions& options) {
   const std::vector<double> file_values = fileValues(configured, spec);
   std::vector<double> start;
   for (size_t i = 0; i < spec.variables.size(); ++i) start.push_back(tuneValue(spec.variables[i], file_values[i]));
-  planEvaluation(setup, start);
+  const size_t scene_runs = planEvaluation(setup, start).runs.size();
   planEvaluation(setup, file_values);
+  // Every evaluation runs every scene: the budget, the best point and the file's values re-read.
+  if (static_cast<double>(scene_runs) * (spec.budget + 2) > static_cast<double>(kMaxTuneRuns))
+    throw std::invalid_argument((options.budget ? std::string("command line: option '--budget'")
+                                                : options.experiment_path + ": key 'tune.budget'") +
+                                ": expected at most " +
+                                std::to_string(kMaxTuneRuns) + " runs in all, got " + std::to_string(spec.budget) +
+                                " evaluations x " + std::to_string(scene_runs) + " scenes");
   const std::string executable = sweepExecutable(setup.sweep);
 
   ResultsDatabase::checkBeforeWriting(options.db_path);  // a stairlab database, intact, or none yet
@@ -200,6 +210,8 @@ int runTuneCommand(const TuneOptions& options) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s%s\n", e.storageFailed() ? "storage failed: " : "", e.what());
     return e.storageFailed() ? kExitStorageFailed : kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "stairlab: %s\n", e.what());

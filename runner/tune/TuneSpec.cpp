@@ -134,6 +134,9 @@ std::string sceneValues(const std::string& key, const YAML::Node& node, const st
   if (node.IsScalar()) return node.Scalar();
   if (!node.IsSequence() || node.size() == 0)
     fail(source, where, "expected a list of values or \"range(a, b, step)\", got " + yaml_detail::describeNode(node));
+  if (node.size() > kMaxConfigListItems)
+    fail(source, where, "expected a list of at most " + std::to_string(kMaxConfigListItems) + " values, got " +
+                            std::to_string(node.size()));
   std::string text;
   for (const auto& item : node) {
     if (!item.IsScalar()) fail(source, where, "expected a list of values, got a list holding " + yaml_detail::describeNode(item));

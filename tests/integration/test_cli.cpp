@@ -143,6 +143,87 @@ TEST(Cli, UnwritableResultIsStorageFailure) {
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
 }
 
+// Hostile experiment files are bad input, refused before anything runs or is written, by every
+// command that reads one: an alias bomb (9^9 nodes; before, minutes at 100 % CPU), a second document.
+TEST(Cli, HostileYamlIsRefusedBeforeAnythingRuns) {
+  const fs::path dir = scratchDir();
+  std::string bomb = "name: bomb\nx0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int i = 1; i <= 9; ++i) {
+    bomb += "x" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  const std::string bomb_path = (dir / "bomb.yaml").string(), two_path = (dir / "two.yaml").string();
+  std::ofstream(bomb_path) << bomb;
+  std::ofstream(two_path) << "name: one\n---\nname: two\n";
+  const std::string db = (dir / "out.db").string();
+  const std::string nodes = "stairlab: " + bomb_path + ": more than 200000 YAML nodes, aliases expanded (expected at most 200000) at line 7";
+  const std::string second = "stairlab: " + two_path + ": a second YAML document (expected one document; '---' starts another) at line 2";
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"run", bomb_path}, nodes},
+      {{"sweep", bomb_path, "--db", db}, nodes},
+      {{"sweep", bomb_path, "--dry-run"}, nodes},
+      {{"tune", bomb_path, "--db", db}, nodes},
+      {{"slurm", bomb_path, "--db", db, "--tasks", "2"}, nodes},
+      {{"stand", "--scene", bomb_path}, nodes},
+      {{"run", two_path}, second},
+      {{"sweep", two_path, "--dry-run"}, second},
+  };
+  for (const Case& c : cases) {
+    std::string words;
+    for (const auto& a : c.args) words += " " + a;
+    const Result r = runStairlab(c.args, dir);
+    EXPECT_EQ(r.status, kExitBadInput) << "stairlab" << words;
+    EXPECT_EQ(r.err, c.message + "\n") << "stairlab" << words;
+  }
+  EXPECT_FALSE(fs::exists(db)) << "nothing written";
+}
+
+// Memory that runs out is a resource failure (3) in one line, never bad input (2): a 150 000-value
+// list (within the YAML bounds; yaml-cpp needs ~150 MB for it) under a 100 MB address-space limit.
+TEST(Cli, OutOfMemoryIsExitThree) {
+  const fs::path dir = scratchDir();
+  std::string list = "1";
+  for (int i = 1; i < 150000; ++i) list += ", 1";
+  const std::string wide = (dir / "wide.yaml").string();
+  std::ofstream(wide) << "name: wide\nsweep:\n  parameters:\n    stabilizer.dcm.kp: [" << list << "]\n";
+  const auto limited = [&](const std::vector<std::string>& args) {
+    std::string command = "ulimit -v 100000 && cd '" + std::string(STAIRLAB_SOURCE_DIR) + "' && '" + stairlabBinary() + "'";
+    for (const auto& a : args) command += " '" + a + "'";
+    command += " >'" + (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
+    const int status = std::system(command.c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir / "stdout"), readText(dir / "stderr")};
+  };
+  const Result small = limited({"keys", "gait.com"});
+  if (small.status != kExitDone) GTEST_SKIP() << "stairlab does not start under ulimit -v 100000 here: " << small.err;
+  const Result r = limited({"sweep", wide, "--dry-run"});
+  EXPECT_EQ(r.status, kExitStorageFailed) << r.err;
+  EXPECT_EQ(r.err, "stairlab: out of memory (std::bad_alloc)\n");
+  const Result unlimited = runStairlab({"sweep", wide, "--dry-run"}, dir);
+  EXPECT_EQ(unlimited.status, kExitBadInput) << "without the limit, the list's length is the error";
+  EXPECT_EQ(unlimited.err, "stairlab: " + wide + ": sweep parameter 'stabilizer.dcm.kp': expected at most 100000 values, got 150000\n");
+}
+
+// --jobs starts that many simulations at once: at most 4 per core, refused before anything runs.
+TEST(Cli, JobsAreBoundedByTheCores) {
+  const fs::path dir = scratchDir();
+  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  const std::string db = (dir / "out.db").string();
+  for (const std::string& jobs : {std::string("-1"), std::to_string(4 * cores + 1), std::string("100000000")})
+    for (const std::vector<std::string>& args : {std::vector<std::string>{"sweep", kFlat, "--db", db, "--jobs", jobs},
+                                                 std::vector<std::string>{"tune", kFlat, "--db", db, "--jobs", jobs}}) {
+      const Result r = runStairlab(args, dir);
+      EXPECT_EQ(r.status, kExitBadInput) << args[0] << " --jobs " << jobs;
+      EXPECT_EQ(r.err, "stairlab: command line: option '--jobs': expected a count in [0, " + std::to_string(4 * cores) +
+                           "] (0: one per core; at most 4 per core, " + std::to_string(cores) + " cores here), got " + jobs + "\n");
+    }
+  EXPECT_FALSE(fs::exists(db));
+}
+
 std::vector<std::string> metricKeys() {
   std::vector<std::string> keys;
   ClosedLoopMetrics m;

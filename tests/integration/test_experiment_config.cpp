@@ -537,6 +537,20 @@ TEST(ExperimentConfig, ACoMHeightTheRobotCannotStandAtIsRefused) {
   EXPECT_EQ(loadError(kAirbus, {"gait.com_height_m=0.5"}).rfind("command line: key 'gait.com_height_m': expected", 0), 0u);
 }
 
+// HRP-4's URDF with the knee's limits swapped is the URDF's error, naming the joint and the file
+// (it was reported as a half-sitting angle outside [2.176, 0.0122]).
+TEST(ExperimentConfig, SwappedJointLimitsAreTheUrdfsError) {
+  std::ifstream in(kRoot + "/assets/hrp4/hrp4.urdf");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string limits = R"(lower="0.0122173045555556" upper="2.17642554011111")";
+  ASSERT_NE(text.find(limits), std::string::npos);
+  text.replace(text.find(limits), limits.size(), R"(lower="2.17642554011111" upper="0.0122173045555556")");
+  const std::string urdf = writeFile(scratchDir(), "swapped.urdf", text);
+  EXPECT_EQ(loadError(kFlat, {"robot.urdf=" + urdf}),
+            "command line: key 'robot.urdf': expected a robot model (" + urdf +
+                ": joint 'R_KNEE_P': <limit> lower 2.17643 > upper 0.0122173 rad (expected lower <= upper))");
+}
+
 TEST(ExperimentConfig, ASceneFileIsNotAnExperiment) {
   const std::string scene = kRoot + "/assets/scenes/airbus-staircase.yaml";
   EXPECT_EQ(loadError(scene), scene + ": not an experiment file: top-level key 'num_steps' is not a section "

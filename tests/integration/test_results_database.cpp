@@ -686,6 +686,48 @@ TEST(QueryCommands, SqlErrorsAndWritesAreOneLineErrorsWithExitCode2) {
   EXPECT_EQ(raw.scalar("SELECT COUNT(*) FROM runs"), "2");
 }
 
+// A comment after the statement is no second statement; a statement after a comment still is.
+TEST(QueryCommands, TrailingCommentsAreAccepted) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  int code = -1;
+  for (const char* sql : {"SELECT COUNT(*) AS n FROM runs; -- how many", "SELECT COUNT(*) AS n FROM runs -- how many",
+                          "SELECT COUNT(*) AS n FROM runs; /* how many */ ;", "SELECT COUNT(*) AS n FROM runs; /* unclosed",
+                          "SELECT COUNT(*) AS n FROM runs;\n-- one\n-- two\n"}) {
+    EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "csv"); }, code), "n\n2\n") << sql;
+    EXPECT_EQ(code, 0) << sql;
+  }
+  for (const char* sql : {"SELECT 1; -- one\nSELECT 2", "SELECT 1; /* one */ SELECT 2"}) {
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(captured([&] { return runQueryCommand(path, sql, "csv"); }, code), "") << sql;
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(code, 2) << sql;
+    EXPECT_NE(err.find("one SQL statement expected, found more after 'SELECT 1;'"), std::string::npos) << err;
+  }
+}
+
+// A --where SQLite refuses is quoted as typed: the closing parenthesis stairlab adds is never cited.
+TEST(QueryCommands, ExportWhereErrorsQuoteTheCondition) {
+  TempDir dir;
+  const std::string path = knownDatabase(dir);
+  const std::string csv = dir.file("out.csv");
+  const std::string form = ": expected an SQL condition on the results view's columns, e.g. \"fell = 0 AND kp > 5\"\n";
+  for (const auto& [where, reason] : std::vector<std::pair<std::string, std::string>>{
+           {"fell =", "incomplete condition (a syntax error at its end)"},
+           {"kp > 5 AND", "incomplete condition (a syntax error at its end)"},
+           {"(fell = 0", "incomplete condition (a syntax error at its end)"},
+           {"fell = = 0", "near \"=\": syntax error (at '= 0')"},
+           {"nope > 1", "no such column: nope (at 'nope > 1')"}}) {
+    testing::internal::CaptureStderr();
+    int code = -1;
+    captured([&] { return runExportCommand(path, csv, where); }, code);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(code, 2) << where;
+    EXPECT_EQ(err, "stairlab: " + path + ": option '--where' '" + where + "': " + reason + form);
+    EXPECT_FALSE(fs::exists(csv)) << where;
+  }
+}
+
 TEST(QueryCommands, ExportWritesTheWhereSelectionAtomically) {
   TempDir dir;
   const std::string path = knownDatabase(dir);

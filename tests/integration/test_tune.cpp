@@ -224,6 +224,34 @@ TEST_F(TuneTest, CommandLineAlgorithmAndBudgetAreTheValuesChecked) {
   EXPECT_FALSE(fs::exists(db));
 }
 
+// A tuning's scenes and runs are bounded before anything runs: a scene list of at most 1000
+// values, and at most 10^6 runs in all (every evaluation runs every scene).
+TEST_F(TuneTest, ScenesAndRunsAreBounded) {
+  std::string heights = "[0.1";
+  for (int i = 1; i <= 1000; ++i) heights += ", 0.1";
+  const std::string f = path("e.yaml");
+  EXPECT_EQ(specError("tune: {objective: {scenes: {scene.step_height_m: " + heights + "]}}}\n"),
+            f + ": key 'tune.objective.scenes.scene.step_height_m': expected a list of at most 1000 values, got 1001");
+  TuneOptions o;
+  o.experiment_path = write("many.yaml", "name: many\ntune: {objective: {scenes: {scene.step_height_m: "
+                                         "\"linspace(0.1, 0.2, 11)\"}}, budget: 100000}\n");
+  o.db_path = path("never.db");
+  o.executable = stairlabBinary();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runTuneCommand(o), 2);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "stairlab: " + o.experiment_path + ": key 'tune.budget': expected at most 1000000 runs in all, got 100000 "
+                                               "evaluations x 11 scenes\n");
+  o.budget = 90909;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runTuneCommand(o), 2);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "stairlab: command line: option '--budget': expected at most 1000000 runs in all, got 90909 evaluations x 11 "
+            "scenes\n")
+      << "90909 + 2 evaluations of 11 scenes are 1000021 runs";
+  EXPECT_FALSE(fs::exists(path("never.db")));
+}
+
 std::string bytesOf(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
