@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -48,10 +49,14 @@ void checkNames(ExperimentConfig& c, const KeySources& sources) {
       if (info.domain.kind == Domain::Kind::FrameName && !facts.frame_z0_W.count(value))
         fail(sources, key, "expected a frame (link) of " + c.robot.urdf + ", got '" + value + "'");
     } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-      if (info.domain.kind == Domain::Kind::JointNames)
-        for (const auto& joint : value)
+      if (info.domain.kind == Domain::Kind::JointNames) {
+        std::set<std::string> seen;
+        for (const auto& joint : value) {
           if (!facts.joints.count(joint))
             fail(sources, key, "expected joints of " + c.robot.urdf + ", got '" + joint + "'");
+          if (!seen.insert(joint).second) fail(sources, key, "expected each joint once, got '" + joint + "' twice");
+        }
+      }
     }
   });
   try {

@@ -299,6 +299,8 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
        "command line: key 'stabilizer.ik.ik_left_foot_frame': expected a frame (link) of " + urdf + ", got 'l_sol'"},
       {{"robot.locked_joints=[NECK_Y, NECK_Q]"},
        "command line: key 'robot.locked_joints': expected joints of " + urdf + ", got 'NECK_Q'"},
+      {{"robot.locked_joints=[NECK_Y, NECK_P, NECK_Y]"},
+       "command line: key 'robot.locked_joints': expected each joint once, got 'NECK_Y' twice"},
       // Physical sense: the rise the swing must clear (named by the more specific source), the
       // CoM height the legs reach, the timing of a swing, the physics step, the foot pressure.
       {{"scene.step_height_m=0.3"},
