@@ -21,9 +21,9 @@ Command registerQueryCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   query->add_option("db", o->db, "results database")->required();
   query->add_option("sql", o->sql, "SQL, e.g. \"SELECT kp, step_height_m, dcm_error_rms_m FROM results WHERE fell = 0\"")->required();
-  auto* csv_flag = query->add_flag("--csv", o->csv, "print CSV");
-  query->add_flag("--json", o->json, "print JSON")->excludes(csv_flag);
-  query->add_option("--timeout", o->timeout_s, "stop the query after this many seconds")->capture_default_str();
+  auto* csv_flag = query->add_flag("--csv", o->csv, "print CSV, each row as it is stepped");
+  query->add_flag("--json", o->json, "print JSON, each row as it is stepped")->excludes(csv_flag);
+  query->add_option("--timeout", o->timeout_s, "stop the query, the writing of its rows included, after this many seconds")->capture_default_str();
   return {query, [o] { return runQueryCommand(o->db, o->sql, o->csv ? "csv" : o->json ? "json" : "table", o->timeout_s); }};
 }
 
@@ -37,7 +37,7 @@ Command registerExportCommand(CLI::App& app) {
   export_cmd->add_option("db", o->db, "results database")->required();
   export_cmd->add_option("--csv", o->csv, "output CSV file")->required();
   export_cmd->add_option("--where", o->where, "SQL condition on the results view, e.g. \"fell = 0 AND kp > 3\"");
-  export_cmd->add_option("--timeout", o->timeout_s, "stop the export's query after this many seconds")->capture_default_str();
+  export_cmd->add_option("--timeout", o->timeout_s, "stop the export (its query and the writing of its rows) after this many seconds")->capture_default_str();
   return {export_cmd, [o] { return runExportCommand(o->db, o->csv, o->where, o->timeout_s); }};
 }
 

@@ -96,8 +96,8 @@ class PointResolver {
 // read back as its child will), keeping nothing per point. forEachRun() expands again and hands
 // each point of the shard, resolved and hashed, to on_run as it comes; on_run returns false to
 // stop. A point whose config an earlier point of this expansion has is not handed on but counted
-// (duplicates()): 16 bytes of each config hash are kept for that (~40 MB per 10^6 points), the
-// configs themselves never. Resume needs nothing more: the database is asked per claimed point.
+// (duplicates()): 16 bytes of each config hash are kept for that (one hash-set entry per point),
+// the configs themselves never. Resume needs nothing more: the database is asked per claimed point.
 class RunStream {
  public:
   RunStream(std::string experiment_path, std::vector<std::string> args, Shard shard);

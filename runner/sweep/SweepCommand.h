@@ -2,8 +2,9 @@
 // --resolved -` child process (at most `jobs` at once) fed the config the parent resolved, and
 // records them in a results database. The parent is the database's only writer; a run is claimed
 // before it starts, so a killed or interrupted sweep resumes where it stopped when started again
-// with the same arguments. Three seams: RunPlan (plan the runs), ChildPool (the children),
-// SweepProgress and the summary here.
+// with the same arguments. Three seams: RunPlan (plan the runs; a sweep streams them, RunStream,
+// so its memory does not grow with the number of points), ChildPool (the children), SweepProgress
+// and the summary here.
 #pragma once
 
 #include <cstdint>
