@@ -396,6 +396,7 @@ bool ResultsDatabaseError::storageFailed() const {
     case SQLITE_READONLY:
     case SQLITE_CANTOPEN:
     case SQLITE_NOLFS:
+    case SQLITE_NOMEM:  // out of memory: the machine's limit, as a full disk is
       return true;
     default:
       return false;

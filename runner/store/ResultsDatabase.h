@@ -151,7 +151,7 @@ struct QueryResult {
 
 // Thrown for a database that cannot be opened or used (wrong file, wrong version, SQL error);
 // what() is one line naming the file. storageFailed(): the file system refused (full, I/O error,
-// read-only), as opposed to bad input.
+// read-only) or memory ran out, as opposed to bad input.
 class ResultsDatabaseError : public std::runtime_error {
  public:
   explicit ResultsDatabaseError(const std::string& message, int sqlite_code = 0)

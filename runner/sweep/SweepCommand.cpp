@@ -573,7 +573,7 @@ int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
     // Out of memory is the machine's limit, not bad input (the runs in flight are marked interrupted).
     summary.wall_s = secondsSince(t0);
     std::fflush(stdout);
-    std::fprintf(stderr, "stairlab: sweep: out of memory (std::bad_alloc); finished runs are kept\n");
+    std::fprintf(stderr, "stairlab: sweep: out of memory (std::bad_alloc)\n");
     return kExitStorageFailed;
   } catch (const std::exception& e) {
     summary.wall_s = secondsSince(t0);

@@ -298,6 +298,25 @@ TEST(OutputCli, DevStdoutIsWrittenThroughTheDescriptor) {
   EXPECT_EQ(r.out.rfind("{\n  \"status\": \"done\"", 0), 0u);
 }
 
+// Memory running out is the machine's limit (exit 3, one line), not bad input: an aligned table of
+// 100 MB (under its 128 MiB cap) with the address space limited to 60 MB.
+TEST(OutputCli, OutOfMemoryIsExitThreeNotBadInput) {
+  requireBinary();
+  const fs::path dir = scratchDir();
+  const std::string db = oneRunDatabase(dir);
+  const std::string sql =
+      "WITH RECURSIVE c(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM c LIMIT 100) SELECT printf('%.*c', 1000000, 'x') AS t FROM c";
+  const fs::path err = dir / "oom-stderr";
+  const std::string command = "ulimit -v 60000 && '" + stairlabBinary() + "' query '" + db + "' \"" + sql + "\" >/dev/null 2>'" +
+                              err.string() + "'";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), kExitStorageFailed);
+  const std::string text = readText(err);
+  EXPECT_NE(text.find("out of memory"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+}
+
 // A printout that cannot be written is a storage failure, never exit 0.
 TEST(OutputCli, LostStdoutIsAStorageFailure) {
   requireBinary();
