@@ -98,6 +98,7 @@ class PointResolver {
 // stop. A point whose config an earlier point of this expansion has is not handed on but counted
 // (duplicates()): 16 bytes of each config hash are kept for that (one hash-set entry per point),
 // the configs themselves never. Resume needs nothing more: the database is asked per claimed point.
+// Call validate() and then forEachRun() once each.
 class RunStream {
  public:
   RunStream(std::string experiment_path, std::vector<std::string> args, Shard shard);

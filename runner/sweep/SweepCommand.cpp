@@ -230,7 +230,6 @@ class SweepExecution {
   int run(Clock::time_point t0, const std::function<void()>& feed) {
     try {
       feed();
-      fed_all_ = true;
       loop();
     } catch (const ResultsDatabaseError& e) {
       if (!e.storageFailed()) {
@@ -258,6 +257,7 @@ class SweepExecution {
     while (true) {
       checkStopSignal();
       if (stopping()) return false;
+      recheckWaiting();
       if (inFlight() < jobs_) break;
       pollChildren(100);
     }
@@ -294,7 +294,7 @@ class SweepExecution {
   void loop() {
     while (true) {
       checkStopSignal();
-      if (!explained_wait_ && !waiting_.empty()) {
+      if (!explained_wait_ && !stopping() && !waiting_.empty()) {
         explained_wait_ = true;
         timed([&] { explainOtherHostsWait(db_, experiment_, db_.provenance().host); });
       }
@@ -304,10 +304,11 @@ class SweepExecution {
     }
   }
 
-  // Points of another sweep: done or failed there, or run here once that sweep is gone.
+  // Points of another sweep: done or failed there, or run here once that sweep is gone. Looked
+  // at while points are still being offered too, so that two sweeps of one file, each passing
+  // the points the other runs, hold only those the other runs now, not all it ever ran.
   void recheckWaiting() {
-    if (stopping() || !fed_all_ || waiting_.empty() || inFlight() >= jobs_ || Clock::now() - last_recheck_ < kRecheckPeriod)
-      return;
+    if (stopping() || waiting_.empty() || inFlight() >= jobs_ || Clock::now() - last_recheck_ < kRecheckPeriod) return;
     last_recheck_ = Clock::now();
     for (size_t n = waiting_.size(); n > 0 && inFlight() < jobs_; --n) {
       PlannedRun run = std::move(waiting_.front());
@@ -435,7 +436,6 @@ class SweepExecution {
   std::map<size_t, InFlight> in_flight_;  // child tag -> its run, for the children in flight
   size_t next_tag_ = 0;
   int offered_ = 0;                       // points handed to offer() and claimed (or skipped)
-  bool fed_all_ = false;                  // every point has been offered
   std::deque<PlannedRun> waiting_;        // points another live sweep is running
   bool explained_wait_ = false;           // the other hosts' hold has been reported
   Clock::time_point last_recheck_ = Clock::now();
