@@ -15,6 +15,10 @@ inline constexpr double kDefaultQueryTimeoutS = 60.0;
 // The largest text or blob value `query` and `export` print; a longer one stops the command with
 // a line naming its column (exit 2). A value built inside the query is held to 4 times this.
 inline constexpr size_t kMaxQueryValueBytes = size_t{16} << 20;
+// SQLite's memory during `query` and `export` (sqlite3_hard_heap_limit64): past it SQLite's
+// allocations fail, and the command exits 3, out of memory. A row printed holds at most 4 times
+// kMaxQueryValueBytes of text and blobs (exit 2 beyond).
+inline constexpr size_t kMaxQuerySqliteHeapBytes = size_t{512} << 20;
 // The largest aligned table `query` prints (its rows are held to size the columns); larger: exit
 // 2 with a line suggesting --csv or --json, which stream and have no such limit.
 inline constexpr size_t kMaxQueryTableBytes = size_t{128} << 20;
@@ -29,8 +33,8 @@ std::string formatQueryResult(const QueryResult& result, const std::string& form
 // Each command prints its output on stdout and returns the exit code: 0, or 2 with one line
 // "stairlab: ..." on stderr (bad database, SQL error with SQLite's message, refused statement, a
 // time limit that is no positive finite number of seconds up to a week, the time limit reached, a
-// value or table over the limits above), 3 when the file system or the CSV's write failed or
-// memory ran out. The database is opened read-only (immutable on a read-only file system).
+// value, row or table over the limits above), 3 when the file system or the CSV's write failed
+// or memory ran out (SQLite's heap limit above included). The database is opened read-only (immutable on a read-only file system).
 // `query` runs one read-only statement (no ATTACH, VACUUM INTO, PRAGMA writes); `export --where` is
 // a condition over the results view, which is all it may read. Both stop after timeout_s seconds
 // of stepping and writing. `query --csv`/`--json` and `export` write each row as it is stepped

@@ -1083,6 +1083,7 @@ void ResultsDatabase::forEachRow(const std::string& sql, QueryScope scope, const
   if (deadline) sqlite3_progress_handler(db_, 10000, pastDeadline, const_cast<QueryDeadline*>(deadline));
   std::vector<QueryCell> row;
   for (int64_t row_number = 1;; ++row_number) {
+    size_t row_bytes = 0;  // of its text and blob values
     const int rc = sqlite3_step(raw);
     if (rc == SQLITE_DONE) break;
     if (rc == SQLITE_INTERRUPT && deadline) deadline->fail();
@@ -1106,13 +1107,18 @@ void ResultsDatabase::forEachRow(const std::string& sql, QueryScope scope, const
           break;
         default: {
           cell.type = sqlite3_column_type(raw, i) == SQLITE_BLOB ? QueryCell::Type::kBlob : QueryCell::Type::kText;
-          // The size first: a zeroblob(1e9) is not materialised to be refused.
-          const size_t bytes = static_cast<size_t>(cell.type == QueryCell::Type::kBlob ? sqlite3_column_bytes(raw, i)
-                                                                                         : (sqlite3_column_text(raw, i), sqlite3_column_bytes(raw, i)));
+          // The size first: a zeroblob(1e9) is not materialised to be refused. (For text, the
+          // bytes are those of its UTF-8 form once sqlite3_column_text has made it.)
+          if (cell.type == QueryCell::Type::kText) sqlite3_column_text(raw, i);
+          const auto bytes = static_cast<size_t>(sqlite3_column_bytes(raw, i));
           if (limits.max_value_bytes > 0 && bytes > limits.max_value_bytes)
             throw ResultsDatabaseError(path_ + ": column '" + columns[static_cast<size_t>(i)] + "' of row " +
                                        std::to_string(row_number) + " holds " + std::to_string(bytes) + " bytes, more than the " +
                                        byteSize(limits.max_value_bytes) + " a query prints (select substr() or length() of it)");
+          row_bytes += bytes;
+          if (limits.max_value_bytes > 0 && row_bytes > built_limit)
+            throw ResultsDatabaseError(path_ + ": row " + std::to_string(row_number) + " holds more than " +
+                                       byteSize(built_limit) + " of text and blobs, the most a query prints in one row");
           const void* data = cell.type == QueryCell::Type::kBlob ? sqlite3_column_blob(raw, i)
                                                                  : static_cast<const void*>(sqlite3_column_text(raw, i));
           if (data) cell.text.assign(static_cast<const char*>(data), bytes);

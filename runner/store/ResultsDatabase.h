@@ -186,8 +186,9 @@ class QueryDeadline {
   std::chrono::steady_clock::time_point at_;
 };
 
-// What forEachRow lets one statement take. A value the statement builds inside SQLite is held to
-// kLengthFactor times max_value_bytes (SQLite's length limit, SQLITE_LIMIT_LENGTH, for the call).
+// What forEachRow lets one statement take. With max_value_bytes > 0, a row's text and blob values
+// together and a value the statement builds inside SQLite (SQLite's length limit,
+// SQLITE_LIMIT_LENGTH, for the call) are held to kLengthFactor times max_value_bytes.
 struct QueryLimits {
   const QueryDeadline* deadline = nullptr;  // checked by SQLite's progress handler and between rows
   size_t max_value_bytes = 0;               // > 0: a longer text or blob value is refused, naming its column
@@ -276,8 +277,9 @@ class ResultsDatabase {
   // result kept: on_columns once with the column names, on_row per row (it may move the cells out;
   // they are refilled for the next row). The deadline is checked by SQLite every 10000 virtual
   // machine steps and after each on_row; a text or blob over max_value_bytes is refused before it
-  // is read ("PATH: column 'C' of row N holds B bytes, more than the M MiB ..."), and a value built
-  // over kLengthFactor times that is refused by SQLite ("PATH: the query builds a value over ...").
+  // is read ("PATH: column 'C' of row N holds B bytes, more than the M MiB ..."), so is a row whose
+  // values hold more than kLengthFactor times that ("PATH: row N holds more than ..."), and a value
+  // built over that is refused by SQLite ("PATH: the query builds a value over ...").
   void forEachRow(const std::string& sql, QueryScope scope, const QueryLimits& limits,
                   const std::function<void(const std::vector<std::string>& columns)>& on_columns,
                   const std::function<void(std::vector<QueryCell>& row)>& on_row);

@@ -1013,13 +1013,25 @@ TEST(QueryCommands, AValueOverTheCapIsAOneLineErrorNamingItsColumn) {
                   "16 MiB)\n");
     EXPECT_EQ(code, 2);
   }
-  // Up to the cap a value prints whole.
+  // A row holds at most 64 MiB of text and blobs: five values of 15 MB each are refused.
   int code = -1;
+  testing::internal::CaptureStderr();
+  captured([&] {
+    return runQueryCommand(path, "SELECT zeroblob(15000000) AS a, zeroblob(15000000) AS b, zeroblob(15000000) AS c,"
+                                 " zeroblob(15000000) AS d, zeroblob(15000000) AS e", "csv");
+  }, code);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "stairlab: " + path + ": row 1 holds more than 64 MiB of text and blobs, the most a query prints in one row\n");
+  EXPECT_EQ(code, 2);
+  // SQLite's heap is limited during the command only (512 MiB), the caller's limit restored.
+  const sqlite3_int64 heap_limit = sqlite3_hard_heap_limit64(-1);
+  // Up to the cap a value prints whole.
   EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT length(CAST(zeroblob(16777216) AS BLOB)) AS n", "csv"); }, code),
             "n\n16777216\n");
   EXPECT_EQ(captured([&] { return runQueryCommand(path, "SELECT zeroblob(16777216) AS b", "csv"); }, code).size(),
             2u + 16777216u + 1u);
   EXPECT_EQ(code, 0);
+  EXPECT_EQ(sqlite3_hard_heap_limit64(-1), heap_limit);
 }
 
 // The aligned table holds its rows to size the columns, up to 128 MiB (one wide value pads every
