@@ -78,6 +78,10 @@ double largestSwingRise(const StairGeometry& stairs, const GaitConfig& gait) {
   return max_rises * stairs.step_height_m;
 }
 
+double stairSwingHeight(const StairGeometry& stairs, const GaitConfig& gait) {
+  return largestSwingRise(stairs, gait) + kSwingClearance_m;
+}
+
 FootstepPlan makePlan(std::vector<Contact> contacts, const GaitConfig& gait) {
   if (contacts.size() < 2) {
     throw std::invalid_argument("makePlan: number of contacts = " + std::to_string(contacts.size()));
@@ -140,7 +144,8 @@ FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait) 
   contacts.push_back(flatContact(x0, footY(gait, lead), 0.0, lead, 0));
   contacts.push_back(flatContact(x0, footY(gait, trail), 0.0, trail, 0));
   for (int k = 1; k <= stairs.num_steps; ++k) {
-    const double x = k * stairs.step_length_m + shift;
+    // The landing keeps its centre: it is as deep as the robot needs.
+    const double x = k * stairs.step_length_m + shift - (k < stairs.num_steps ? gait.tread_setback_m : 0.0);
     const double z = treadHeight(stairs, k);
     if (one_per_tread) {
       const Foot foot = (k % 2 == 1) ? lead : trail;
@@ -153,7 +158,7 @@ FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait) 
   if (one_per_tread) {
     const Foot foot = otherFoot(contacts.back().foot);
     const int k = stairs.num_steps;
-    contacts.push_back(flatContact(k * stairs.step_length_m + shift, footY(gait, foot),
+    contacts.push_back(flatContact(k * stairs.step_length_m + shift - (k < stairs.num_steps ? gait.tread_setback_m : 0.0), footY(gait, foot),
                                    treadHeight(stairs, k), foot, k));
   }
   return makePlan(std::move(contacts), gait);

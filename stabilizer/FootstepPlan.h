@@ -29,6 +29,10 @@ struct GaitConfig {
   double com_height_m = 0.78;             // LIPM height h above the support surface
   double foot_spacing_m = 0.18;           // lateral distance between the two sole centres
   StairMode stair_mode = StairMode::kBothFeetPerTread;
+  // Stair plans: footsteps on the treads this far behind the tread centre, so that the stance
+  // shank, bent forward as the weight comes onto a high step, stays off the next nosing (the heel
+  // overhangs the tread's edge by setback - (run - sole length) / 2). 0: the centre (the paper).
+  double tread_setback_m = 0.0;
   double step_length_m = 0.2;             // flat plans: x distance between successive footsteps
   int num_flat_steps = 10;                // flat plans: number of steps (swings), project choice
   // Foot that swings first. Right, as in the paper's code (its takeoff pitch is given for the
@@ -46,6 +50,8 @@ void visitFields(GaitConfig& c, V&& v) {
   v("com_height_m", c.com_height_m, FieldInfo{"m", positive(2.0), "LIPM height h of the CoM above the support surface"});
   v("foot_spacing_m", c.foot_spacing_m, FieldInfo{"m", positive(1.0), "lateral distance between the two sole centres"});
   v("stair_mode", c.stair_mode, FieldInfo{"", anyValue(), "stair plan: both feet on each tread, or one foot per tread"});
+  v("tread_setback_m", c.tread_setback_m,
+    FieldInfo{"m", interval(0.0, 0.1), "stair plans: footsteps this far behind the tread centre (the heel may overhang the edge)"});
   // `scene.step_length_m` is the stair run.
   v("flat_step_length_m", c.step_length_m, FieldInfo{"m", interval(-1.0, 1.0), "flat plans: x distance between successive footsteps"});
   v("num_flat_steps", c.num_flat_steps, FieldInfo{"1", interval(2, 1000), "flat plans: number of steps (swings)"});
@@ -90,6 +96,11 @@ double treadHeight(const StairGeometry& stairs, int tread);
 double surfaceHeightAt(const StairGeometry& stairs, double x_m);
 // Largest rise a swing foot climbs [m]: one rise, or two in mode (iii) (one foot per tread).
 double largestSwingRise(const StairGeometry& stairs, const GaitConfig& gait);
+// The paper's swing clearance: its 0.24 m apex over its 0.185 m rise [m].
+constexpr double kSwingClearance_m = 0.055;
+// Swing apex a staircase asks for when the user gives none [m]: largestSwingRise +
+// kSwingClearance_m (0.24 m on the paper's staircase, 0.425 m with one foot per tread).
+double stairSwingHeight(const StairGeometry& stairs, const GaitConfig& gait);
 
 // contacts[0] and contacts[1] are the initial contacts: contacts[0] is the foot that swings first.
 // Step i = 1..numSteps() swings that foot from contacts[i - 1] to contacts[i + 1] while standing

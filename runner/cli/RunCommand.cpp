@@ -40,6 +40,7 @@ int commandRun(const RunOptions& o) {
   requireOneStdout("--out", o.out_path, "--trace", o.trace_path);
   const ExperimentConfig experiment =
       o.resolved.empty() ? loadExperiment(o.experiment_path, o.overrides) : loadResolvedConfigFile(o.resolved);
+  for (const std::string& line : experiment.derived) std::fprintf(stderr, "stairlab: %s\n", line.c_str());
   ClosedLoopSetup setup = closedLoopSetup(experiment);
   setup.trace_path = o.trace_path;
   const ClosedLoopMetrics m = runClosedLoop(setup);

@@ -123,11 +123,14 @@ std::vector<Override> parseOverrides(const std::vector<std::string>& arguments) 
 // Which file (or the command line) set each key, for messages after reading.
 class Origins : public KeySources {
  public:
-  Origins(std::string experiment, std::string scene_file, YAML::Node inline_scene, std::set<std::string> command_line)
+  Origins(std::string experiment, std::string scene_file, YAML::Node inline_scene, std::set<std::string> command_line,
+          YAML::Node experiment_doc = {}, YAML::Node scene_doc = {})
       : experiment_(std::move(experiment)),
         scene_file_(std::move(scene_file)),
         inline_scene_(std::move(inline_scene)),
-        command_line_(std::move(command_line)) {}
+        command_line_(std::move(command_line)),
+        experiment_doc_(std::move(experiment_doc)),
+        scene_doc_(std::move(scene_doc)) {}
 
   std::string of(const std::string& key) const override {
     switch (rank(key)) {
@@ -145,11 +148,29 @@ class Origins : public KeySources {
     return 2;
   }
 
+  // Set on the command line, in the experiment file (dotted keys are its map path) or, for scene
+  // keys, inline or in the scene file.
+  bool userSet(const std::string& key) const override {
+    if (command_line_.count(key)) return true;
+    if (key.rfind("scene.", 0) == 0) return has(inline_scene_, key.substr(6)) || has(scene_doc_, key.substr(6));
+    return has(experiment_doc_, key);
+  }
+
  private:
+  static bool has(const YAML::Node& root, const std::string& dotted) {
+    if (!root || !root.IsMap()) return false;
+    const size_t dot = dotted.find('.');
+    const YAML::Node child = root[dotted.substr(0, dot)];
+    if (!child) return false;
+    return dot == std::string::npos || has(child, dotted.substr(dot + 1));
+  }
+
   std::string experiment_;
   std::string scene_file_;
   YAML::Node inline_scene_;
   std::set<std::string> command_line_;
+  YAML::Node experiment_doc_;
+  YAML::Node scene_doc_;
 };
 
 std::string resolvePath(const std::string& path, const fs::path& base) {
@@ -269,6 +290,7 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
   // Scene: file, then inline keys, then command-line keys.
   const fs::path experiment_dir = fs::absolute(fs::path(path)).parent_path();
   std::string scene_file;
+  YAML::Node scene_doc;
   fs::path scene_base = experiment_dir;
   std::string scene_key_source = path;
   YAML::Node inline_scene;
@@ -300,7 +322,8 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
     if (!fs::is_regular_file(config.scene_file))
       throw YamlConfigError(scene_key_source + ": key 'scene.file': cannot open '" + config.scene_file +
                             "' (expected a YAML file of scene keys)");
-    readYaml(loadYamlFile(config.scene_file, "scene"), config.scene, config.scene_file, "scene");
+    scene_doc = loadYamlFile(config.scene_file, "scene");
+    readYaml(scene_doc, config.scene, config.scene_file, "scene");
   }
   readYaml(inline_scene, config.scene, path, "scene");
 
@@ -328,7 +351,8 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
                                                             {"robot.half_sitting", &config.robot.half_sitting}})
     *field = resolvePath(*field, command_line_keys.count(key) ? fs::current_path() : experiment_dir);
 
-  validateExperiment(config, Origins(path, config.scene_file, inline_scene, command_line_keys));
+  const Origins origins(path, config.scene_file, inline_scene, command_line_keys, doc, scene_doc);
+  validateExperiment(config, origins);
   return config;
 }
 

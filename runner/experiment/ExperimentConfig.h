@@ -79,6 +79,9 @@ struct ExperimentConfig {
   YAML::Node sweep;        // the `sweep:` section as written (null when absent)
   std::string sweep_text;  // the same, emitted as YAML text (empty when absent)
   YAML::Node tune;         // the `tune:` section as written (null when absent)
+  // What loadExperiment derived from the scene (SceneDerivation.h), one line each; the values are
+  // in the leaves.
+  std::vector<std::string> derived;
 };
 
 // The sections whose leaves are parameters (name, scene_file and sweep are not).

@@ -8,6 +8,7 @@
 
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/HalfSitting.h"
+#include "runner/experiment/SceneDerivation.h"
 #include "stabilizer/ComHeightPlan.h"
 #include "stabilizer/Kinematics.h"
 #include "stabilizer/WalkingPlan.h"
@@ -89,18 +90,12 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
   if (stairs && scene.num_steps < 1)
     fail(sources, "gait.footsteps", "expected 'flat' or 'stand' on a scene without stairs (scene.num_steps = 0), got stairs");
 
-  // The swing apex clears the largest rise of a swing (two rises per swing with one foot per tread):
-  // name the rise when it was set more specifically than the apex, else the apex.
+  // The swing apex clears the largest rise of a swing (two rises per swing with one foot per tread).
+  // An apex set less specifically than the rise was derived from it (deriveFromScene): what is
+  // left to refuse is an apex set as specifically as the rise, named.
   if (stairs) {
     const double rise = largestSwingRise(scene, g.plan);
     if (!(g.plan.swing_height_m > rise)) {
-      const bool two = rise != scene.step_height_m;
-      if (sources.rank("scene.step_height_m") > sources.rank("gait.swing_height_m"))
-        fail(sources, "scene.step_height_m",
-             std::string("expected a rise the swing clears: below ") + (two ? "half of " : "") +
-                 "gait.swing_height_m = " + metres(g.plan.swing_height_m) +
-                 (two ? " (one_foot_per_tread climbs two rises per swing)" : " (the swing apex)") + ", got " +
-                 jsonNumber(scene.step_height_m));
       fail(sources, "gait.swing_height_m",
            "expected a swing apex above the largest rise of a swing (" + metres(rise) + "), got " +
                jsonNumber(g.plan.swing_height_m));
@@ -165,6 +160,7 @@ void checkRules(const ExperimentConfig& c, const KeySources& sources) {
 
 void validateExperiment(ExperimentConfig& c, const KeySources& sources) {
   checkDomains(c, "", [&](const std::string& key) { return sources.of(key); });
+  c.derived = deriveFromScene(c, sources);
   checkNames(c, sources);
   checkRules(c, sources);
 }

@@ -22,6 +22,9 @@ class KeySources {
   virtual ~KeySources() = default;
   virtual std::string of(const std::string& key) const = 0;
   virtual int rank(const std::string& key) const = 0;  // higher: more specific
+  // Whether a file or the command line set the key (false: its default). Sources that cannot
+  // tell say true, so that nothing is derived over a value a user may have written.
+  virtual bool userSet(const std::string&) const { return true; }
 };
 
 // Every key from one source (e.g. "command line").
@@ -49,7 +52,8 @@ struct ModelFacts {
 // YamlConfigError naming `source` and robot.urdf when the file cannot be read as a model.
 const ModelFacts& modelFacts(const std::string& urdf_path, const std::string& source);
 
-// Domains of every leaf, then names, then rules. Throws YamlConfigError
+// Domains of every leaf, then what the gait derives from the scene (deriveFromScene, its lines in
+// config.derived), then names, then rules. Throws YamlConfigError
 // "SOURCE: key 'a.b': expected ..., got ...".
 void validateExperiment(ExperimentConfig& config, const KeySources& sources);
 

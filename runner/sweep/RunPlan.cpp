@@ -75,6 +75,7 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
   std::map<std::string, std::shared_ptr<const std::vector<std::pair<std::string, std::string>>>> model_by_files;
   std::set<std::string> hashes;
   // Each run's resolved config comes from the expansion itself: no experiment is loaded per point.
+  std::set<std::string> derived_lines;
   const auto add_run = [&](const SweepPoint& point, const ExperimentConfig& config) {
     ++plan.points;
     if (progress_s > 0.0 && (plan.points & 1023) == 0 && Clock::now() >= next_report) {
@@ -110,6 +111,9 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
       assets = std::make_shared<const RunAssets>(RunAssets{(*hashes_of_model)[0].second, json + "}"});
       model = std::move(hashes_of_model);
     }
+    // What the gait derived from the scene, each distinct line once (SceneDerivation.h).
+    for (const std::string& line : config.derived)
+      if (derived_lines.insert(line).second) std::fprintf(stderr, "stairlab: %s\n", line.c_str());
     run.config_json = resolvedConfigJson(config);
     run.config_hash = ResultsDatabase::runHash(stripSourceDir(run.config_json), *model);
     // Points resolving to the same config (e.g. a swept value equal to a fixed one) are one run.

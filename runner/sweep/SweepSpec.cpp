@@ -16,6 +16,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "runner/experiment/SceneDerivation.h"
 #include "runner/experiment/ExperimentValidation.h"
 #include "runner/experiment/FieldDomains.h"
 
@@ -604,6 +605,8 @@ class Expander {
       for (const auto& key : a.keys) {
         setters.indices.push_back(parameterIndex(key));
         if (setters.indices.back() < 0) full_load_per_point_ = true, leaves = false;
+        // What the gait derives from the scene is derived per point, as its load would.
+        if (derivationInput(key)) full_load_per_point_ = true;
       }
       std::vector<std::string> values = a.values;
       if (a.sampled) values = {jsonNumber(a.low), jsonNumber(a.high)};

@@ -144,6 +144,33 @@ TEST(ClosedLoop, OtherStaircasesAreClimbedWithTheSameGains) {
   expectClimbed(run("paper-airbus-staircase.yaml", {"scene.num_steps=3", "scene.step_height_m=0.15"}));
 }
 
+// Issue 22, one override each. One foot per tread: the apex (two rises + the paper's clearance) and
+// the single support (2.0 s) are derived; every step on a two-tread staircase.
+TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircase) {
+  const ExperimentConfig c = loadExperiment(experiment("paper-airbus-staircase.yaml"),
+                                            {"scene.num_steps=2", "gait.stair_mode=one_foot_per_tread"});
+  EXPECT_EQ(c.gait.plan.single_support_s, 2.0);
+  const ClosedLoopMetrics m = runClosedLoop(closedLoopSetup(c));
+  EXPECT_EQ(m.steps_planned, 3);  // tread 1, tread 2, then the trailing foot beside it
+  expectClimbed(m);
+}
+
+// 0.24 m rises: with the paper's plan (the derived high-rise keys put back) the stance shank
+// touches riser 2's nosing as the weight comes onto tread 1; with the derived plan no body touches
+// the stairs on the default noise seed. Not every step lands within 3 cm there (seeds 0-9 and
+// the falls on some of them: the report of branch i22-stairs), so only the contact is asserted.
+TEST(ClosedLoop, HighRisePlanKeepsTheShankOffTheNosingAt24cm) {
+  const ClosedLoopMetrics derived = run("paper-airbus-staircase.yaml", {"scene.step_height_m=0.24"});
+  EXPECT_EQ(derived.fell, 0) << derived.fall_reason << " at " << derived.fall_time_s << " s";
+  EXPECT_GE(derived.steps_completed, 8);
+  const ClosedLoopMetrics paper = run("paper-airbus-staircase.yaml",
+                                      {"scene.step_height_m=0.24", "gait.com_lift_before_s=0.3", "gait.com_lift_after_s=0.6",
+                                       "gait.com_height_m=0.78", "gait.tread_setback_m=0"});
+  EXPECT_EQ(paper.fell, 1);
+  EXPECT_EQ(paper.fall_reason.rfind("body_contact:R_KNEE_P_LINK", 0), 0u) << paper.fall_reason;
+  EXPECT_LT(paper.fall_time_s, 2.5);
+}
+
 // The flat walk with the paper's laws: every step on the ideal plant; on the realistic plant
 // (the default) no fall, and at most one landing beyond 3 cm of its footstep (measured on seeds
 // 0-3: 9, 10, 10, 9 of 10, the two misses 3.3 and 4.0 cm short; the ankle bushes tilt the robot

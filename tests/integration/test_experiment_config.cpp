@@ -85,6 +85,47 @@ TEST(ExperimentConfig, AirbusStaircaseIsThePapersExperiment) {
   EXPECT_TRUE(c.sweep_text.empty());
 }
 
+// Issue 22: one override climbs a higher staircase or another stair mode; the swing apex the user
+// did not set (or set less specifically than the rise) follows the scene, and the load says so.
+TEST(ExperimentConfig, SwingApexFollowsARiseSetMoreSpecifically) {
+  const ExperimentConfig paper = loadExperiment(kAirbus, {});
+  EXPECT_EQ(paper.gait.plan.swing_height_m, 0.24);
+  EXPECT_TRUE(paper.derived.empty()) << "nothing is derived at the paper's rise";
+  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.15"}).gait.plan.swing_height_m, 0.24) << "only raised";
+
+  const ExperimentConfig high = loadExperiment(kAirbus, {"scene.step_height_m=0.24"});
+  EXPECT_EQ(high.gait.plan.swing_height_m, 0.24 + kSwingClearance_m);
+  // Above 0.21 m the high-rise plan: earlier, higher CoM lift and footsteps set back.
+  EXPECT_EQ(high.gait.com_lift.com_lift_before_s, 1.0);
+  EXPECT_EQ(high.gait.com_lift.com_lift_after_s, 0.8);
+  EXPECT_EQ(high.gait.plan.com_height_m, 0.80);
+  EXPECT_EQ(high.gait.plan.tread_setback_m, 0.05);
+  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "gait.com_height_m=0.78"}).gait.plan.com_height_m, 0.78);
+  ASSERT_EQ(high.derived.size(), 5u);
+  EXPECT_EQ(high.derived[0].rfind("gait.swing_height_m = 0.295 m (derived from scene.step_height_m = 0.24", 0), 0u)
+      << high.derived[0];
+  EXPECT_NE(resolvedConfigJson(high).find("\"gait.swing_height_m\": 0.295"), std::string::npos) << "stored as run";
+
+  const ExperimentConfig one = loadExperiment(kAirbus, {"gait.stair_mode=one_foot_per_tread"});
+  EXPECT_EQ(one.gait.plan.swing_height_m, 2 * 0.185 + kSwingClearance_m);
+  EXPECT_EQ(one.gait.plan.single_support_s, 2.0) << "the timing measured to climb two rises per swing";
+  EXPECT_EQ(one.derived.size(), 2u);
+  EXPECT_EQ(loadExperiment(kAirbus, {"gait.stair_mode=one_foot_per_tread", "gait.single_support_s=1.5"})
+                .gait.plan.single_support_s,
+            1.5);
+  EXPECT_NO_THROW(makeWalkingPlan(one.scene, one.gait));
+
+  // Set as specifically as the rise: kept.
+  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "gait.swing_height_m=0.27"}).gait.plan.swing_height_m, 0.27);
+  // An experiment without an apex on a scene file with a high rise: the default is no one's choice.
+  const std::string dir = scratchDir();
+  writeFile(dir, "high.yaml", "num_steps: 2\nstep_height_m: 0.26\n");
+  const std::string unset = writeFile(dir, "unset.yaml", "scene: high.yaml\n");
+  EXPECT_EQ(loadExperiment(unset).gait.plan.swing_height_m, 0.315);
+  const std::string set = writeFile(dir, "set.yaml", "scene: high.yaml\ngait:\n  swing_height_m: 0.3\n");
+  EXPECT_EQ(loadExperiment(set).gait.plan.swing_height_m, 0.3);
+}
+
 TEST(ExperimentConfig, Fig4HasOneInlineStepAndAZipSweep) {
   const ExperimentConfig c = loadExperiment(kFig4, {});
   EXPECT_TRUE(c.scene_file.empty());
@@ -301,18 +342,15 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
        "command line: key 'robot.locked_joints': expected joints of " + urdf + ", got 'NECK_Q'"},
       // Physical sense: the rise the swing must clear (named by the more specific source), the
       // CoM height the legs reach, the timing of a swing, the physics step, the foot pressure.
-      {{"scene.step_height_m=0.3"},
-       "command line: key 'scene.step_height_m': expected a rise the swing clears: below gait.swing_height_m = 0.24 m "
-       "(the swing apex), got 0.3"},
+      {{"scene.step_height_m=0.3", "gait.swing_height_m=0.24"},
+       "command line: key 'gait.swing_height_m': expected a swing apex above the largest rise of a swing (0.3 m), got "
+       "0.24"},
       {{"gait.swing_height_m=0.15"},
        "command line: key 'gait.swing_height_m': expected a swing apex above the largest rise of a swing (0.185 m), got "
        "0.15"},
-      {{"gait.stair_mode=one_foot_per_tread"},
-       kAirbus + ": key 'gait.swing_height_m': expected a swing apex above the largest rise of a swing (0.37 m), got "
-                 "0.24"},
-      {{"gait.stair_mode=one_foot_per_tread", "scene.step_height_m=0.15"},
-       "command line: key 'scene.step_height_m': expected a rise the swing clears: below half of gait.swing_height_m = "
-       "0.24 m (one_foot_per_tread climbs two rises per swing), got 0.15"},
+      {{"gait.stair_mode=one_foot_per_tread", "gait.swing_height_m=0.3"},
+       "command line: key 'gait.swing_height_m': expected a swing apex above the largest rise of a swing (0.37 m), got "
+       "0.3"},
       {{"gait.com_height_m=0.9"},
        "command line: key 'gait.com_height_m': expected a CoM height the legs reach: below 0.8126 m (the model's CoM "
        "above its soles with straight legs), got 0.9"},
@@ -359,10 +397,10 @@ TEST(ExperimentConfig, BadValuesInFilesNameTheFile) {
                                                             "  friction: -1\n");
   EXPECT_EQ(loadError(inline_scene), inline_scene + ": key 'scene.friction': expected a number in (0, 2], got -1");
   writeFile(dir, "steep.yaml", "num_steps: 2\nstep_height_m: 0.3\n");
-  const std::string steep = writeFile(dir, "s.yaml", "scene: steep.yaml\n");
+  const std::string steep = writeFile(dir, "s.yaml", "scene: steep.yaml\ngait:\n  swing_height_m: 0.24\n");
   EXPECT_EQ(loadError(steep), steep + ": key 'gait.swing_height_m': expected a swing apex above the largest rise of a "
                                       "swing (0.3 m), got 0.24")
-      << "the experiment's (default) apex is more specific than the scene file's rise";
+      << "the experiment's apex is more specific than the scene file's rise (a default one is derived)";
   const std::string stairs_on_flat = writeFile(dir, "f.yaml", "scene: assets/scenes/flat.yaml\n");
   EXPECT_EQ(loadError(stairs_on_flat), stairs_on_flat + ": key 'gait.footsteps': expected 'flat' or 'stand' on a "
                                                         "scene without stairs (scene.num_steps = 0), got stairs");

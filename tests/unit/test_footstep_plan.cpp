@@ -64,11 +64,11 @@ TEST(FootstepPlan, FieldListsNameEveryFieldOnceWithUniqueKeys) {
   };
   GaitConfig gait;
   visitFields(gait, collect);
-  EXPECT_EQ(count, 11);
+  EXPECT_EQ(count, 12);
   StairGeometry stairs;
   visitFields(stairs, collect);
-  EXPECT_EQ(count, 17);
-  EXPECT_EQ(keys.size(), 17u);  // leaf keys are unique across the config
+  EXPECT_EQ(count, 18);
+  EXPECT_EQ(keys.size(), 18u);  // leaf keys are unique across the config
 }
 
 TEST(FootstepPlan, EnumNamesRoundTrip) {
@@ -180,6 +180,39 @@ TEST(FootstepPlan, FirstSwingFootIsConfigurable) {
   EXPECT_NEAR(plan.contacts[0].pose_W.translation().y(), 0.09, kGeometryTol);
   EXPECT_EQ(phaseAt(plan, 1.0).swing_foot, Foot::kLeft);
   EXPECT_EQ(phaseAt(plan, 1.0).support_foot, Foot::kRight);
+}
+
+// Issue 22: the apex a staircase asks for is the paper's at its rise, two rises plus the same
+// clearance with one foot per tread.
+TEST(FootstepPlan, StairSwingHeightKeepsThePapersClearance) {
+  StairGeometry stairs;
+  GaitConfig gait;
+  EXPECT_EQ(stairSwingHeight(stairs, gait), 0.24);
+  gait.stair_mode = StairMode::kOneFootPerTread;
+  EXPECT_NEAR(stairSwingHeight(stairs, gait), 0.425, kGeometryTol);
+  stairs.num_steps = 1;  // a single rise: no swing climbs two
+  EXPECT_NEAR(stairSwingHeight(stairs, gait), 0.24, kGeometryTol);
+}
+
+// Footsteps set back on the treads (not on the landing), both modes; 0 is the tread centre.
+TEST(FootstepPlan, TreadSetbackMovesTreadFootstepsBack) {
+  const StairGeometry stairs;
+  for (const StairMode mode : {StairMode::kBothFeetPerTread, StairMode::kOneFootPerTread}) {
+    GaitConfig gait;
+    gait.stair_mode = mode;
+    gait.swing_height_m = 0.45;
+    const FootstepPlan centred = makeStairPlan(stairs, gait);
+    gait.tread_setback_m = 0.02;
+    const FootstepPlan back = makeStairPlan(stairs, gait);
+    ASSERT_EQ(back.contacts.size(), centred.contacts.size());
+    for (size_t i = 0; i < back.contacts.size(); ++i) {
+      const int tread = back.contacts[i].surface_id;
+      const double shift = (tread == 0 || tread == stairs.num_steps) ? 0.0 : 0.02;
+      EXPECT_NEAR(back.contacts[i].pose_W.translation().x(), centred.contacts[i].pose_W.translation().x() - shift,
+                  kGeometryTol)
+          << "contact " << i << " on tread " << tread;
+    }
+  }
 }
 
 // Paper, Sec. IV-C, mode (iii): exactly one foot contact per step.

@@ -1,0 +1,95 @@
+#include "runner/experiment/SceneDerivation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+
+#include "runner/common/Json.h"
+#include "stabilizer/FootstepPlan.h"
+
+namespace stairlab {
+namespace {
+
+constexpr double kOneFootPerTreadSingleSupport_s = 2.0;
+constexpr double kHighRise_m = 0.21;
+
+std::string metres(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g m", value);
+  return text;
+}
+
+// Whether `key` takes its value from the scene: unset, or set less specifically than the most
+// specific of the scene keys it depends on.
+bool derives(const KeySources& sources, const std::string& key, std::initializer_list<const char*> inputs) {
+  if (!sources.userSet(key)) return true;
+  int input_rank = 0;
+  for (const char* input : inputs) input_rank = std::max(input_rank, sources.rank(input));
+  return input_rank > sources.rank(key);
+}
+
+}  // namespace
+
+bool derivationInput(const std::string& key) {
+  for (const char* k : {"scene.step_height_m", "scene.num_steps", "gait.stair_mode", "gait.footsteps", "gait.swing_height_m",
+                        "gait.single_support_s", "gait.com_lift_before_s", "gait.com_lift_after_s", "gait.com_height_m",
+                        "gait.tread_setback_m"})
+    if (key == k) return true;
+  return false;
+}
+
+std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& sources) {
+  std::vector<std::string> lines;
+  if (c.gait.footsteps != "stairs" || c.scene.num_steps < 1) return lines;
+  GaitConfig& plan = c.gait.plan;
+
+  // Swing apex: the paper's clearance over the largest rise a swing climbs, when the apex given
+  // leaves less (at the paper's rise the paper's apex is exactly that: nothing is derived).
+  // To the micrometre, so that 0.23 + 0.055 is stored as 0.285 (0.185 + 0.055 is 0.24 exactly).
+  const double apex_m = std::round(stairSwingHeight(c.scene, plan) * 1e6) / 1e6;
+  if (plan.swing_height_m < apex_m - 1e-9 &&
+      derives(sources, "gait.swing_height_m", {"scene.step_height_m", "scene.num_steps", "gait.stair_mode"})) {
+    const double rise_m = largestSwingRise(c.scene, plan);
+    const bool two = plan.stair_mode == StairMode::kOneFootPerTread && rise_m != c.scene.step_height_m;
+    lines.push_back("gait.swing_height_m = " + metres(apex_m) + " (derived from scene.step_height_m = " +
+                    jsonNumber(c.scene.step_height_m) + (two ? ", two rises per swing with one_foot_per_tread" : "") +
+                    ": the largest rise of a swing + " + metres(kSwingClearance_m) + ", the paper's clearance; was " +
+                    metres(plan.swing_height_m) + "; set gait.swing_height_m to choose)");
+    plan.swing_height_m = apex_m;
+  }
+
+  // Above the highest rise the paper's plan climbs (0.21 m, docs/findings/defaults.md), the stance
+  // shank meets the next nosing as the weight comes onto the upper tread: the CoM lifts earlier and
+  // stays higher, and the footsteps move back on their treads. Values measured (Bullet, realistic
+  // plant, noise seeds 0-1): with them 0.22 m climbs where the paper's plan touches the nosing.
+  if (c.scene.step_height_m > kHighRise_m + 1e-9) {
+    const auto derive = [&](const char* key, double& field, double value, const char* unit, const char* why) {
+      if (field == value || !derives(sources, key, {"scene.step_height_m"})) return;
+      lines.push_back(std::string(key) + " = " + jsonNumber(value) + " " + unit + " (derived from scene.step_height_m = " +
+                      jsonNumber(c.scene.step_height_m) + " > " + jsonNumber(kHighRise_m) + " m: " + why + "; was " +
+                      jsonNumber(field) + "; set " + key + " to choose)");
+      field = value;
+    };
+    derive("gait.com_lift_before_s", c.gait.com_lift.com_lift_before_s, 1.0, "s", "the CoM lifts before the weight moves up");
+    derive("gait.com_lift_after_s", c.gait.com_lift.com_lift_after_s, 0.8, "s", "and ends early in the upper single support");
+    derive("gait.com_height_m", plan.com_height_m, 0.80, "m", "a straighter stance knee, its shank off the next nosing");
+    derive("gait.tread_setback_m", plan.tread_setback_m, 0.05, "m", "footsteps further from the next nosing");
+  }
+
+  // One foot per tread: a swing covers two runs and two rises. At the paper's 1.4 s single
+  // support the robot falls; measured on the Airbus staircase (Bullet, realistic plant, noise
+  // seeds 0-9), 1.6 s fell on 10 of 10 seeds, 1.8 s on 4, kOneFootPerTreadSingleSupport_s on none.
+  if (plan.stair_mode == StairMode::kOneFootPerTread && c.scene.num_steps >= 2 &&
+      plan.single_support_s < kOneFootPerTreadSingleSupport_s - 1e-9 &&
+      derives(sources, "gait.single_support_s", {"gait.stair_mode"})) {
+    lines.push_back("gait.single_support_s = " + jsonNumber(kOneFootPerTreadSingleSupport_s) +
+                    " s (derived from gait.stair_mode = one_foot_per_tread: the shortest single support measured to "
+                    "climb two rises per swing; was " + jsonNumber(plan.single_support_s) +
+                    " s; set gait.single_support_s to choose)");
+    plan.single_support_s = kOneFootPerTreadSingleSupport_s;
+  }
+  return lines;
+}
+
+}  // namespace stairlab
