@@ -53,7 +53,8 @@ std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& 
     const double rise_m = largestSwingRise(c.scene, plan);
     const bool two = plan.stair_mode == StairMode::kOneFootPerTread && rise_m != c.scene.step_height_m;
     lines.push_back("gait.swing_height_m = " + metres(apex_m) + " (derived from scene.step_height_m = " +
-                    jsonNumber(c.scene.step_height_m) + (two ? ", two rises per swing with one_foot_per_tread" : "") +
+                    jsonNumber(c.scene.step_height_m) +
+                    (two ? " and gait.stair_mode = one_foot_per_tread, two rises per swing" : "") +
                     ": the largest rise of a swing + " + metres(kSwingClearance_m) + ", the paper's clearance; was " +
                     metres(plan.swing_height_m) + "; set gait.swing_height_m to choose)");
     plan.swing_height_m = apex_m;

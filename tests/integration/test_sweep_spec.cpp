@@ -487,7 +487,10 @@ TEST(SweepSpec, PointConfigsEqualWhatARunLoads) {
   const std::vector<std::vector<std::string>> sweeps = {
       {kHeight + "=0.1,0.15", "gait.stair_mode=both_feet_per_tread,one_foot_per_tread", "gait.swing_height_m=0.35",
        "robot.locked_joints=[NECK_Y]"},
-      {"scene.file=assets/scenes/airbus-staircase.yaml,assets/scenes/flat.yaml", "gait.footsteps=flat"}};
+      {"scene.file=assets/scenes/airbus-staircase.yaml,assets/scenes/flat.yaml", "gait.footsteps=flat"},
+      // What the gait derives from the scene, per point (SceneDerivation.h): the apex, the timing
+      // and the high-rise plan of each rise and mode, nothing at 0.185 m.
+      {kHeight + "=0.24,0.185,0.2", "gait.stair_mode=both_feet_per_tread,one_foot_per_tread"}};
   for (const auto& words : sweeps) {
     SCOPED_TRACE(words.front());
     std::vector<std::pair<SweepPoint, std::string>> visited;
