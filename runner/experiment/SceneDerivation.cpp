@@ -12,7 +12,7 @@ namespace stairlab {
 namespace {
 
 constexpr double kOneFootPerTreadSingleSupport_s = 2.0;
-constexpr double kHighRise_m = 0.21;
+constexpr double kHighRise_m = 0.185;  // the paper's rise
 
 std::string metres(double value) {
   char text[32];
@@ -60,10 +60,10 @@ std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& 
     plan.swing_height_m = apex_m;
   }
 
-  // Above the highest rise the paper's plan climbs (0.21 m, docs/findings/defaults.md), the stance
-  // shank meets the next nosing as the weight comes onto the upper tread: the CoM lifts earlier and
-  // stays higher, and the footsteps move back on their treads. Values measured (Bullet, realistic
-  // plant, noise seeds 0-1): with them 0.22 m climbs where the paper's plan touches the nosing.
+  // Above the paper's rise the stance shank meets the next nosing as the weight comes onto the
+  // upper tread: the CoM lifts earlier and stays higher, and the footsteps move back on their
+  // treads. Measured (Bullet, realistic plant, noise seeds 0-9): the paper's plan (with the derived
+  // apex) falls on 2 seeds at 0.20 m and 6 at 0.21 m; this plan climbs every step at 0.19-0.22 m.
   if (c.scene.step_height_m > kHighRise_m + 1e-9) {
     const auto derive = [&](const char* key, double& field, double value, const char* unit, const char* why) {
       if (field == value || !derives(sources, key, {"scene.step_height_m"})) return;

@@ -3,7 +3,8 @@
 // the scene key it depends on was set more specifically (the paper's experiment file writes the
 // paper's 0.24 m apex; `scene.step_height_m=0.24` on the command line then derives it). Derived
 // values are written into the config, so the resolved config, its hash and the stored params hold
-// what ran; each comes with one line saying what was chosen. At the paper's rise nothing changes.
+// what ran; each comes with one line saying what was chosen. At or below the paper's rise nothing
+// is derived but the one-foot-per-tread apex and timing.
 #pragma once
 
 #include <string>
