@@ -64,10 +64,21 @@ def calibration_commands(ctx):
             for i in range(0, len(s), CHUNK)]
 
 
+# The paper's plan at every rise: above 0.185 m the gait would derive these (issue 22,
+# runner/experiment/SceneDerivation.cpp; its own findings: findings_beyond.py).
+PAPER_PLAN = {"gait.swing_height_m": "0.24", "gait.com_lift_before_s": "0.3", "gait.com_lift_after_s": "0.6",
+              "gait.com_height_m": "0.78", "gait.tread_setback_m": "0"}
+
+
+def pinned(words):
+    given = {w.split("=", 1)[0] for w in words}
+    return words + [f"{k}={v}" for k, v in PAPER_PLAN.items() if k not in given]
+
+
 def rise_commands(ctx):
     rises = RISES[2:3] if ctx.smoke else RISES
-    return [ctx.sweep(CLIMB_FILE, base(ctx) + words + ["scene.step_height_m=" + ",".join(str(r) for r in rises),
-                                                       seed_word(RISE_SEEDS[:1] if ctx.smoke else RISE_SEEDS)], db(ctx))
+    return [ctx.sweep(CLIMB_FILE, base(ctx) + pinned(words) + ["scene.step_height_m=" + ",".join(str(r) for r in rises),
+                                                               seed_word(RISE_SEEDS[:1] if ctx.smoke else RISE_SEEDS)], db(ctx))
             for _, words in LIFTS]
 
 
