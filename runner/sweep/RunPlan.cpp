@@ -78,6 +78,9 @@ PointResolver::Files PointResolver::filesOf(const ExperimentConfig& config) {
 
 PlannedRun PointResolver::resolve(const SweepPoint& point, const ExperimentConfig& config) {
   const Files files = filesOf(config);
+  // What the gait derived from the scene, each distinct line once (SceneDerivation.h).
+  for (const std::string& line : config.derived)
+    if (derived_lines_.insert(line).second) std::fprintf(stderr, "stairlab: %s\n", line.c_str());
   PlannedRun run;
   run.config_json = resolvedConfigJson(config);
   run.config_hash = ResultsDatabase::runHash(stripSourceDir(run.config_json), *files.model);

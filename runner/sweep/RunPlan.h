@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -89,6 +90,7 @@ class PointResolver {
   std::string experiment_path_;
   FileHashes hashes_;
   std::map<std::string, Files> files_by_key_;  // urdf, half-sitting and scene file paths -> hashes
+  std::set<std::string> derived_lines_;         // the gait's derivation lines printed so far
 };
 
 // A sweep that runs, point by point. validate() expands and checks every point as the dry run does
