@@ -88,6 +88,8 @@ struct BulletWorld::Impl {
         point_jacobian(3, model.numVelocities()) {}
   ~Impl() {
     for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
+    for (auto& b : bushes)
+      if (b.rows() != nullptr) world.removeMultiBodyConstraint(b.rows());
     for (auto& l : limits) world.removeMultiBodyConstraint(l.get());
     for (auto& c : colliders) world.removeCollisionObject(c.get());
     for (auto& s : statics) world.removeCollisionObject(s.get());
@@ -99,7 +101,7 @@ struct BulletWorld::Impl {
   void addStaticBoxes(const std::vector<SceneBox>& boxes);
   void buildMultiBody(const RobotModel& model, const SimFrames& frames, bool flexible_ankles);
   void addColliders(const RobotModel& model, const SceneConfig& scene);
-  void addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle);
+  void addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle, double dt);
   // `realistic_servo` null: the ideal plant's per-step gains of `ideal_servo`.
   void addServosAndLimits(const RobotModel& model, const ServoModelConfig* realistic_servo, const ServoConfig& ideal_servo,
                           double dt);
@@ -248,12 +250,13 @@ void BulletWorld::Impl::addColliders(const RobotModel& model, const SceneConfig&
   }
 }
 
-// Rows along the sole axes, which are the foot body's axes.
-void BulletWorld::Impl::addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle) {
+// Torques and (implicit law) damper rows along the sole axes, which are the foot body's axes.
+void BulletWorld::Impl::addAnkleBushes(const SimFrames& frames, const AnkleFlexibilityConfig& ankle, double dt) {
   for (int foot : {frames.left_foot_body, frames.right_foot_body}) {
     const Eigen::Matrix3d R_sole_dof = principal[foot].X_body_com.linear();
-    bushes.emplace_back(body.get(), foot - 1, R_sole_dof, ankle);
+    bushes.emplace_back(body.get(), foot - 1, R_sole_dof, ankle, dt);
     bush_foot_body.push_back(foot);
+    if (bushes.back().rows() != nullptr) world.addMultiBodyConstraint(bushes.back().rows());
   }
 }
 
@@ -294,7 +297,7 @@ BulletWorld::BulletWorld(const std::string& urdf_path, const SceneConfig& scene,
   w.addStaticBoxes(sceneBoxes(scene_));
   w.buildMultiBody(sim_model_, frames_, flexibleAnkles());
   w.addColliders(sim_model_, scene_);
-  if (flexibleAnkles()) w.addAnkleBushes(frames_, plant_.ankle);
+  if (flexibleAnkles()) w.addAnkleBushes(frames_, plant_.ankle, dt_);
   w.addServosAndLimits(sim_model_, realistic() ? &plant_.servo : nullptr, servo_, dt_);
   reset(Configuration(sim_model_));
 }
@@ -326,6 +329,7 @@ void BulletWorld::setConfiguration(const Configuration& q) {
 
 void BulletWorld::restartEngine() {
   impl_->has_previous_velocity = false;
+  for (auto& bush : impl_->bushes) bush.reset();
   impl_->world.getBroadphase()->resetPool(&impl_->dispatcher);
 }
 

@@ -33,11 +33,12 @@ std::string pose(const Eigen::Isometry3d& X) {
 }
 
 // How the MJCF's servos and feet are built: the servo's stiffness-to-damping ratio [1/s] and, for
-// the realistic plant's flexible ankles, the bush (nullptr: rigid feet).
+// the realistic plant's flexible ankles, the bush (nullptr: rigid feet) and the physics step.
 struct MjcfPlant {
   double servo_stiffness_per_effort_1_rad = 20.0;  // actuator kp per N·m of URDF effort
   double servo_ratio_1_s = 100.0;
   const AnkleFlexibilityConfig* bush = nullptr;
+  double dt_s = 0.0;
 };
 
 // The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
@@ -59,14 +60,19 @@ void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const M
   }
   if (plant.bush != nullptr && (body.name == "l_foot" || body.name == "r_foot")) {
     // The ankle bush: three passive hinges about the foot's (sole) axes at the ankle-to-foot joint,
-    // spring and damper per axis, roll and pitch before yaw.
+    // spring and damper per axis, roll and pitch before yaw. MuJoCo 2.2's Euler step integrates
+    // joint damping implicitly ((M + dt D) in the acceleration solve) and the spring explicitly;
+    // the implicit law's damper D + K dt makes the pair backward Euler (AnkleFlexibility.h):
+    // (M + dt (D + K dt)) v⁺ = M v + dt (f − K θ), i.e. the torque −K θ⁺ − D v⁺.
     const AnkleFlexibilityConfig& k = *plant.bush;
     const double stiffness[3] = {k.ankle_roll_stiffness_nm_rad, k.ankle_pitch_stiffness_nm_rad, k.ankle_yaw_stiffness_nm_rad};
     const double damping[3] = {k.ankle_roll_damping_nms_rad, k.ankle_pitch_damping_nms_rad, k.ankle_yaw_damping_nms_rad};
     const char* axis[3] = {"1 0 0", "0 1 0", "0 0 1"};
     for (int i = 0; i < 3; ++i)
       xml += "<joint name=\"" + body.name + "_bush_" + std::to_string(i) + "\" type=\"hinge\" axis=\"" + axis[i] +
-             "\" limited=\"false\" stiffness=\"" + num(stiffness[i]) + "\" damping=\"" + num(damping[i]) + "\"/>\n";
+             "\" limited=\"false\" stiffness=\"" + num(stiffness[i]) + "\" damping=\"" +
+             num(implicitBushDamping_nms_rad(stiffness[i], damping[i], plant.dt_s,
+                                            resolvedAnkleIntegration(k.ankle_integration, true))) + "\"/>\n";
   }
   const Eigen::Matrix3d& I = body.inertia_com_B;
   xml += "<inertial pos=\"" + vec(body.com_B) + "\" mass=\"" + num(std::max(body.mass_kg, 1e-6)) + "\" fullinertia=\"" +
@@ -144,6 +150,7 @@ MjcfPlant mjcfPlant(const SceneConfig& scene, const PlantConfig& plant, const Se
     p.servo_ratio_1_s = 1.0 / plant.servo.pd_damping_time_s;
   }
   if (realistic && plant.ankle.ankle_flexibility) p.bush = &plant.ankle;
+  p.dt_s = dt;
   return p;
 }
 
@@ -280,12 +287,24 @@ Eigen::Vector3d MujocoWorld::ankleDeflection(bool left) const {
   return footRotationFromRest(frames_.footBody(left));
 }
 
-// The hinges' spring and damper torques, −K θ − D θ̇ per axis, as MuJoCo applied them.
+// The hinges' spring and damper torques per axis as MuJoCo applied them over the last step.
+// Explicit: its passive force, −K θ − D θ̇ at the step's start. Implicit: −K θ − (D + K dt) θ̇⁺ with
+// θ̇⁺ the step's end velocity, which is −K θ⁺ − D θ̇⁺ at the end-of-step state (θ⁺ = θ + dt θ̇⁺ in
+// the Euler step), so it is read from the state.
 Eigen::Vector3d MujocoWorld::ankleBushTorque(bool left) const {
   if (!flexibleAnkles()) return Eigen::Vector3d::Zero();
+  const Impl& w = *impl_;
   const int side = left ? 0 : 1;
   Eigen::Vector3d torque;
-  for (int i = 0; i < 3; ++i) torque[i] = impl_->d->qfrc_passive[impl_->bush_dof[side][i]];
+  if (resolvedAnkleIntegration(plant_.ankle.ankle_integration, true) == AnkleIntegration::kExplicit) {
+    for (int i = 0; i < 3; ++i) torque[i] = w.d->qfrc_passive[w.bush_dof[side][i]];
+    return torque;
+  }
+  const AnkleFlexibilityConfig& k = plant_.ankle;
+  const Eigen::Vector3d stiffness(k.ankle_roll_stiffness_nm_rad, k.ankle_pitch_stiffness_nm_rad, k.ankle_yaw_stiffness_nm_rad);
+  const Eigen::Vector3d damping(k.ankle_roll_damping_nms_rad, k.ankle_pitch_damping_nms_rad, k.ankle_yaw_damping_nms_rad);
+  for (int i = 0; i < 3; ++i)
+    torque[i] = -stiffness[i] * w.d->qpos[w.bush_qpos[side][i]] - damping[i] * w.d->qvel[w.bush_dof[side][i]];
   return torque;
 }
 

@@ -132,6 +132,47 @@ TEST_P(Engines, RealisticPlantStandsOnItsAnkleBushes) {
   }
 }
 
+// Issue 21: the implicit bushes are bounded by the robot, not the step. Ten times stiffer
+// (20 000 N m/rad roll and pitch, 10 000 yaw: ω dt = 4.6 on the free foot at 400 Hz, the explicit
+// law's bound is 2), at 400 Hz, the robot stands and each bush holds it with its spring, −K θ
+// within 5 %. With the explicit law the same stand does not hold (diverges or tips), so this test
+// fails with it. 400 Hz, not 200: MuJoCo's servo spring is explicit (K = 8200 N m/rad at the ankle
+// pitch) and its contacts need two steps of their 5 ms time constant. MuJoCo only: Bullet's
+// implicit rows stay bounded but do not hold the static law there (test_realistic_plant).
+TEST_P(Engines, StiffAnkleBushesHoldAtFourHundredHertz) {
+  if (GetParam() == "bullet") GTEST_SKIP() << "Bullet keeps the explicit bush by default (runner/sim/README.md)";
+  SceneConfig scene = flatScene(GetParam());
+  scene.physics_rate_hz = 400.0;
+  const RobotModel model = loadRobotModel(defaultUrdfPath());
+  const Configuration q0 = halfSittingOnGround(model, loadHalfSitting(model, defaultHalfSittingPath()));
+  auto stand = [&](AnkleIntegration integration, bool& bush_law_holds) {
+    PlantConfig plant = realisticPlant();
+    plant.ankle.ankle_integration = integration;
+    plant.ankle.ankle_roll_stiffness_nm_rad = plant.ankle.ankle_pitch_stiffness_nm_rad = 20000.0;
+    plant.ankle.ankle_yaw_stiffness_nm_rad = 10000.0;
+    const std::unique_ptr<SimWorld> world = makeSimWorld(defaultUrdfPath(), scene, {}, {}, {}, plant);
+    const StandResult r = runStand(*world, q0, 2.0);
+    const Eigen::Vector3d K(plant.ankle.ankle_roll_stiffness_nm_rad, plant.ankle.ankle_pitch_stiffness_nm_rad,
+                            plant.ankle.ankle_yaw_stiffness_nm_rad);
+    bush_law_holds = true;
+    for (bool left : {true, false}) {
+      const Eigen::Vector3d theta = world->ankleDeflection(left);
+      const double error = (world->ankleBushTorque(left) + K.cwiseProduct(theta)).norm();
+      bush_law_holds = bush_law_holds && theta.norm() > 1e-6 && error < 0.05 * K.cwiseProduct(theta).norm() + 1e-3;
+    }
+    return r;
+  };
+  bool implicit_law = false, explicit_law = false;
+  const StandResult r = stand(AnkleIntegration::kImplicit, implicit_law);
+  EXPECT_NEAR(r.truth_force_ratio, 1.0, 0.01);
+  EXPECT_TRUE(r.non_foot_contact.empty()) << r.non_foot_contact;
+  EXPECT_LT(r.base_tilt_rad, 0.05);  // upright (MuJoCo's pyramidal contacts let it slide a few cm at 400 Hz)
+  EXPECT_TRUE(implicit_law);
+  const StandResult e = stand(AnkleIntegration::kExplicit, explicit_law);
+  EXPECT_FALSE(std::abs(e.truth_force_ratio - 1.0) < 0.01 && e.base_tilt_rad < 0.05 && explicit_law)
+      << "explicit: force ratio " << e.truth_force_ratio << ", tilt " << e.base_tilt_rad << " rad";
+}
+
 // The realistic plant's torque-level PD servo (ServoModel.h) is the same law in either engine:
 // standing 1.5 s, each leg joint's applied torque is K (q* − q) − D q̇ with the shared gains, within
 // 5 % (Bullet's soft motor row is solved by 10 Gauss-Seidel iterations; MuJoCo's spring plus its

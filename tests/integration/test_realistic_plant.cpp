@@ -47,18 +47,23 @@ class RealisticPlant : public ::testing::Test {
 
 // The bush's static law against an independent computation: for the (nearly static) foot, the
 // bush balances the ground's wrench and the foot's weight about the joint, so K θ must equal that
-// moment from the contact manifolds (ground truth), axis by axis, while the robot stands.
-TEST_F(RealisticPlant, StaticDeflectionEqualsTorqueOverStiffness) {
-  const PlantConfig plant = noiselessPlant();
-  BulletWorld world(defaultUrdfPath(), flatScene(), {}, {}, {}, plant);
+// moment from the contact manifolds (ground truth), axis by axis, while the robot stands 2 s
+// (sampled every 50 ms after the first 0.5 s). Returns the worst error and the largest deflection.
+struct StaticLaw {
+  double worst_rad = 0.0, largest_rad = 0.0;
+};
+StaticLaw staticLaw(const PlantConfig& plant, const SceneConfig& scene, const Configuration& q0) {
+  BulletWorld world(defaultUrdfPath(), scene, {}, {}, {}, plant);
   world.reset(q0);
   const RobotModel& sim = world.simModel();
   const Eigen::Vector3d stiffness(plant.ankle.ankle_roll_stiffness_nm_rad, plant.ankle.ankle_pitch_stiffness_nm_rad,
                                   plant.ankle.ankle_yaw_stiffness_nm_rad);
-  double worst = 0.0, largest = 0.0;
-  for (int k = 1; k <= 2000; ++k) {
+  const int steps = static_cast<int>(std::lround(2.0 * scene.physics_rate_hz));
+  const int sample = static_cast<int>(std::lround(0.05 * scene.physics_rate_hz));
+  StaticLaw law;
+  for (int k = 1; k <= steps; ++k) {
     world.step();
-    if (k < 500 || k % 50 != 0) continue;
+    if (k < steps / 4 || k % sample != 0) continue;
     for (bool left : {true, false}) {
       const int foot = sim.bodyIndex(left ? "l_foot" : "r_foot");
       const int sole = sim.requireFrame(left ? "l_sole" : "r_sole");
@@ -71,12 +76,37 @@ TEST_F(RealisticPlant, StaticDeflectionEqualsTorqueOverStiffness) {
                                        (X_W_foot * sim.bodies[foot].com_B - pivot).cross(weight);
       const Eigen::Vector3d expected = (X_W_foot.linear().transpose() * moment_W).cwiseQuotient(stiffness);
       const Eigen::Vector3d deflection = world.ankleDeflection(left);
-      worst = std::max(worst, (deflection - expected).cwiseAbs().maxCoeff());
-      largest = std::max(largest, deflection.head<2>().cwiseAbs().maxCoeff());
+      law.worst_rad = std::max(law.worst_rad, (deflection - expected).cwiseAbs().maxCoeff());
+      law.largest_rad = std::max(law.largest_rad, deflection.head<2>().cwiseAbs().maxCoeff());
     }
   }
-  EXPECT_GT(largest, 1e-4);  // the robot's weight does tilt the bushes measurably
-  EXPECT_LT(worst, 0.03 * largest);  // foot inertia and bush damping: a few percent at most
+  return law;
+}
+
+TEST_F(RealisticPlant, StaticDeflectionEqualsTorqueOverStiffness) {
+  const StaticLaw law = staticLaw(noiselessPlant(), flatScene(), q0);
+  EXPECT_GT(law.largest_rad, 1e-4);                  // the robot's weight does tilt the bushes measurably
+  EXPECT_LT(law.worst_rad, 0.03 * law.largest_rad);  // foot inertia and bush damping: a few percent at most
+}
+
+// Bullet's implicit bush rows (AnkleBushRows.h, `ankle_integration: implicit`, experimental): at
+// 1 kHz and the default stiffness they hold the static law within 3 % like the explicit law; ten
+// times stiffer (20 000 N m/rad, ω dt = 9 on the free foot at 200 Hz, the explicit bound is 2)
+// they stay bounded where the explicit law diverges, but Gauss-Seidel leaves the standing robot
+// moving on them, so there the static law is not asserted (runner/sim/README.md).
+TEST_F(RealisticPlant, ImplicitBushRowsHoldTheStaticLawAndStayBoundedWhenStiff) {
+  PlantConfig plant = noiselessPlant();
+  plant.ankle.ankle_integration = AnkleIntegration::kImplicit;
+  const StaticLaw law = staticLaw(plant, flatScene(), q0);
+  EXPECT_GT(law.largest_rad, 1e-4);
+  EXPECT_LT(law.worst_rad, 0.03 * law.largest_rad);
+  plant.ankle.ankle_roll_stiffness_nm_rad = plant.ankle.ankle_pitch_stiffness_nm_rad = 20000.0;
+  plant.ankle.ankle_yaw_stiffness_nm_rad = 10000.0;
+  const StaticLaw stiff = staticLaw(plant, flatScene(200.0), q0);
+  EXPECT_LT(stiff.largest_rad, 0.05);
+  plant.ankle.ankle_integration = AnkleIntegration::kExplicit;
+  const StaticLaw explicit_law = staticLaw(plant, flatScene(200.0), q0);
+  EXPECT_FALSE(explicit_law.largest_rad < 0.05) << "explicit: largest deflection " << explicit_law.largest_rad << " rad";
 }
 
 // The ZMP's first-order delay (issue 9 §1): a standing robot (no command latency, ground-truth
