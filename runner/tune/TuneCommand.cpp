@@ -37,7 +37,7 @@ std::string paramsJson(const TuneSpec& spec, const std::vector<double>& values) 
 std::string pointText(const TuneSpec& spec, const std::vector<double>& values) {
   std::string text;
   for (size_t i = 0; i < values.size(); ++i)
-    text += (i ? " " : "") + lastComponent(spec.variables[i].key) + "=" + jsonNumber(values[i]);
+    text.append(i ? " " : "").append(lastComponent(spec.variables[i].key)).append("=").append(jsonNumber(values[i]));
   return text;
 }
 
@@ -168,8 +168,9 @@ int tune(const TuneOptions& options) {
   };
   const TuneEvaluationSink sink = [&](int index, const TuneEvaluation& e) {
     store.recordEvaluation(tuning, index, paramsJson(spec, e.values), e.objective, e.falls, e.runs);
-    std::printf("#%d %s: %s %.6g (falls %d/%d)\n", index, pointText(spec, e.values).c_str(), spec.objective.aggregate.c_str(),
-                e.objective, e.falls, e.runs);
+    std::printf("#%d %s: %s %.6g (falls %d/%d)\n", index, pointText(spec, e.values).c_str(),
+                spec.objective.pushLimit() ? "-smallest push limit" : spec.objective.aggregate.c_str(), e.objective, e.falls,
+                e.runs);
     std::fflush(stdout);
   };
   TuneResult result;

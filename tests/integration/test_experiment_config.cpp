@@ -510,9 +510,9 @@ TEST(ExperimentConfig, DocKeyTablesAreTheFieldLists) {
   visitLeaves(sweep, "sweep", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
   TuneSection tune;
   visitLeaves(tune, "tune", [&](const std::string&, const auto&, const FieldInfo&) { ++section_keys; });
-  EXPECT_EQ(section_keys, 13u);
+  EXPECT_EQ(section_keys, 17u);  // tune.objective.push_limit.* included
   EXPECT_EQ(rows + 1, experimentKeys().size() + section_keys);  // + scene.file
-  for (const char* key : {"`sweep.*`", "| `mode` |", "| `replicates` |", "`tune.*`", "| `objective.metric` |", "| `budget` |"})
+  for (const char* key : {"`sweep.*`", "| `mode` |", "| `replicates` |", "`tune.*`", "| `objective.metric` |", "| `budget` |", "| `objective.push_limit.max_impulse_ns` |"})
     EXPECT_NE(tables.find(key), std::string::npos) << key;
 }
 

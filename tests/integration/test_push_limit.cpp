@@ -22,6 +22,7 @@
 #include "runner/sweep/SweepCommand.h"
 #include "runner/tune/ImpulseBisection.h"
 #include "runner/tune/PushLimitCommand.h"
+#include "runner/tune/TuneCommand.h"
 #include "runner/tune/TuneSpec.h"
 #include "stabilizer/TreadSupport.h"
 #include "stabilizer/WalkingPlan.h"
@@ -188,6 +189,78 @@ TEST(StairPushSweep, TwoImpulsesStoreTwoRunsPushedAtTheResolvedTime) {
     EXPECT_NEAR(std::stod(rows[i][2].text), impulses[i], 1e-9);
     EXPECT_EQ(rows[i][3].text, "done");
   }
+  fs::remove_all(dir);
+}
+
+// `stairlab push-limit` and `stairlab tune --objective push_impulse_survived_ns` on a cut-down
+// run (MuJoCo, the push in the first single support, 2.6 s): the limits land in push_limits, one
+// row per direction and seed, each bracketed by a survived and a fallen run of the database (or
+// the top of the range survived), and the tuning records its evaluation as minus the smallest.
+TEST(StairPushSweep, PushLimitAndTheTuneObjectiveStoreTheirLimits) {
+  ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0) << "build the stairlab target first";
+  const fs::path dir = fs::temp_directory_path() / ("stairlab-push-limit-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::vector<std::string> cut = {"simulation.plant.push_tread=0", "simulation.duration_s=2.6", "scene.engine=mujoco"};
+  PushLimitOptions o;
+  o.experiment_path = kPaper;
+  o.overrides = cut;
+  o.db_path = (dir / "limits.db").string();
+  o.directions = "left,backward";
+  o.seeds = "0";
+  o.max_impulse_ns = 60;  // 1.6 m/s on the 38 kg robot: a fall
+  o.tolerance_ns = 30;    // 60, then 30: two probes
+  o.jobs = 2;
+  o.executable = stairlabBinary();
+  ASSERT_EQ(runPushLimitCommand(o), 0);
+  {
+    ResultsDatabase db = ResultsDatabase::openReadOnly(o.db_path);
+    const auto rows = db.query("SELECT direction, survived_ns, fell_ns, probes, survived_run_id, fell_run_id, push_tread"
+                               " FROM push_limits ORDER BY direction").rows;
+    ASSERT_EQ(rows.size(), 2u);
+    int bracketed = 0;
+    EXPECT_EQ(rows[0][0].text, "backward");
+    EXPECT_EQ(rows[1][0].text, "left");
+    for (const auto& row : rows) {
+      EXPECT_EQ(row[6].text, "0");
+      const int probes = std::stoi(row[3].text);
+      EXPECT_GE(probes, 1);
+      EXPECT_LE(probes, 2);
+      if (row[2].type == QueryCell::Type::kNull) {  // the top survived
+        EXPECT_EQ(std::stod(row[1].text), 60.0);
+        continue;
+      }
+      ++bracketed;
+      const double survived = std::stod(row[1].text), fell = std::stod(row[2].text);
+      EXPECT_LE(fell - survived, 30.0);
+      const auto fell_run = db.query("SELECT fell, push_impulse_ns FROM results WHERE run_id = " + row[5].text).rows;
+      ASSERT_EQ(fell_run.size(), 1u);
+      EXPECT_EQ(fell_run[0][0].text, "1");
+      EXPECT_EQ(std::stod(fell_run[0][1].text), fell);
+    }
+    EXPECT_GE(bracketed, 1) << "60 N·s should topple the robot in one direction at least";
+  }
+  // The same command again reads every probe back: no new run.
+  ResultsDatabase before = ResultsDatabase::openReadOnly(o.db_path);
+  const std::string runs_before = before.query("SELECT count(*) FROM runs").rows.at(0).at(0).text;
+  ASSERT_EQ(runPushLimitCommand(o), 0);
+  EXPECT_EQ(ResultsDatabase::openReadOnly(o.db_path).query("SELECT count(*) FROM runs").rows.at(0).at(0).text, runs_before);
+
+  const fs::path file = dir / "tune.yaml";
+  std::ofstream(file) << "name: push-tune\ntune:\n  objective:\n    metric: push_impulse_survived_ns\n    push_limit: "
+                         "{directions: [left], noise_seeds: [0], max_impulse_ns: 60, tolerance_ns: 30}\n  budget: 1\n";
+  TuneOptions t;
+  t.experiment_path = file.string();
+  t.overrides = cut;
+  t.db_path = (dir / "tune.db").string();
+  t.jobs = 2;
+  t.executable = stairlabBinary();
+  ASSERT_EQ(runTuneCommand(t), 0);
+  ResultsDatabase db = ResultsDatabase::openReadOnly(t.db_path);
+  const auto evaluation = db.query("SELECT objective FROM tune_evaluations").rows;
+  const auto limit = db.query("SELECT survived_ns FROM push_limits").rows;
+  ASSERT_EQ(evaluation.size(), 1u);
+  ASSERT_EQ(limit.size(), 1u);
+  EXPECT_EQ(std::stod(evaluation[0][0].text), -std::stod(limit[0][0].text));
   fs::remove_all(dir);
 }
 
