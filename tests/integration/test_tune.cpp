@@ -166,7 +166,7 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
   EXPECT_EQ(specError("tune: {budget: 0}\n"), f + ": key 'tune.budget': expected an integer in [1, 100000], got 0");
   EXPECT_EQ(specError("tune: {budget: forty}\n"), f + ": key 'tune.budget': expected an integer, got 'forty'");
   EXPECT_EQ(specError("tune: {objective: {metrc: x}}\n"),
-            f + ": unknown key 'tune.objective.metrc' (expected one of: aggregate, metric, scenes)");
+            f + ": unknown key 'tune.objective.metrc' (expected one of: aggregate, metric, push_limit, scenes)");
   EXPECT_EQ(specError("tune: {fall_penalty: -1}\n"), f + ": key 'tune.fall_penalty': expected a number in [0, 1e+06], got -1");
   EXPECT_EQ(specError("tune: {variables: [stabilizer.dcm.kp]}\n"), f + ": key 'tune.variables': expected a map, got a list");
 
@@ -191,7 +191,7 @@ TEST_F(TuneTest, SpecDefaultsAndOneLineErrors) {
 TEST_F(TuneTest, CommandLineAlgorithmAndBudgetAreTheValuesChecked) {
   const std::string file = write("one.yaml", "name: one\ntune: {variables: {stabilizer.dcm.kp: {low: 1, high: 10}}, budget: 0}\n");
   const ExperimentConfig config = loadExperiment(file);
-  const TuneSpec spec = parseTuneSpec(config, file, {"LN_SBPLX", 3});
+  const TuneSpec spec = parseTuneSpec(config, file, {"LN_SBPLX", 3, ""});
   EXPECT_EQ(spec.algorithm, "LN_SBPLX");
   EXPECT_EQ(spec.budget, 3);
   const auto error = [&](const TuneCommandLine& command_line) {
@@ -202,15 +202,15 @@ TEST_F(TuneTest, CommandLineAlgorithmAndBudgetAreTheValuesChecked) {
     }
     return std::string();
   };
-  EXPECT_EQ(error({"LN_BOBYQA", 3}),
+  EXPECT_EQ(error({"LN_BOBYQA", 3, ""}),
             "command line: option '--algorithm': expected an algorithm other than LN_BOBYQA for one variable (LN_BOBYQA "
             "needs 2 or more)");
-  EXPECT_EQ(error({"LN_SBPLX", 0}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got 0");
-  EXPECT_EQ(error({"LN_SBPLX", -4}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got -4");
-  EXPECT_EQ(error({"LN_SBPLX", std::nullopt}), file + ": key 'tune.budget': expected an integer in [1, 100000], got 0");
-  EXPECT_EQ(error({"", 3}), file + ": key 'tune.algorithm': expected an algorithm other than LN_BOBYQA for one variable "
+  EXPECT_EQ(error({"LN_SBPLX", 0, ""}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got 0");
+  EXPECT_EQ(error({"LN_SBPLX", -4, ""}), "command line: option '--budget': expected a number of evaluations in [1, 100000], got -4");
+  EXPECT_EQ(error({"LN_SBPLX", std::nullopt, ""}), file + ": key 'tune.budget': expected an integer in [1, 100000], got 0");
+  EXPECT_EQ(error({"", 3, ""}), file + ": key 'tune.algorithm': expected an algorithm other than LN_BOBYQA for one variable "
                                    "(LN_BOBYQA needs 2 or more)");
-  EXPECT_EQ(error({"GN_NOPE", 3}).rfind("command line: option '--algorithm': expected one of LN_BOBYQA, ", 0), 0u);
+  EXPECT_EQ(error({"GN_NOPE", 3, ""}).rfind("command line: option '--algorithm': expected one of LN_BOBYQA, ", 0), 0u);
 
   // The binary: --budget 0 is refused in one line (it once meant "the file's 40"), nothing written.
   ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0) << stairlabBinary() << " missing: build the stairlab target first";
