@@ -107,6 +107,18 @@ std::string describePushLimitSpec(const PushLimitSpec& spec) {
          jsonNumber(spec.max_impulse_ns) + "] N·s to " + jsonNumber(spec.tolerance_ns) + " N·s";
 }
 
+void checkPushLimitProbes(const std::string& experiment_path, const std::vector<std::string>& overrides,
+                          const PushLimitSpec& spec) {
+  for (const std::string& d : spec.directions)
+    for (const unsigned seed : noiseSeeds(spec)) {
+      std::vector<std::string> args = overrides;
+      args.push_back(std::string(kImpulseKey) + "=" + jsonNumber(spec.max_impulse_ns));
+      args.push_back(std::string(kDirectionKey) + "=" + d);
+      args.push_back(std::string(kSeedKey) + "=" + std::to_string(seed));
+      loadExperiment(experiment_path, args);
+    }
+}
+
 double smallestLimit(const std::vector<PushLimitResult>& results) {
   double smallest = std::numeric_limits<double>::infinity();
   for (const PushLimitResult& r : results) smallest = std::min(smallest, r.survived_ns);

@@ -72,6 +72,12 @@ struct PushLimitCounts {
 int findPushLimits(const PushLimitSetup& setup, ResultsDatabase& db, int64_t experiment, std::vector<PushLimitResult>& out,
                    PushLimitCounts& counts);
 
+// Loads the experiment with `overrides` and the largest probe of every direction (and each seed),
+// as the bisection would: throws the loader's one-line error (a push on a tread no single support
+// stands on, a run ending before the push, ...) before anything is written.
+void checkPushLimitProbes(const std::string& experiment_path, const std::vector<std::string>& overrides,
+                          const PushLimitSpec& spec);
+
 // The smallest limit of `results` (what the tuning maximises).
 double smallestLimit(const std::vector<PushLimitResult>& results);
 

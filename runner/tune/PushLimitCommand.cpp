@@ -64,6 +64,7 @@ int pushLimit(const PushLimitOptions& options) {
   }
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
+  checkPushLimitProbes(options.experiment_path, options.overrides, setup.spec);
   setup.base = loadExperiment(options.experiment_path);
   setup.base.sweep = YAML::Node();
   setup.base.sweep_text.clear();

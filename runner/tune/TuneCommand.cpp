@@ -134,6 +134,7 @@ int tune(const TuneOptions& options) {
   for (size_t i = 0; i < spec.variables.size(); ++i) start.push_back(tuneValue(spec.variables[i], file_values[i]));
   planEvaluation(setup, start);
   planEvaluation(setup, file_values);
+  if (spec.objective.pushLimit()) checkPushLimitProbes(options.experiment_path, options.overrides, spec.objective.push_limit);
   const std::string executable = sweepExecutable(setup.sweep);
 
   ResultsDatabase::checkBeforeWriting(options.db_path);  // a stairlab database, intact, or none yet

@@ -239,6 +239,12 @@ TEST(StairPushSweep, PushLimitAndTheTuneObjectiveStoreTheirLimits) {
     }
     EXPECT_GE(bracketed, 1) << "60 N·s should topple the robot in one direction at least";
   }
+  // A push the plan cannot place is refused before the database is touched.
+  PushLimitOptions bad = o;
+  bad.db_path = (dir / "bad.db").string();
+  bad.overrides.push_back("simulation.plant.push_tread=9");
+  EXPECT_EQ(runPushLimitCommand(bad), 2);
+  EXPECT_FALSE(fs::exists(bad.db_path));
   // The same command again reads every probe back: no new run.
   ResultsDatabase before = ResultsDatabase::openReadOnly(o.db_path);
   const std::string runs_before = before.query("SELECT count(*) FROM runs").rows.at(0).at(0).text;
