@@ -40,7 +40,7 @@ std::string paramsJson(const TuneSpec& spec, const std::vector<double>& values) 
 std::string pointText(const TuneSpec& spec, const std::vector<double>& values) {
   std::string text;
   for (size_t i = 0; i < values.size(); ++i)
-    text += (i ? " " : "") + lastComponent(spec.variables[i].key) + "=" + jsonNumber(values[i]);
+    text.append(i ? " " : "").append(lastComponent(spec.variables[i].key)).append("=").append(jsonNumber(values[i]));
   return text;
 }
 
@@ -144,6 +144,7 @@ int tune(const TuneOptions& options) {
                                 ": expected at most " +
                                 std::to_string(kMaxTuneRuns) + " runs in all, got " + std::to_string(spec.budget) +
                                 " evaluations x " + std::to_string(scene_runs) + " scenes");
+  if (spec.objective.pushLimit()) checkPushLimitProbes(options.experiment_path, options.overrides, spec.objective.push_limit);
   const std::string executable = sweepExecutable(setup.sweep);
 
   ResultsDatabase::checkBeforeWriting(options.db_path);  // a stairlab database, intact, or none yet
@@ -178,8 +179,9 @@ int tune(const TuneOptions& options) {
   };
   const TuneEvaluationSink sink = [&](int index, const TuneEvaluation& e) {
     store.recordEvaluation(tuning, index, paramsJson(spec, e.values), e.objective, e.falls, e.runs);
-    std::printf("#%d %s: %s %.6g (falls %d/%d)\n", index, pointText(spec, e.values).c_str(), spec.objective.aggregate.c_str(),
-                e.objective, e.falls, e.runs);
+    std::printf("#%d %s: %s %.6g (falls %d/%d)\n", index, pointText(spec, e.values).c_str(),
+                spec.objective.pushLimit() ? "-smallest push limit" : spec.objective.aggregate.c_str(), e.objective, e.falls,
+                e.runs);
     std::fflush(stdout);
   };
   TuneResult result;
