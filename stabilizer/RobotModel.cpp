@@ -39,6 +39,42 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   throw std::runtime_error(source + ": " + what);
 }
 
+// Offset of the first byte of `text` that is not part of well-formed UTF-8 (overlong forms and
+// surrogates included), or npos. TinyXML 2.6 (under urdfdom) skips a multi-byte character by its
+// lead byte's length, so a lead byte near the end of the text made it read past the buffer
+// (fuzz/regressions/fuzz_urdf/): such text never reaches it.
+size_t firstNonUtf8Byte(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    size_t length = 0;
+    unsigned char low = 0x80, high = 0xbf;  // the second byte's range (RFC 3629, section 4)
+    if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) low = 0xa0;
+      if (c == 0xed) high = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) low = 0x90;
+      if (c == 0xf4) high = 0x8f;
+    } else {
+      return i;
+    }
+    if (n - i < length || b[i + 1] < low || b[i + 1] > high) return i;
+    for (size_t k = 2; k < length; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xbf) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
 // Joint names in the order the file declares them (urdfdom keeps them in a sorted map).
 std::vector<std::string> declaredJointOrder(const std::string& xml) {
   std::vector<std::string> names;
@@ -127,6 +163,8 @@ RobotModel loadRobotModel(const std::string& urdf_path, const RobotModelOptions&
 
 RobotModel parseRobotModel(const std::string& urdf_xml, const std::string& source_name,
                            const RobotModelOptions& options) {
+  if (const size_t at = firstNonUtf8Byte(urdf_xml); at != std::string::npos)
+    fail(source_name, "malformed URDF (byte " + std::to_string(at) + " is not UTF-8 text)");
   CaptureHandler capture;
   console_bridge::useOutputHandler(&capture);
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);

@@ -1,6 +1,9 @@
 // The HRP-4 model as the controller sees it, and one-line errors for bad robot files.
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +55,25 @@ TEST(RobotModel, MalformedXmlIsOneLineNamingTheFile) {
   const std::string message = errorOf(path);
   EXPECT_EQ(message.rfind(path + ": malformed URDF", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+// fuzz_urdf (fuzz/regressions/fuzz_urdf/): TinyXML 2.6 under urdfdom skips a multi-byte character
+// by its lead byte's length and read past the end of the text when a lead byte came last; text
+// that is not UTF-8 is now refused before it is parsed, naming the byte.
+TEST(RobotModel, TextThatIsNotUtf8IsRefusedNamingTheByte) {
+  const std::string valid = R"(<robot name="x"><link name="a"/></robot>)";
+  for (const auto& [text, at] : std::vector<std::pair<std::string, size_t>>{
+           {valid + "\xeb", valid.size()},                        // a 3-byte lead byte at the end
+           {"<robot name=\"\xc3\x28\"/>", 13},                    // a bad continuation byte
+           {"<robot name=\"\xe0\x80\xaf\"/>", 13},                // an overlong form of '/'
+           {"<robot name=\"\xed\xa0\x80\"/>", 13},                // a surrogate
+           {"<robot name=\"\xff\"/>", 13}}) {
+    const std::string path = writeTemp("stairlab_not_utf8.urdf", text);
+    EXPECT_EQ(errorOf(path), path + ": malformed URDF (byte " + std::to_string(at) + " is not UTF-8 text)");
+  }
+  // UTF-8 itself still reaches the parser (and fails there for want of joints, not as text).
+  const std::string path = writeTemp("stairlab_utf8.urdf", "<robot name=\"fu\xc3\x9f \xe2\x82\xac \xf0\x9f\xa6\xb6\"><link name=\"a\"/></robot>");
+  EXPECT_EQ(errorOf(path).find("is not UTF-8"), std::string::npos) << errorOf(path);
 }
 
 TEST(RobotModel, MissingSoleFrameIsNamed) {
