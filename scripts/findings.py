@@ -15,6 +15,8 @@ writes docs/findings/*.md:
                    realistic plant (findings_engines.py)
   noise.md         the paper's tuning over noise seeds: falls with a Clopper-Pearson interval
                    (findings_noise.py)
+  beyond.md        beyond the paper: higher rises at the paper's timing and one foot per tread,
+                   each from one override (findings_beyond.py)
   pattern.md       the paper's future work: the height-aware 3-D DCM/VRP pattern against the
                    paper's LIPM MPC (findings_pattern.py)
   summary.md       one line per verdict and plant, also written into README.md between
@@ -47,6 +49,7 @@ import time
 
 sys.dont_write_bytecode = True
 import findings_common as fc  # noqa: E402
+import findings_beyond  # noqa: E402
 import findings_claims  # noqa: E402
 import findings_convergence  # noqa: E402
 import findings_defaults  # noqa: E402
@@ -58,7 +61,7 @@ import findings_phenomena  # noqa: E402
 PROG = "findings.py"
 SECTIONS = [findings_phenomena.SECTION, findings_claims.SECTION, findings_convergence.SECTION,
             findings_engines.SECTION, findings_noise.SECTION, findings_defaults.SECTION,
-            findings_pattern.SECTION]
+            findings_beyond.SECTION, findings_pattern.SECTION]
 BEGIN = "<!-- findings:summary:begin -->"
 END = "<!-- findings:summary:end -->"
 
