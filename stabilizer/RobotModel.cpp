@@ -81,9 +81,11 @@ std::vector<std::string> declaredJointOrder(const std::string& xml) {
   for (size_t pos = xml.find("<joint"); pos != std::string::npos; pos = xml.find("<joint", pos + 1)) {
     const size_t end = xml.find('>', pos);
     const size_t name_at = xml.find("name=", pos);
-    if (name_at == std::string::npos || name_at > end) continue;
+    // The text may end inside a tag after the root element (TinyXML ignores it): skip, never read past it.
+    if (name_at == std::string::npos || name_at > end || name_at + 6 > xml.size()) continue;
     const char quote = xml[name_at + 5];
     const size_t close = xml.find(quote, name_at + 6);
+    if (close == std::string::npos) continue;
     names.push_back(xml.substr(name_at + 6, close - name_at - 6));
   }
   return names;
