@@ -572,9 +572,7 @@ int runSweepCommand(const SweepOptions& options, SweepSummary& summary) {
   } catch (const std::bad_alloc&) {
     // Out of memory is the machine's limit, not bad input (the runs in flight are marked interrupted).
     summary.wall_s = secondsSince(t0);
-    std::fflush(stdout);
-    std::fprintf(stderr, "stairlab: sweep: out of memory (std::bad_alloc)\n");
-    return kExitStorageFailed;
+    return exitOutOfMemory();
   } catch (const std::exception& e) {
     summary.wall_s = secondsSince(t0);
     std::fflush(stdout);

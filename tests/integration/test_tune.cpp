@@ -35,6 +35,10 @@
 namespace stairlab {
 namespace {
 
+bool endsWith(const std::string& text, const std::string& tail) {
+  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 namespace fs = std::filesystem;
 
 const std::string kFig4 = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/paper-fig4-com-admittance.yaml";
@@ -239,9 +243,10 @@ TEST_F(TuneTest, ScenesAndRunsAreBounded) {
   o.executable = stairlabBinary();
   testing::internal::CaptureStderr();
   EXPECT_EQ(runTuneCommand(o), 2);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(),
-            "stairlab: " + o.experiment_path + ": key 'tune.budget': expected at most 1000000 runs in all, got 100000 "
-                                               "evaluations x 11 scenes\n");
+  // The last line is the refusal (above it, the lines saying what the gait derived for the rises).
+  EXPECT_TRUE(endsWith(testing::internal::GetCapturedStderr(),
+                       "\nstairlab: " + o.experiment_path + ": key 'tune.budget': expected at most 1000000 runs in all, got 100000 "
+                                                            "evaluations x 11 scenes\n"));
   o.budget = 90909;
   testing::internal::CaptureStderr();
   EXPECT_EQ(runTuneCommand(o), 2);
