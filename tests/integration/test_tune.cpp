@@ -35,10 +35,6 @@
 namespace stairlab {
 namespace {
 
-bool endsWith(const std::string& text, const std::string& tail) {
-  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 namespace fs = std::filesystem;
 
 const std::string kFig4 = std::string(STAIRLAB_SOURCE_DIR) + "/experiments/paper-fig4-com-admittance.yaml";
@@ -238,15 +234,14 @@ TEST_F(TuneTest, ScenesAndRunsAreBounded) {
             f + ": key 'tune.objective.scenes.scene.step_height_m': expected a list of at most 1000 values, got 1001");
   TuneOptions o;
   o.experiment_path = write("many.yaml", "name: many\ntune: {objective: {scenes: {scene.step_height_m: "
-                                         "\"linspace(0.1, 0.2, 11)\"}}, budget: 100000}\n");
+                                         "\"linspace(0.1, 0.18, 11)\"}}, budget: 100000}\n");
   o.db_path = path("never.db");
   o.executable = stairlabBinary();
   testing::internal::CaptureStderr();
   EXPECT_EQ(runTuneCommand(o), 2);
-  // The last line is the refusal (above it, the lines saying what the gait derived for the rises).
-  EXPECT_TRUE(endsWith(testing::internal::GetCapturedStderr(),
-                       "\nstairlab: " + o.experiment_path + ": key 'tune.budget': expected at most 1000000 runs in all, got 100000 "
-                                                            "evaluations x 11 scenes\n"));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "stairlab: " + o.experiment_path + ": key 'tune.budget': expected at most 1000000 runs in all, got 100000 "
+                                               "evaluations x 11 scenes\n");
   o.budget = 90909;
   testing::internal::CaptureStderr();
   EXPECT_EQ(runTuneCommand(o), 2);
