@@ -42,8 +42,15 @@ def rises(ctx):
     return RISES[:2] if ctx.smoke else RISES
 
 
+# The paper's plan at every rise (the comparison is against the paper's LIPM with its delayed CoM
+# lift): above 0.185 m the gait would derive a higher apex, an earlier lift and a tread setback
+# (runner/experiment/SceneDerivation.h; those are measured in findings_beyond.py).
+PAPER_PLAN = ["gait.swing_height_m=0.24", "gait.com_lift_before_s=0.3", "gait.com_lift_after_s=0.6",
+              "gait.com_height_m=0.78", "gait.tread_setback_m=0"]
+
+
 def base(ctx):
-    return fc.PLANTS[PLANT] + ["scene.engine=bullet"] + (["scene.num_steps=1"] if ctx.smoke else [])
+    return fc.PLANTS[PLANT] + ["scene.engine=bullet"] + PAPER_PLAN + (["scene.num_steps=1"] if ctx.smoke else [])
 
 
 def db(ctx):
