@@ -8,6 +8,8 @@
 set -euo pipefail
 source "$(dirname "$0")/configure.sh"
 FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
+# libFuzzer's random seed, fixed so that a CI run can be repeated (FUZZ_SEED=0: a new one each run).
+FUZZ_SEED="${FUZZ_SEED:-1}"
 FUZZ_TIMEOUT="${FUZZ_TIMEOUT:-10}"
 FUZZ_JOBS="${FUZZ_JOBS:-2}"
 FUZZ_TARGETS="${FUZZ_TARGETS:-fuzz_experiment_yaml fuzz_sweep_spec fuzz_urdf fuzz_resolved_config fuzz_trace_table fuzz_sql_guard}"
@@ -33,7 +35,7 @@ run_one() {
       return 1
     fi
   fi
-  if ! "$BUILD/fuzz/$target" "${common[@]}" -max_total_time="$FUZZ_SECONDS" -dict="$seeds/$target.dict" \
+  if ! "$BUILD/fuzz/$target" "${common[@]}" -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED" -dict="$seeds/$target.dict" \
       -print_final_stats=1 "$work" "$seeds/$target" >"$log" 2>&1; then
     echo "fuzz: $target: crashed (log: $log; input: $(grep -o "$BUILD/fuzz-artifacts/[^ ]*" "$log" | tail -n 1))" >&2
     tail -n 40 "$log" >&2
@@ -42,6 +44,6 @@ run_one() {
   echo "fuzz: $target: $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') inputs in ${FUZZ_SECONDS} s, no crash"
 }
 export -f run_one
-export BUILD SOURCE_DIR FUZZ_SECONDS FUZZ_TIMEOUT seeds
+export BUILD SOURCE_DIR FUZZ_SECONDS FUZZ_SEED FUZZ_TIMEOUT seeds
 # shellcheck disable=SC2086
 printf '%s\n' $FUZZ_TARGETS | xargs -P "$FUZZ_JOBS" -I{} bash -c 'run_one {}'
