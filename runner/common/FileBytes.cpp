@@ -17,4 +17,14 @@ std::optional<std::string> readFileBytes(const std::string& path) {
   return std::move(bytes).str();
 }
 
+bool isRegularFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+bool pathExists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
 }  // namespace stairlab

@@ -1,5 +1,6 @@
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/common/DataRoot.h"
+#include "runner/common/FileBytes.h"
 
 #include <algorithm>
 #include <cctype>
@@ -181,7 +182,7 @@ std::string resolvePath(const std::string& path, const fs::path& base) {
   // Beside the experiment (or the working directory, for the command line) first: a user's edited
   // copy of an asset wins; then stairlab's own assets.
   const fs::path beside = (base / p).lexically_normal();
-  if (path.rfind("assets/", 0) == 0 && !fs::exists(beside)) return (fs::path(dataRoot()) / p).lexically_normal().string();
+  if (path.rfind("assets/", 0) == 0 && !pathExists(beside)) return (fs::path(dataRoot()) / p).lexically_normal().string();
   return beside.string();
 }
 
@@ -320,7 +321,7 @@ ExperimentConfig loadExperiment(const std::string& path, const std::vector<std::
   }
   if (!scene_file.empty()) {
     config.scene_file = resolvePath(scene_file, scene_base);
-    if (!fs::is_regular_file(config.scene_file))
+    if (!isRegularFile(config.scene_file))
       throw YamlConfigError(scene_key_source + ": key 'scene.file': cannot open '" + config.scene_file +
                             "' (expected a YAML file of scene keys)");
     scene_doc = loadYamlFile(config.scene_file, "scene");

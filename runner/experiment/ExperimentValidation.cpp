@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "runner/common/FileBytes.h"
 #include "runner/common/Json.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/HalfSitting.h"
@@ -42,7 +43,7 @@ std::string metres(double value) { return approx(value) + " m"; }
 void checkNames(ExperimentConfig& c, const KeySources& sources) {
   visitLeaves(c, "", [&](const std::string& key, const auto& value, const FieldInfo& info) {
     if constexpr (std::is_same_v<std::decay_t<decltype(value)>, std::string>)
-      if (info.domain.kind == Domain::Kind::FilePath && !std::filesystem::is_regular_file(value))
+      if (info.domain.kind == Domain::Kind::FilePath && !isRegularFile(value))
         fail(sources, key, "cannot open '" + value + "' (expected " + info.doc + ")");
   });
   const ModelFacts& facts = modelFacts(c.robot.urdf, sources.of("robot.urdf"));

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <map>
 
+#include "runner/common/FileBytes.h"
 #include "runner/experiment/BoundedYaml.h"
 
 namespace stairlab {
@@ -36,7 +37,7 @@ void rejectDuplicateKeys(const YAML::Node& node, const std::string& path, const 
 }  // namespace
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& prefix) {
-  if (!std::filesystem::is_regular_file(path)) throw YamlConfigError(path + ": cannot open file (expected a YAML file)");
+  if (!isRegularFile(path)) throw YamlConfigError(path + ": cannot open file (expected a YAML file)");
   const std::string text = readBoundedYamlFile(path);
   YAML::Node doc;
   try {
