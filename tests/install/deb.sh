@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 make deb > /dev/null   # reuses build/ (the binary the tests ran), reconfigured without the tests
-deb=$(ls build/stairlab_*.deb | head -1)
+debs=(build/stairlab_*.deb)
+deb=${debs[0]}
 if dpkg-query -W -f='${Status}' stairlab 2>/dev/null | grep -q "install ok installed"; then
   echo "deb test: a stairlab package is already installed; not replacing it" >&2
   exit 1
@@ -16,7 +17,10 @@ work=$(mktemp -d)
 cd "$work"
 /usr/bin/stairlab --version
 out=$(/usr/bin/stairlab run /usr/share/stairlab/experiments/flat-walk.yaml simulation.duration_s=1.0)
-echo "$out" | head -2
-echo "$out" | head -1 | grep -Fq "(robot /usr/share/stairlab/assets/hrp4/hrp4.urdf," || { echo "deb test: not the packaged URDF" >&2; exit 1; }
+# No `echo "$out" | head` here: under pipefail it fails at random (bash writes the string a line
+# at a time, and head exits after the lines it wants).
+first=${out%%$'\n'*}
+echo "$first"
+[[ $first == *"(robot /usr/share/stairlab/assets/hrp4/hrp4.urdf,"* ]] || { echo "deb test: not the packaged URDF: $first" >&2; exit 1; }
 rm -rf "$work"
 echo "deb test: $(basename "$deb") installed, ran from outside the checkout, removed"

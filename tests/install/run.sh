@@ -11,6 +11,9 @@ cmake --install "$build" --prefix "$work/prefix" > /dev/null
 bin="$work/prefix/bin/stairlab"
 share="$work/prefix/share/stairlab"
 fail() { echo "install test: $*" >&2; exit 1; }
+# The first line of a string, without a pipe: under pipefail, `echo "$out" | head -1` fails at
+# random (bash writes the string a line at a time, and head exits after the first one).
+first_line() { printf '%s' "${1%%$'\n'*}"; }
 
 "$bin" --version | grep -Eq '^stairlab [0-9.]+ \(commit ([0-9a-f]{12}|unknown)' || fail "--version: $("$bin" --version)"
 
@@ -18,8 +21,8 @@ fail() { echo "install test: $*" >&2; exit 1; }
 mkdir -p "$work/user" && cd "$work/user"
 printf 'name: user-flat\nrobot:\n  urdf: assets/hrp4/hrp4.urdf\nscene: assets/scenes/flat.yaml\ngait:\n  footsteps: flat\nsimulation:\n  duration_s: 0.2\n' > flat.yaml
 out=$("$bin" run flat.yaml --trace trace.csv)
-echo "$out" | head -1 | grep -Fq "loaded flat.yaml (robot $share/assets/hrp4/hrp4.urdf, scene $share/assets/scenes/flat.yaml)" \
-  || fail "expected the installed assets: $(echo "$out" | head -1)"
+[[ $(first_line "$out") == *"loaded flat.yaml (robot $share/assets/hrp4/hrp4.urdf, scene $share/assets/scenes/flat.yaml)"* ]] \
+  || fail "expected the installed assets: $(first_line "$out")"
 "$bin" plot trace.csv --out plots > /dev/null || fail "plot with the installed script"
 ls plots/*.png > /dev/null 2>&1 || fail "plot wrote no PNG"
 
@@ -27,6 +30,6 @@ ls plots/*.png > /dev/null 2>&1 || fail "plot wrote no PNG"
 mkdir -p assets/hrp4 && cp "$share/assets/hrp4/hrp4.urdf" assets/hrp4/hrp4.urdf
 printf '<!-- edited by the user -->\n' >> assets/hrp4/hrp4.urdf
 out=$("$bin" run flat.yaml)
-echo "$out" | head -1 | grep -Fq "(robot $work/user/assets/hrp4/hrp4.urdf," \
-  || fail "expected the user's URDF: $(echo "$out" | head -1)"
+[[ $(first_line "$out") == *"(robot $work/user/assets/hrp4/hrp4.urdf,"* ]] \
+  || fail "expected the user's URDF: $(first_line "$out")"
 echo "install test: the installed binary ran from $work/user with its own data and the user's URDF"
