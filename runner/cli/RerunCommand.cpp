@@ -136,6 +136,9 @@ int rerun(const RerunOptions& o) {
   const ClosedLoopMetrics m = runClosedLoop(setup);
 
   std::vector<std::string> differing;
+  // Metrics the stored run lacks were added to stairlab after it ran: named, not compared, and not a
+  // difference (a database of an older build reruns as reproduced when what it holds is).
+  std::vector<std::string> added;
   int compared = 0, timings = 0;
   std::map<std::string, bool> seen;
   visitFields(m, [&](const char* key, const auto& value, const FieldInfo&) {
@@ -146,16 +149,20 @@ int rerun(const RerunOptions& o) {
       return;
     }
     const auto found = stored.find(key);
+    if (found == stored.end()) {
+      if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, int> || std::is_same_v<T, double>) added.push_back(key);
+      return;
+    }
     std::string now_text, stored_text;
     bool equal = false;
     if constexpr (std::is_same_v<T, std::string>) {
       now_text = value;
-      stored_text = found == stored.end() ? "absent" : found->second.second;
-      equal = found != stored.end() && found->second.second == value;
+      stored_text = found->second.second;
+      equal = found->second.second == value;
     } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, double>) {
       now_text = jsonNumber(static_cast<double>(value));
-      stored_text = found == stored.end() ? "absent" : real(found->second.first);
-      equal = found != stored.end() && sameBits(found->second.first, static_cast<double>(value));
+      stored_text = real(found->second.first);
+      equal = sameBits(found->second.first, static_cast<double>(value));
     } else {
       return;
     }
@@ -172,6 +179,11 @@ int rerun(const RerunOptions& o) {
   } else {
     std::fprintf(printout, "metrics: %zu of %d differ from the stored ones:\n", differing.size(), compared);
     for (const std::string& d : differing) std::fprintf(printout, "  %s\n", d.c_str());
+  }
+  if (!added.empty()) {
+    std::string names;
+    for (const std::string& a : added) names += (names.empty() ? "" : ", ") + a;
+    std::fprintf(printout, "metrics added since the run (not stored, not compared): %s\n", names.c_str());
   }
   if (changes.empty()) {
     std::fprintf(printout, "provenance: unchanged (commit, binary, every file the run read)\n");

@@ -12,6 +12,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/SweepCommand.h"
@@ -85,6 +86,25 @@ TEST_F(RerunCompareTest, RerunReproducesAStoredRunBitForBitFromTheDatabaseAlone)
 
   EXPECT_EQ(stairlab("rerun " + path("a.db") + " 99", out), 2);
   EXPECT_NE(out.find("run 99: no such run"), std::string::npos) << out;
+}
+
+// A database written by an older stairlab lacks the metrics added since: rerun names them, does not
+// count them as differences, and still says the stored ones are reproduced (exit 0).
+TEST_F(RerunCompareTest, MetricsAddedSinceTheRunAreNamedNotCountedAsDifferences) {
+  sweepOneRun("a.db");
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path("a.db").c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "DELETE FROM metrics WHERE name IN ('peak_mech_power_w', 'push_impulse_applied_ns')", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_changes(raw), 2) << "both metrics were stored";
+  sqlite3_close(raw);
+  std::string out;
+  ASSERT_EQ(stairlab("rerun " + path("a.db") + " 1", out), 0) << out;
+  EXPECT_NE(out.find(" bit-identical to the stored ones"), std::string::npos) << out;
+  EXPECT_NE(out.find("metrics added since the run (not stored, not compared): "), std::string::npos) << out;
+  EXPECT_NE(out.find("push_impulse_applied_ns"), std::string::npos) << out;
+  EXPECT_NE(out.find("peak_mech_power_w"), std::string::npos) << out;
 }
 
 // Issue 11: one command from a stored row to its 3-D replay page (trace and run JSON beside it).
