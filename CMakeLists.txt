@@ -185,11 +185,15 @@ endif()
 add_test(NAME findings.units COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_findings.py units)
 add_test(NAME findings.smoke COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_findings.py smoke
   $<TARGET_FILE:stairlab> ${CMAKE_BINARY_DIR}/findings-test)
+# The report's "Beyond the paper" section on a small real database (10 short runs).
+add_test(NAME report.beyond COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/integration/test_report_beyond.py
+  $<TARGET_FILE:stairlab> ${CMAKE_BINARY_DIR}/report-beyond-test)
 add_test(NAME findings.readme_summary COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/findings.py --check-readme)
 # The rooms checker refuses what crosses a room (a tiny tree of its own).
 add_test(NAME rooms.checker COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/rooms/test_check_includes.py)
 set_tests_properties(rooms.checker PROPERTIES LABELS unit)
 # The installed binary without its source tree (tests/install/run.sh; the Debian package: .ci/run).
 add_test(NAME install.prefix COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(findings.units findings.smoke findings.readme_summary install.prefix PROPERTIES LABELS integration)
+set_tests_properties(findings.units findings.smoke findings.readme_summary report.beyond install.prefix PROPERTIES LABELS integration)
+set_tests_properties(report.beyond PROPERTIES TIMEOUT 300)
 set_tests_properties(findings.smoke PROPERTIES TIMEOUT 300)

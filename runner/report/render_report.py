@@ -20,7 +20,9 @@ Definitions used throughout:
   exceeds ONSET_RATIO (1.5) times that of the seed's lowest kp there, or whose run failed (fell or
   missed a step): report_analysis.oscillation_onset;
 - a push limit is the largest impulse of simulation.plant.push_impulse_ns a point survived by
-  bisection (table push_limits, `stairlab push-limit`), per direction and noise seed.
+  bisection (table push_limits, `stairlab push-limit`), per direction and noise seed;
+- "Beyond the paper" (report_beyond.py): the highest rise per gain set and gait, the stair modes,
+  the push limits per point and the pattern generators, each part only when the runs hold it.
 
 Usage: render_report.py --db DB --out DIR --defaults FILE --outputs FILE
 Exit status: 0 on success, 2 on bad input.
@@ -36,6 +38,7 @@ sys.dont_write_bytecode = True  # no __pycache__ beside the sources of the check
 
 from report_analysis import (ERROR_METRICS, HF_METRIC, ONSET_RATIO, TIMING_KEYS, com_admittance, highest_step,
                              rank_and_front, stability_boundary, use_outputs)
+from report_beyond import beyond_section
 from report_data import (HEIGHT_KEY, PAPER_GAIN_KEYS, InputError, Outputs, Run, Study, canonical, fmt, load,
                          load_push_limits, mm, same, short)
 from report_document import Document, write_atomically
@@ -489,6 +492,7 @@ def build(db, out_dir, status_counts, runs, tunings, defaults, outputs, all_expe
     add(ranks_section(study, ranks, plots))
     add(tunings_section(tunings))
     add(push_limits_section(push_limits))
+    add(beyond_section(runs, push_limits, defaults))
     add(com_admittance_section(fig4, plots))
     add(boundary_section(boundary, plots))
     add(highest_step_section(paper_step, tuned_step, tuned_designs))
