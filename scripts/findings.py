@@ -19,6 +19,10 @@ writes docs/findings/*.md:
                    each from one override (findings_beyond.py)
   pattern.md       the paper's future work: the height-aware 3-D DCM/VRP pattern against the
                    paper's LIPM MPC (findings_pattern.py)
+  push.md          the largest push survived on the third tread, the paper's tuning and the best
+                   point of a small push tuning (findings_push.py); beyond, pattern and push
+                   share results/findings/beyond.db, and this section ends with `stairlab report`
+                   on it (results/findings/beyond-report/: its "Beyond the paper" section)
   summary.md       one line per verdict and plant, also written into README.md between
                    <!-- findings:summary:begin --> and <!-- findings:summary:end -->
 
@@ -57,11 +61,12 @@ import findings_engines  # noqa: E402
 import findings_noise  # noqa: E402
 import findings_pattern  # noqa: E402
 import findings_phenomena  # noqa: E402
+import findings_push  # noqa: E402
 
 PROG = "findings.py"
 SECTIONS = [findings_phenomena.SECTION, findings_claims.SECTION, findings_convergence.SECTION,
             findings_engines.SECTION, findings_noise.SECTION, findings_defaults.SECTION,
-            findings_beyond.SECTION, findings_pattern.SECTION]
+            findings_beyond.SECTION, findings_pattern.SECTION, findings_push.SECTION]
 BEGIN = "<!-- findings:summary:begin -->"
 END = "<!-- findings:summary:end -->"
 

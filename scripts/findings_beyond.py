@@ -3,7 +3,7 @@ with one override, as a user would try it. Higher rises at the paper's timing (`
 the gait derives the swing apex and, above the paper's rise, the high-rise plan), against the paper's
 plan with those keys pinned; one foot per tread on the Airbus staircase (`gait.stair_mode`: the apex
 over two rises and the single support are derived) against both feet per tread. Bullet, realistic
-plant, noise seeds 0-9 (the lead wires this section into scripts/findings.py)."""
+plant, noise seeds 0-9, into the database pattern.md and push.md share (results/findings/beyond.db)."""
 
 import findings_common as fc
 from findings_common import Document, fmt, span
@@ -15,6 +15,8 @@ PAPER_RISES = [0.2, 0.21]
 # The paper's plan at a higher rise: the keys the high-rise plan derives, set to their defaults.
 PAPER_PLAN = ["gait.com_lift_before_s=0.3", "gait.com_lift_after_s=0.6", "gait.com_height_m=0.78",
               "gait.tread_setback_m=0"]
+# The experiment file's swing apex (gait.swing_height_m: 0.24), which pattern.md pins at every rise.
+FILE_APEX_M = 0.24
 MODES = ["both_feet_per_tread", "one_foot_per_tread"]
 HEIGHT_KEY = "scene.step_height_m"
 MODE_KEY = "gait.stair_mode"
@@ -28,8 +30,13 @@ def words(ctx):
     return fc.PLANTS[PLANT] + ["scene.engine=bullet"]
 
 
+# The database is shared with pattern.md's and push.md's runs (fc.beyond_db): this section's runs
+# are the unpushed ones with the paper's pattern.
+ONLY_OURS = [fc.UNPUSHED, "gait.pattern=lipm_mpc"]
+
+
 def db(ctx):
-    return ctx.db(f"beyond-bullet-{PLANT}")
+    return fc.beyond_db(ctx)
 
 
 def seed_word(ctx):
@@ -60,9 +67,11 @@ def in_seeds(ctx, runs):
 def rise_rows(ctx, runs, plan_words):
     rows = []
     for h in rises(ctx) if not plan_words else PAPER_RISES:
-        sel = in_seeds(ctx, fc.select(runs, words(ctx) + plan_words + [f"{HEIGHT_KEY}={h}"]))
+        sel = in_seeds(ctx, fc.select(runs, words(ctx) + ONLY_OURS + plan_words + [f"{HEIGHT_KEY}={h}"]))
         if not plan_words:  # the derived plan: none of the pinned keys at its paper value
             sel = [r for r in sel if not fc.same(r.get("gait.tread_setback_m"), 0)]
+        else:  # the paper's plan with the apex the gait derives (pattern.md's runs pin the file's apex too)
+            sel = [r for r in sel if not fc.same(r.get("gait.swing_height_m"), FILE_APEX_M)]
         if not sel:
             continue
         falls = [r for r in sel if r.fell]
@@ -78,7 +87,7 @@ def metric_span(runs, name, digits=4):
 
 
 def write(ctx):
-    runs = fc.read_runs(db(ctx))
+    runs = fc.read_beyond_runs(ctx, fc.CLIMB_EXPERIMENT)  # not push.md's tune-push-limit runs
     if not runs:
         return None, [{"row": "beyond", "finding": "the paper's tuning beyond the paper (issue 22)"}]
     doc = Document()
@@ -88,13 +97,16 @@ def write(ctx):
           "config: above the paper's 0.185 m rise the swing apex (rise + 0.055 m), the CoM lift window (1.0 s before, "
           "0.8 s after), `gait.com_height_m` 0.80 and `gait.tread_setback_m` 0.05; with one foot per tread the apex "
           "over two rises and a 2.0 s single support. The paper's gains throughout.")
-    fc.header(doc, in_seeds(ctx, fc.select(runs, words(ctx))), commands(ctx))
+    derived = rise_rows(ctx, runs, [])
+    paper = rise_rows(ctx, runs, PAPER_PLAN)
+    modes = {mode: in_seeds(ctx, fc.select(runs, words(ctx) + ONLY_OURS + [f"{MODE_KEY}={mode}", f"{HEIGHT_KEY}=0.185"]))
+             for mode in MODES}
+    ours = {r.id: r for r in [r for row in derived + paper for r in row["runs"]] + [r for sel in modes.values() for r in sel]}
+    fc.header(doc, [ours[i] for i in sorted(ours)], commands(ctx))
 
     doc.h(2, "Higher rises at the paper's timing")
     doc.p("Five rises of each height, 24 cm runs, single support 1.4 s, double support 0.2 s. `every step` counts "
           "the runs without a fall whose every landing was within 3 cm of its footstep.")
-    derived = rise_rows(ctx, runs, [])
-    paper = rise_rows(ctx, runs, PAPER_PLAN)
 
     def table(rows, label):
         return [[label, fmt(r["rise"], 3), f"{len(r['every'])} / {len(r['runs'])}", f"{len(r['falls'])} / {len(r['runs'])}",
@@ -118,7 +130,7 @@ def write(ctx):
     mode_rows = []
     for mode in MODES:
         by_timing = {}
-        for r in in_seeds(ctx, fc.select(runs, words(ctx) + [f"{MODE_KEY}={mode}", f"{HEIGHT_KEY}=0.185"])):
+        for r in modes[mode]:
             by_timing.setdefault(float(r.get("gait.single_support_s")), []).append(r)
         for _, sel in sorted(by_timing.items()):
             mode_row(mode_rows, mode, sel)
@@ -141,7 +153,7 @@ def mode_row(mode_rows, mode, sel):
 
 
 def outputs(ctx):
-    return [db(ctx) + x for x in ("", "-wal", "-shm")]
+    return fc.beyond_db_files(ctx)
 
 
 SECTION = fc.Section("beyond", "beyond.md", stages, write, outputs)

@@ -35,6 +35,27 @@ NOISE_SEED_KEY = "simulation.noise_seed"
 SEED_KEY = "simulation.seed"
 
 
+# beyond.md, pattern.md and push.md (issue 22) fill one database, on which make findings runs
+# `stairlab report` (its "Beyond the paper" section); each section selects its own runs from it,
+# the unpushed ones by UNPUSHED.
+BEYOND_DB = "beyond"
+UNPUSHED = "simulation.plant.push_impulse_ns=0"
+CLIMB_EXPERIMENT = "paper-airbus-staircase"  # the name of experiments/paper-airbus-staircase.yaml
+
+
+def beyond_db(ctx):
+    return ctx.db(BEYOND_DB)
+
+
+def read_beyond_runs(ctx, experiment=None):
+    """beyond.db's runs, each config once (read_runs)."""
+    return read_runs(beyond_db(ctx), experiment, once_per_config=True)
+
+
+def beyond_db_files(ctx):
+    return [beyond_db(ctx) + x for x in ("", "-wal", "-shm")]
+
+
 class Context:
     """Where a findings run reads and writes, and how big it is."""
 
@@ -133,8 +154,11 @@ def metric_columns(con):
         return {}
 
 
-def read_runs(db, experiment=None):
-    """Every run of `db` (None when the file does not exist), done or not, in id order."""
+def read_runs(db, experiment=None, once_per_config=False):
+    """Every run of `db` (None when the file does not exist), done or not, in id order. With
+    `once_per_config`, a done run whose config hash an earlier done run has is left out: two sweeps
+    with different words can resolve a point to the same config (beyond.db's sweeps do at the paper's
+    rise), and each runs it (bit-identical metrics); it is one measurement, not two seeds."""
     if not os.path.exists(db):
         return None
     con = connect_read_only(db)
@@ -154,6 +178,15 @@ def read_runs(db, experiment=None):
         git = (e["git_commit"] or "unknown")[:12] + (" (dirty)" if e["git_dirty"] == 1 else "")
         runs.append(Run(row["run_id"], row["status"], row["error"], row["config_hash"], config, metrics, git))
     con.close()
+    if once_per_config:
+        seen, kept = set(), []
+        for r in runs:
+            if r.status == "done" and r.hash in seen:
+                continue
+            if r.status == "done":
+                seen.add(r.hash)
+            kept.append(r)
+        runs = kept
     return runs
 
 

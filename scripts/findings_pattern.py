@@ -8,7 +8,7 @@ steps on the paper staircase over noise seeds 0-2, and the highest rise each cli
 
 As a section of scripts/findings.py: SECTION. Alone (the lead wires it into findings.py):
   scripts/findings_pattern.py [--jobs N] [--write-only] [--stairlab BIN]
-runs the sweeps into results/findings/pattern-bullet-realistic.db (resumable) and writes
+runs the sweeps into results/findings/beyond.db (resumable; shared with beyond.md and push.md) and writes
 docs/findings/pattern.md from it."""
 
 import argparse
@@ -54,7 +54,7 @@ def base(ctx):
 
 
 def db(ctx):
-    return ctx.db("pattern-bullet-realistic")
+    return fc.beyond_db(ctx)
 
 
 def seed_word(ctx):
@@ -80,7 +80,7 @@ def stages(ctx):
 
 
 def pick(runs, ctx, pattern, rise):
-    sel = [r for r in fc.select(runs, base(ctx) + [f"{PATTERN_KEY}={pattern}", seed_word(ctx)])
+    sel = [r for r in fc.select(runs, base(ctx) + [fc.UNPUSHED, f"{PATTERN_KEY}={pattern}", seed_word(ctx)])
            if fc.same(r.get("scene.step_height_m"), rise)]
     return sorted(sel, key=lambda r: float(r.get(fc.NOISE_SEED_KEY)))
 
@@ -103,7 +103,7 @@ def highest_rise(at, pattern):
 
 
 def write(ctx):
-    runs = fc.read_runs(db(ctx))
+    runs = fc.read_beyond_runs(ctx, fc.CLIMB_EXPERIMENT)  # not push.md's tune-push-limit runs
     row = {"row": "pattern", "finding": "paper's future work: height-aware pattern generation does better than the "
                                         "LIPM with delayed CoM lift"}
     if not runs:
@@ -182,7 +182,7 @@ def write(ctx):
 
 
 def outputs(ctx):
-    return [db(ctx) + x for x in ("", "-wal", "-shm")]
+    return fc.beyond_db_files(ctx)
 
 
 SECTION = fc.Section("pattern", "pattern.md", stages, write, outputs)

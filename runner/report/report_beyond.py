@@ -8,7 +8,9 @@ the CoM height and the tread setback (the keys the gait derives above the paper'
 runner/experiment/SceneDerivation.h), "the paper's" when all four are at their defaults; the apex
 (gait.swing_height_m) is "the paper's" at its default, else "raised" (derived from the rise, or given).
 Runs with a gait-placed push (simulation.plant.push_impulse_ns > 0: push-limit probes) are left out
-of (a), (b) and (d). Every value is read from the runs' stored configs and metrics."""
+of (a), (b) and (d), and a stored config run twice counts once. Every value is read from the runs' stored configs and metrics."""
+
+import json
 
 from report_data import PAPER_GAIN_KEYS, canonical, fmt, parse_number, same, short
 
@@ -54,8 +56,14 @@ def gait_of(run, defaults):
 
 
 def unpushed(runs, defaults):
-    out = []
+    """The runs without a gait-placed push, each stored config once (two sweeps with different words
+    can resolve a point to the same config and each run it: one measurement, not two seeds)."""
+    out, seen = [], set()
     for r in runs:
+        key = json.dumps(r.config, sort_keys=True)
+        if key in seen:
+            continue
+        seen.add(key)
         v = value(r, PUSH_KEY, defaults)
         if v is None or (isinstance(v, float) and v == 0.0) or v in (0, "0"):
             out.append(r)
@@ -134,6 +142,7 @@ def compare_by(runs, defaults, axis, context):
             continue
         for v, sel in sorted(by_value.items()):
             rows.append({"context": ctx, "value": v, "runs": len(sel), "climbed": sum(r.climbed for r in sel),
+                         "seeds": sorted({str(seed_of(r, defaults)) for r in sel}),
                          "falls": sum(r.fell for r in sel),
                          "single_support_s": sorted({value(r, "gait.single_support_s", defaults) for r in sel}),
                          "apex_m": sorted({value(r, APEX_KEY, defaults) for r in sel}),
@@ -195,7 +204,7 @@ def beyond_section(runs, push_limits, defaults):
           "its stair mode, pattern, plan (CoM lift window, CoM height, tread setback: the paper's when all are at their "
           "defaults; above the paper's 0.185 m rise the gait derives other values unless they are given) and swing "
           "apex (the paper's, or raised: derived from the rise or given). A run *climbs* when it did not fall and "
-          "completed every planned step.")
+          "completed every planned step; runs of the same stored config count once.")
     if "highest_rise" in parts:
         doc.h(3, "The highest rise climbed, per gain set and gait")
         doc.p("The highest rise up to which every rise run climbed every step on every seed (rises ascending; `>=` "
@@ -212,13 +221,13 @@ def beyond_section(runs, push_limits, defaults):
                     or "–"] for g in groups])
     if "stair_modes" in parts:
         doc.h(3, "One foot per tread against both feet per tread")
-        doc.p("At each rise, gain set, pattern and plan where both stair modes ran: mean over the runs (min–max); "
-              "climb_time_s over the climbs only.")
-        doc.table(["rise (m)", "gains", "pattern", "plan", "stair_mode", "single_support_s", "apex (m)", "climbed/runs",
-                   "falls"] + [label for _, label, _ in COMPARED],
+        doc.p("At each rise, gain set, pattern and plan where both stair modes ran: mean over the runs (min–max; "
+              "the seeds may differ between the rows); climb_time_s over the climbs only.")
+        doc.table(["rise (m)", "gains", "pattern", "plan", "stair_mode", "single_support_s", "apex (m)", "seeds",
+                   "climbed/runs", "falls"] + [label for _, label, _ in COMPARED],
                   [[fmt(m["context"][0]), m["context"][1], m["context"][2], m["context"][3], m["value"],
                     ", ".join(fmt(v) for v in m["single_support_s"]), ", ".join(fmt(v) for v in m["apex_m"]),
-                    f"{m['climbed']}/{m['runs']}", str(m["falls"])]
+                    ", ".join(m["seeds"]), f"{m['climbed']}/{m['runs']}", str(m["falls"])]
                    + [stats_text(m["metrics"][name], d) for name, _, d in COMPARED] for m in modes])
     if "push" in parts:
         doc.h(3, "Push robustness")
@@ -234,11 +243,11 @@ def beyond_section(runs, push_limits, defaults):
     if "patterns" in parts:
         doc.h(3, "The pattern generators")
         doc.p("At each rise, gain set and gait (but its pattern) where two or more `gait.pattern` values ran: mean "
-              "over the runs (min–max). The highest rise per pattern is the first part's.")
-        doc.table(["rise (m)", "gains", "stair_mode", "plan", "apex", "pattern", "climbed/runs", "falls"]
+              "over the runs (min–max; the seeds may differ between the rows). The highest rise per pattern is the first part's.")
+        doc.table(["rise (m)", "gains", "stair_mode", "plan", "apex", "pattern", "seeds", "climbed/runs", "falls"]
                   + [label for _, label, _ in COMPARED],
                   [[fmt(m["context"][0]), m["context"][1], m["context"][2], m["context"][3], m["context"][4],
-                    m["value"], f"{m['climbed']}/{m['runs']}", str(m["falls"])]
+                    m["value"], ", ".join(m["seeds"]), f"{m['climbed']}/{m['runs']}", str(m["falls"])]
                    + [stats_text(m["metrics"][name], d) for name, _, d in COMPARED] for m in patterns])
         highest = [g for g in groups if len(g["rises_m"]) >= 2]
         by_gait = {}
