@@ -92,11 +92,18 @@ def tuning(ctx):
                                         " idx = ?", (tid, best)).fetchone()
         first = con.execute("SELECT params_json FROM tune_evaluations WHERE tuning_id = ? AND idx = 0", (tid,)).fetchone()
         count = con.execute("SELECT count(*) FROM tune_evaluations WHERE tuning_id = ?", (tid,)).fetchone()[0]
+        evaluations = [(idx, json.loads(p), obj, falls, n) for idx, p, obj, falls, n in con.execute(
+            "SELECT idx, params_json, objective, falls, runs FROM tune_evaluations WHERE tuning_id = ? ORDER BY idx",
+            (tid,))]
         return {"evaluations": count, "best_index": best, "best_params": json.loads(params),
-                "file_params": json.loads(first[0]) if first else {},
+                "file_params": json.loads(first[0]) if first else {}, "evaluation_rows": evaluations,
                 "best_objective": objective, "status": status}
     finally:
         con.close()
+
+
+def short_key(key):
+    return key.rsplit(".", 1)[-1]
 
 
 def tuned_words(t):
@@ -235,8 +242,13 @@ def write(ctx):
               f"over the four directions on noise seed 0): best evaluation {t['best_index']}, {gains}, smallest limit "
               f"{fc.fmt_value(-t['best_objective']) if t['best_objective'] is not None else '?'} N·s on seed 0."
               + (" Its limits on every seed:" if tuned and not same_file else ""))
+        doc.table(["evaluation"] + [short_key(k) for k in GAIN_KEYS] + ["smallest limit on seed 0 [N·s]", "runs",
+                                                                        "of them fell"],
+                  [[str(idx)] + [fc.fmt_value(float(p[k])) if k in p else "–" for k in GAIN_KEYS]
+                   + [fc.fmt_value(-obj) if obj is not None else "?", str(n), str(falls)]
+                   for idx, p, obj, falls, n in t["evaluation_rows"]])
         if same_file:
-            doc.p("The best point is the file's values, the paper's tuning: its limits are the table above.")
+            doc.p("The best point is the file's values, the paper's tuning: its limits on every seed are the first table.")
             tuned = []
         elif tuned:
             tuned_small = limit_table(doc, tuned, ctx)
