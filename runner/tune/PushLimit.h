@@ -12,9 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
-#include "runner/sweep/SweepCommand.h"
+#include "runner/tune/ExperimentRuns.h"
 #include "stabilizer/FieldInfo.h"
 
 namespace stairlab {
@@ -43,12 +42,9 @@ std::vector<unsigned> noiseSeeds(const PushLimitSpec& spec);  // checked spec on
 // "forward, backward, left, right x noise seeds 0, 1, 2, impulse in [0, 64] N·s to 1 N·s"
 std::string describePushLimitSpec(const PushLimitSpec& spec);
 
-struct PushLimitSetup {
-  ExperimentConfig base;                     // the file loaded without overrides, its sweep section cleared
-  std::string experiment_path;
-  std::vector<std::string> fixed_overrides;  // key=value words every run gets (the point's)
-  PushLimitSpec spec;                        // checked
-  SweepOptions sweep;                        // jobs, executable, run timeout, db path
+// The runs' shared setting (fixed_overrides: the point's key=value words) and the checked spec.
+struct PushLimitSetup : ExperimentRuns {
+  PushLimitSpec spec;
 };
 
 struct PushLimitResult {

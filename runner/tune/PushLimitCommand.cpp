@@ -44,13 +44,13 @@ int pushLimit(const PushLimitOptions& options) {
   if (options.jobs < 0) throw std::invalid_argument("command line: --jobs: expected a count >= 0");
   checkRunTimeout(options.run_timeout_s);
   checkPushLimitOverrides(options.overrides);
-  PushLimitSetup setup;
-  setup.spec.directions = splitList(options.directions);
-  setup.spec.noise_seeds = splitList(options.seeds);
-  setup.spec.max_impulse_ns = options.max_impulse_ns;
-  setup.spec.tolerance_ns = options.tolerance_ns;
+  PushLimitSpec spec;
+  spec.directions = splitList(options.directions);
+  spec.noise_seeds = splitList(options.seeds);
+  spec.max_impulse_ns = options.max_impulse_ns;
+  spec.tolerance_ns = options.tolerance_ns;
   try {
-    checkPushLimitSpec(setup.spec, "command line", "push-limit");
+    checkPushLimitSpec(spec, "command line", "push-limit");
   } catch (const YamlConfigError& e) {  // name the option, not a section key
     std::string what = e.what();
     const std::vector<std::pair<std::string, std::string>> options_of_keys = {{"push-limit.directions", "--directions"},
@@ -64,16 +64,10 @@ int pushLimit(const PushLimitOptions& options) {
   }
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
-  checkPushLimitProbes(options.experiment_path, options.overrides, setup.spec);
-  setup.base = loadExperiment(options.experiment_path);
-  setup.base.sweep = YAML::Node();
-  setup.base.sweep_text.clear();
-  setup.experiment_path = options.experiment_path;
-  setup.fixed_overrides = options.overrides;
-  setup.sweep.jobs = options.jobs;
-  setup.sweep.executable = options.executable;
-  setup.sweep.run_timeout_s = options.run_timeout_s;
-  setup.sweep.db_path = options.db_path;
+  checkPushLimitProbes(options.experiment_path, options.overrides, spec);
+  const PushLimitSetup setup{experimentRuns(options.experiment_path, options.overrides, options.jobs, options.executable,
+                                            options.run_timeout_s, options.db_path),
+                             std::move(spec)};
   const std::string executable = sweepExecutable(setup.sweep);
 
   ResultsDatabase::checkBeforeWriting(options.db_path);

@@ -82,12 +82,8 @@ int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>
 
 int evaluatePushLimits(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
                        int64_t experiment, SceneEvaluation& out) {
-  PushLimitSetup push;
-  push.base = setup.base;
-  push.experiment_path = setup.experiment_path;
+  PushLimitSetup push{setup, setup.spec.objective.push_limit};
   push.fixed_overrides = evaluationArgs(setup, values);
-  push.spec = setup.spec.objective.push_limit;
-  push.sweep = setup.sweep;
   std::vector<PushLimitResult> limits;
   PushLimitCounts counts;
   const int code = findPushLimits(push, db, experiment, limits, counts);

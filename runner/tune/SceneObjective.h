@@ -8,10 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/RunPlan.h"
-#include "runner/sweep/SweepCommand.h"
+#include "runner/tune/ExperimentRuns.h"
 #include "runner/tune/TuneDriver.h"
 #include "runner/tune/TuneSpec.h"
 
@@ -31,12 +30,9 @@ struct SceneEvaluation {
   std::vector<SceneRun> runs;  // in the plan's order (scene axes as a grid, first slowest)
 };
 
-struct SceneObjectiveSetup {
+// The runs' shared setting (fixed_overrides: the command line's key=value words) and the spec.
+struct SceneObjectiveSetup : ExperimentRuns {
   TuneSpec spec;
-  ExperimentConfig base;                     // the file loaded without overrides, its sweep section cleared
-  std::string experiment_path;
-  std::vector<std::string> fixed_overrides;  // the command line's key=value words
-  SweepOptions sweep;                        // jobs, executable, run timeout of the runs
 };
 
 // The runs of `values` on every scene, planned and validated; writes nothing. Throws on bad input.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
@@ -118,19 +119,12 @@ int tune(const TuneOptions& options) {
 
   // Everything is validated before the database is opened.
   const ExperimentConfig configured = loadExperiment(options.experiment_path, options.overrides);
-  SceneObjectiveSetup setup;
-  setup.spec = parseTuneSpec(configured, options.experiment_path, {options.algorithm, options.budget, options.objective_metric});
-  checkOverrides(options.overrides, setup.spec);
-  if (setup.spec.objective.pushLimit()) checkPushLimitOverrides(options.overrides);
-  setup.base = loadExperiment(options.experiment_path);
-  setup.base.sweep = YAML::Node();
-  setup.base.sweep_text.clear();
-  setup.experiment_path = options.experiment_path;
-  setup.fixed_overrides = options.overrides;
-  setup.sweep.jobs = options.jobs;
-  setup.sweep.executable = options.executable;
-  setup.sweep.run_timeout_s = options.run_timeout_s;
-  setup.sweep.db_path = options.db_path;
+  TuneSpec checked = parseTuneSpec(configured, options.experiment_path, {options.algorithm, options.budget, options.objective_metric});
+  checkOverrides(options.overrides, checked);
+  if (checked.objective.pushLimit()) checkPushLimitOverrides(options.overrides);
+  const SceneObjectiveSetup setup{experimentRuns(options.experiment_path, options.overrides, options.jobs, options.executable,
+                                                 options.run_timeout_s, options.db_path),
+                                  std::move(checked)};
   const TuneSpec& spec = setup.spec;
   const std::vector<double> file_values = fileValues(configured, spec);
   std::vector<double> start;

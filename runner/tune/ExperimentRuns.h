@@ -1,0 +1,25 @@
+// What every run of a tuning's evaluation and of a push-limit bisection shares: the experiment
+// file loaded once without overrides (its sweep section cleared: the runs' keys are words), the
+// command line's fixed key=value words and how the runs are started. Filled once per command.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runner/experiment/ExperimentConfig.h"
+#include "runner/sweep/SweepCommand.h"
+
+namespace stairlab {
+
+struct ExperimentRuns {
+  ExperimentConfig base;                     // the file loaded without overrides, its sweep section cleared
+  std::string experiment_path;
+  std::vector<std::string> fixed_overrides;  // key=value words every run gets
+  SweepOptions sweep;                        // jobs, executable, run timeout, db path
+};
+
+// Loads `experiment_path` (throws the loader's one-line error) into the runs' base.
+ExperimentRuns experimentRuns(const std::string& experiment_path, const std::vector<std::string>& overrides, int jobs,
+                              const std::string& executable, double run_timeout_s, const std::string& db_path);
+
+}  // namespace stairlab
