@@ -4,6 +4,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "runner/config/ServoModel.h"
+#include "runner/sim/MultiBodySolverRow.h"
 
 namespace stairlab {
 
@@ -50,28 +51,7 @@ void AnkleBushRows::createConstraintRows(btMultiBodyConstraintArray& rows, btMul
   const Eigen::Vector3d rate = R_sole_dof_ * Eigen::Vector3d(v[0], v[1], v[2]);
   warm_start_ = impulse();
   for (int k = 0; k < 3; ++k) {
-    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-    row.m_multiBodyA = m_bodyA;
-    row.m_multiBodyB = nullptr;
-    row.m_solverBodyIdA = -1;
-    row.m_solverBodyIdB = -1;
-    row.m_linkA = m_linkA;
-    row.m_linkB = -1;
-    row.m_orgConstraint = this;
-    row.m_orgDofIndex = k;
-    row.m_deltaVelAindex = m_bodyA->getCompanionId();
-    if (row.m_deltaVelAindex < 0) {
-      row.m_deltaVelAindex = data.m_deltaVelocities.size();
-      m_bodyA->setCompanionId(row.m_deltaVelAindex);
-      data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
-    }
-    row.m_jacAindex = data.m_jacobians.size();
-    row.m_deltaVelBindex = row.m_deltaVelAindex;
-    row.m_jacBindex = row.m_jacAindex;
-    data.m_jacobians.resize(data.m_jacobians.size() + ndof);
-    const btScalar* jacobian = jacobianA(k);
-    for (int i = 0; i < ndof; ++i) data.m_jacobians[row.m_jacAindex + i] = jacobian[i];
-    data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    btMultiBodySolverConstraint& row = appendMultiBodySolverRow(rows, data, *this, *m_bodyA, m_linkA, -1, k, jacobianA(k));
     btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
     m_bodyA->calcAccelerationDeltasMultiDof(&data.m_jacobians[row.m_jacAindex], response, data.scratch_r, data.scratch_v);
     btScalar inverse_inertia = 0.0;

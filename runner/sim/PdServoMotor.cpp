@@ -3,6 +3,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include "runner/sim/JointSpaceInertia.h"
+#include "runner/sim/MultiBodySolverRow.h"
 
 namespace stairlab {
 
@@ -24,30 +25,8 @@ void PdServoMotor::createConstraintRows(btMultiBodyConstraintArray& rows, btMult
                                         const btContactSolverInfo& /*info*/) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
   if (m_numDofsFinalized != m_jacSizeBoth || m_maxAppliedImpulse == 0.0) return;
-  btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-  row.m_multiBodyA = m_bodyA;
-  row.m_multiBodyB = nullptr;
-  row.m_solverBodyIdA = -1;
-  row.m_solverBodyIdB = -1;
-  row.m_linkA = m_linkA;
-  row.m_linkB = m_linkB;
-  row.m_orgConstraint = this;
-  row.m_orgDofIndex = 0;
-
+  btMultiBodySolverConstraint& row = appendMultiBodySolverRow(rows, data, *this, *m_bodyA, m_linkA, m_linkB, 0, jacobianA(0));
   const int ndof = m_bodyA->getNumDofs() + 6;
-  row.m_deltaVelAindex = m_bodyA->getCompanionId();
-  if (row.m_deltaVelAindex < 0) {
-    row.m_deltaVelAindex = data.m_deltaVelocities.size();
-    m_bodyA->setCompanionId(row.m_deltaVelAindex);
-    data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
-  }
-  row.m_jacAindex = data.m_jacobians.size();
-  row.m_deltaVelBindex = row.m_deltaVelAindex;
-  row.m_jacBindex = row.m_jacAindex;
-  data.m_jacobians.resize(data.m_jacobians.size() + ndof);
-  const btScalar* jacobian = jacobianA(0);
-  for (int i = 0; i < ndof; ++i) data.m_jacobians[row.m_jacAindex + i] = jacobian[i];
-  data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
   btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
   if (inertia_ != nullptr) {
     if (!inertia_->current()) inertia_->update(*m_bodyA);
