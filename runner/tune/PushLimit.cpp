@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <utility>
 
 #include "runner/common/ExitCode.h"
 #include "runner/common/Json.h"
 #include "runner/config/StairPush.h"
 #include "runner/experiment/YamlConfig.h"
-#include "runner/store/PushLimitStore.h"
 #include "runner/store/RunQueries.h"
 #include "runner/sweep/RunPlan.h"
 #include "runner/tune/ImpulseBisection.h"
@@ -206,24 +207,16 @@ int findPushLimits(const PushLimitSetup& setup, ResultsDatabase& db, int64_t exp
   row.max_impulse_ns = spec.max_impulse_ns;
   row.tolerance_ns = spec.tolerance_ns;
   for (const Bisection& b : bisections) {
-    PushLimitResult r;
+    PushLimitResult r{row, b.unpushed_fell};
     r.direction = b.direction;
     r.noise_seed = b.seed;
-    r.unpushed_fell = b.unpushed_fell;
     r.survived_ns = b.unpushed_fell ? 0.0 : b.search.survivedNs();
     r.fell_ns = b.unpushed_fell ? 0.0 : b.search.fellNs();
     r.probes = b.search.probes();
     r.survived_run_id = b.survived_run;
     r.fell_run_id = b.fell_run;
-    row.direction = r.direction;
-    row.noise_seed = r.noise_seed;
-    row.survived_ns = r.survived_ns;
-    row.fell_ns = r.fell_ns;
-    row.probes = r.probes;
-    row.survived_run_id = r.survived_run_id;
-    row.fell_run_id = r.fell_run_id;
-    store.record(row);
-    out.push_back(r);
+    store.record(r);
+    out.push_back(std::move(r));
   }
   return kExitDone;
 }

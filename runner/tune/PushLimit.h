@@ -8,10 +8,10 @@
 #pragma once
 
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
+#include "runner/store/PushLimitStore.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/tune/ExperimentRuns.h"
 #include "stabilizer/FieldInfo.h"
@@ -47,14 +47,11 @@ struct PushLimitSetup : ExperimentRuns {
   PushLimitSpec spec;
 };
 
-struct PushLimitResult {
-  std::string direction;
-  unsigned noise_seed = 0;
-  double survived_ns = 0.0;                                  // largest impulse survived (0: the unpushed run fell)
-  double fell_ns = std::numeric_limits<double>::infinity();  // smallest fallen (inf: survived max)
-  int probes = 0;                                            // pushed runs of the bisection
+// One bisection's limit: its push_limits row (direction, noise_seed, survived_ns: largest impulse
+// survived, 0 when the unpushed run fell; fell_ns: smallest fallen, inf when max survived, 0 when
+// the unpushed run fell; probes: pushed runs; run ids, 0 for none) and whether the unpushed run fell.
+struct PushLimitResult : PushLimitRow {
   bool unpushed_fell = false;
-  int64_t survived_run_id = 0, fell_run_id = 0;              // 0: none
 };
 
 // The runs of every probe, validated before any runs (throws on bad input). Runs the bisections
