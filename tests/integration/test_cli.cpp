@@ -18,16 +18,12 @@
 #include "runner/cli/OutputsCommand.h"
 #include "runner/config/ClosedLoopMetrics.h"
 #include "runner/sim/TraceRow.h"
+#include "tests/StairlabCli.h"
 
 namespace stairlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string stairlabBinary() {
-  if (const char* env = std::getenv("STAIRLAB_BINARY"); env && *env) return env;
-  return (fs::read_symlink("/proc/self/exe").parent_path() / "stairlab").string();
-}
 
 fs::path scratchDir() {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
@@ -37,24 +33,12 @@ fs::path scratchDir() {
   return dir;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs the binary with `args` (single-quoted for the shell) from the source directory.
-Result runStairlab(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = "cd '" + std::string(STAIRLAB_SOURCE_DIR) + "' && '" + stairlabBinary() + "'";
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " >'" + (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir / "stdout"), readText(dir / "stderr")};
-}
+using test_support::BadInputCase;
+using test_support::CliResult;
+using test_support::expectBadInput;
+using test_support::readText;
+using test_support::runStairlab;
+using test_support::stairlabBinary;
 
 const std::string kFlat = "experiments/flat-walk.yaml";
 
@@ -63,11 +47,7 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
   fs::create_directories(dir / "folder");
   std::ofstream(dir / "result.json") << "{\n  \"status\": \"done\"\n}\n";
   const std::string folder = (dir / "folder").string(), json = (dir / "result.json").string();
-  struct Case {
-    std::vector<std::string> args;
-    std::string message;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<BadInputCase> cases = {
       {{"frobnicate"}, "stairlab: unknown subcommand 'frobnicate' (see stairlab --help)"},
       {{"frobnicate", "--json"}, "stairlab: unknown subcommand 'frobnicate' (see stairlab --help)"},
       {{}, "stairlab: a subcommand is required (see stairlab --help)"},
@@ -84,20 +64,13 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
            std::to_string(scalarTraceColumns().size()) + " of the trace columns: "
                                   "time_s, phase, step, dcm_ref_x_m, ...)"},
   };
-  for (const Case& c : cases) {
-    std::string words;
-    for (const auto& a : c.args) words += " " + a;
-    const Result r = runStairlab(c.args, dir);
-    EXPECT_EQ(r.status, kExitBadInput) << "stairlab" << words;
-    EXPECT_EQ(r.err, c.message + "\n") << "stairlab" << words;
-    EXPECT_EQ(r.out, "") << "stairlab" << words;
-  }
+  expectBadInput(cases, dir);
   EXPECT_TRUE(fs::is_empty(dir / "folder")) << "nothing written";
 }
 
 TEST(Cli, HelpExitsZero) {
   const fs::path dir = scratchDir();
-  const Result r = runStairlab({"--help"}, dir);
+  const CliResult r = runStairlab({"--help"}, dir);
   EXPECT_EQ(r.status, kExitDone);
   EXPECT_NE(r.out.find("outputs"), std::string::npos);
 }
@@ -105,7 +78,7 @@ TEST(Cli, HelpExitsZero) {
 // --version names the project version and the checkout's commit (12 hex digits, or "unknown").
 TEST(Cli, VersionNamesTheCommit) {
   const fs::path dir = scratchDir();
-  const Result r = runStairlab({"--version"}, dir);
+  const CliResult r = runStairlab({"--version"}, dir);
   EXPECT_EQ(r.status, kExitDone);
   EXPECT_EQ(r.out.rfind("stairlab " STAIRLAB_VERSION " (commit ", 0), 0u) << r.out;
   EXPECT_NE(r.out.find(")"), std::string::npos);
@@ -114,7 +87,7 @@ TEST(Cli, VersionNamesTheCommit) {
 // `keys PATTERN` keeps the keys containing the text, or matching a glob; no match is bad input.
 TEST(Cli, KeysFilterByPattern) {
   const fs::path dir = scratchDir();
-  Result r = runStairlab({"keys", "admittance.cop_"}, dir);
+  CliResult r = runStairlab({"keys", "admittance.cop_"}, dir);
   EXPECT_EQ(r.status, kExitDone);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2) << r.out;  // cop_x, cop_y
   r = runStairlab({"keys", "gait.*_s"}, dir);
@@ -137,7 +110,7 @@ TEST(Cli, KeysFilterByPattern) {
 TEST(Cli, UnwritableResultIsStorageFailure) {
   const fs::path dir = scratchDir();
   const std::string out = "/proc/stairlab-no-such-dir/result.json";
-  const Result r = runStairlab({"run", kFlat, "simulation.duration_s=0.05", "--out", out}, dir);
+  const CliResult r = runStairlab({"run", kFlat, "simulation.duration_s=0.05", "--out", out}, dir);
   EXPECT_EQ(r.status, kExitStorageFailed) << r.err;
   EXPECT_EQ(r.err.rfind("stairlab: " + out + ": cannot write file: ", 0), 0u) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
@@ -159,11 +132,7 @@ TEST(Cli, HostileYamlIsRefusedBeforeAnythingRuns) {
   const std::string db = (dir / "out.db").string();
   const std::string nodes = "stairlab: " + bomb_path + ": more than 200000 YAML nodes, aliases expanded (expected at most 200000) at line 7";
   const std::string second = "stairlab: " + two_path + ": a second YAML document (expected one document; '---' starts another) at line 2";
-  struct Case {
-    std::vector<std::string> args;
-    std::string message;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<BadInputCase> cases = {
       {{"run", bomb_path}, nodes},
       {{"sweep", bomb_path, "--db", db}, nodes},
       {{"sweep", bomb_path, "--dry-run"}, nodes},
@@ -173,13 +142,7 @@ TEST(Cli, HostileYamlIsRefusedBeforeAnythingRuns) {
       {{"run", two_path}, second},
       {{"sweep", two_path, "--dry-run"}, second},
   };
-  for (const Case& c : cases) {
-    std::string words;
-    for (const auto& a : c.args) words += " " + a;
-    const Result r = runStairlab(c.args, dir);
-    EXPECT_EQ(r.status, kExitBadInput) << "stairlab" << words;
-    EXPECT_EQ(r.err, c.message + "\n") << "stairlab" << words;
-  }
+  expectBadInput(cases, dir);
   EXPECT_FALSE(fs::exists(db)) << "nothing written";
 }
 
@@ -196,14 +159,14 @@ TEST(Cli, OutOfMemoryIsExitThree) {
     for (const auto& a : args) command += " '" + a + "'";
     command += " >'" + (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
     const int status = std::system(command.c_str());
-    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir / "stdout"), readText(dir / "stderr")};
+    return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir / "stdout"), readText(dir / "stderr")};
   };
-  const Result small = limited({"keys", "gait.com"});
+  const CliResult small = limited({"keys", "gait.com"});
   if (small.status != kExitDone) GTEST_SKIP() << "stairlab does not start under ulimit -v 100000 here: " << small.err;
-  const Result r = limited({"sweep", wide, "--dry-run"});
+  const CliResult r = limited({"sweep", wide, "--dry-run"});
   EXPECT_EQ(r.status, kExitStorageFailed) << r.err;
   EXPECT_EQ(r.err, "stairlab: out of memory (std::bad_alloc)\n");
-  const Result unlimited = runStairlab({"sweep", wide, "--dry-run"}, dir);
+  const CliResult unlimited = runStairlab({"sweep", wide, "--dry-run"}, dir);
   EXPECT_EQ(unlimited.status, kExitBadInput) << "without the limit, the list's length is the error";
   EXPECT_EQ(unlimited.err, "stairlab: " + wide + ": sweep parameter 'stabilizer.dcm.kp': expected at most 100000 values, got 150000\n");
 }
@@ -216,7 +179,7 @@ TEST(Cli, JobsAreBoundedByTheCores) {
   for (const std::string& jobs : {std::string("-1"), std::to_string(4 * cores + 1), std::string("100000000")})
     for (const std::vector<std::string>& args : {std::vector<std::string>{"sweep", kFlat, "--db", db, "--jobs", jobs},
                                                  std::vector<std::string>{"tune", kFlat, "--db", db, "--jobs", jobs}}) {
-      const Result r = runStairlab(args, dir);
+      const CliResult r = runStairlab(args, dir);
       EXPECT_EQ(r.status, kExitBadInput) << args[0] << " --jobs " << jobs;
       EXPECT_EQ(r.err, "stairlab: command line: option '--jobs': expected a count in [0, " + std::to_string(4 * cores) +
                            "] (0: one per core; at most 4 per core, " + std::to_string(cores) + " cores here), got " + jobs + "\n");
@@ -235,7 +198,7 @@ std::vector<std::string> metricKeys() {
 // field list's metrics, in order.
 TEST(Cli, RunPrintoutAndJsonNameTheFieldList) {
   const fs::path dir = scratchDir();
-  const Result text = runStairlab({"run", kFlat, "simulation.duration_s=0.1"}, dir);
+  const CliResult text = runStairlab({"run", kFlat, "simulation.duration_s=0.1"}, dir);
   ASSERT_EQ(text.status, kExitDone) << text.err;
   std::istringstream lines(text.out);
   std::string line;
@@ -254,7 +217,7 @@ TEST(Cli, RunPrintoutAndJsonNameTheFieldList) {
   EXPECT_EQ(printed, metricKeys());
 
   const fs::path out = dir / "result.json";
-  const Result json = runStairlab({"run", kFlat, "simulation.duration_s=0.1", "--json", "--out", out.string()}, dir);
+  const CliResult json = runStairlab({"run", kFlat, "simulation.duration_s=0.1", "--json", "--out", out.string()}, dir);
   ASSERT_EQ(json.status, kExitDone) << json.err;
   EXPECT_EQ(readText(out), json.out);
   const size_t metrics = json.out.find("\"metrics\": {");
@@ -269,10 +232,10 @@ TEST(Cli, RunPrintoutAndJsonNameTheFieldList) {
 
 TEST(Cli, OutputsMarkdownIsTheReadmeText) {
   const fs::path dir = scratchDir();
-  const Result r = runStairlab({"outputs", "--markdown"}, dir);
+  const CliResult r = runStairlab({"outputs", "--markdown"}, dir);
   ASSERT_EQ(r.status, kExitDone) << r.err;
   EXPECT_EQ(r.out, outputsMarkdown());
-  const Result plain = runStairlab({"outputs"}, dir);
+  const CliResult plain = runStairlab({"outputs"}, dir);
   ASSERT_EQ(plain.status, kExitDone);
   EXPECT_NE(plain.out.find("  dcm_error_rms_m              m        RMS of ‖ξ_d − ξ_m‖"), std::string::npos) << plain.out;
 }

@@ -26,6 +26,7 @@
 #include "runner/common/TraceFormat.h"
 #include "runner/sim/TraceRow.h"
 #include "runner/sim/TraceWriter.h"
+#include "tests/StairlabCli.h"
 
 namespace stairlab {
 namespace {
@@ -35,11 +36,6 @@ namespace fs = std::filesystem;
 const std::string kFlat = "experiments/flat-walk.yaml";
 const std::string kShort = "simulation.duration_s=0.05";  // 10 control cycles
 
-std::string stairlabBinary() {
-  if (const char* env = std::getenv("STAIRLAB_BINARY"); env && *env) return env;
-  return (fs::read_symlink("/proc/self/exe").parent_path() / "stairlab").string();
-}
-
 fs::path scratchDir() {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
   const fs::path dir = fs::path(testing::TempDir()) / ("stairlab_outputs_" + std::to_string(::getpid())) / info->name();
@@ -48,10 +44,12 @@ fs::path scratchDir() {
   return dir;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test_support::BadInputCase;
+using test_support::CliResult;
+using test_support::expectBadInput;
+using test_support::readText;
+using test_support::runStairlab;
+using test_support::stairlabBinary;
 
 // What a descriptor still reads from its start: the content of the file it opened, even after
 // that file was renamed over.
@@ -101,29 +99,12 @@ class FifoReader {
   std::thread thread_;
 };
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs the binary with `args` from the source directory, stdout sent as `stdout_redirect` says
-// (">'FILE'", ">/dev/full", ">&-" for closed); `out` is empty unless it went to dir/stdout.
-Result runStairlab(const std::vector<std::string>& args, const fs::path& dir, const std::string& stdout_redirect = "") {
-  std::string command = "cd '" + std::string(STAIRLAB_SOURCE_DIR) + "' && '" + stairlabBinary() + "'";
-  for (const auto& a : args) command += " '" + a + "'";
-  const fs::path out = dir / "stdout", err = dir / "stderr";
-  fs::remove(out);
-  command += " " + (stdout_redirect.empty() ? ">'" + out.string() + "'" : stdout_redirect) + " 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
-}
-
 void requireBinary() { ASSERT_EQ(::access(stairlabBinary().c_str(), X_OK), 0) << stairlabBinary() << ": build the stairlab target first"; }
 
 // A results database with one done run, made by `stairlab sweep`.
 std::string oneRunDatabase(const fs::path& dir) {
   const std::string db = (dir / "one.db").string();
-  const Result r = runStairlab({"sweep", kFlat, kShort, "--db", db, "--jobs", "1"}, dir);
+  const CliResult r = runStairlab({"sweep", kFlat, kShort, "--db", db, "--jobs", "1"}, dir);
   EXPECT_EQ(r.status, kExitDone) << r.err;
   return db;
 }
@@ -233,7 +214,7 @@ TEST(OutputFile, PrivateFullDeviceIsWrittenThroughAndKept) {
   const int probe = ::open(device.c_str(), O_WRONLY);
   if (probe < 0) GTEST_SKIP() << device << ": " << std::strerror(errno) << " (a nodev mount?)";
   ::close(probe);
-  const Result r = runStairlab({"run", kFlat, kShort, "--out", device.string()}, dir);
+  const CliResult r = runStairlab({"run", kFlat, kShort, "--out", device.string()}, dir);
   EXPECT_EQ(r.status, kExitStorageFailed);
   EXPECT_EQ(r.err, "stairlab: " + device.string() + ": cannot write file: No space left on device\n");
   struct stat st {};
@@ -246,13 +227,13 @@ TEST(OutputFile, PrivateFullDeviceIsWrittenThroughAndKept) {
 TEST(OutputCli, DevNullAndAFifoTakeRunOutputs) {
   requireBinary();
   const fs::path dir = scratchDir();
-  const Result null = runStairlab({"run", kFlat, kShort, "--out", "/dev/null", "--trace", "/dev/null"}, dir);
+  const CliResult null = runStairlab({"run", kFlat, kShort, "--out", "/dev/null", "--trace", "/dev/null"}, dir);
   EXPECT_EQ(null.status, kExitDone) << null.err;
   EXPECT_EQ(null.err, "");
   const fs::path fifo = dir / "trace.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
   FifoReader reader(fifo);
-  const Result traced = runStairlab({"run", kFlat, kShort, "--trace", fifo.string()}, dir);
+  const CliResult traced = runStairlab({"run", kFlat, kShort, "--trace", fifo.string()}, dir);
   const std::string trace = reader.finish();
   EXPECT_EQ(traced.status, kExitDone) << traced.err;
   EXPECT_EQ(trace.rfind(std::string(kTraceFormatLine) + "\ntime_s,phase,step,", 0), 0u) << trace.substr(0, 80);
@@ -264,22 +245,22 @@ TEST(OutputCli, DevNullAndAFifoTakeRunOutputs) {
 TEST(OutputCli, DashIsStdout) {
   requireBinary();
   const fs::path dir = scratchDir();
-  const Result out = runStairlab({"run", kFlat, kShort, "--out", "-"}, dir);
+  const CliResult out = runStairlab({"run", kFlat, kShort, "--out", "-"}, dir);
   EXPECT_EQ(out.status, kExitDone) << out.err;
   EXPECT_EQ(out.out.rfind("{\n  \"status\": \"done\",\n  \"experiment\": \"flat-walk\",", 0), 0u) << out.out.substr(0, 80);
   EXPECT_EQ(out.err.rfind("loaded " + kFlat + " (robot ", 0), 0u) << out.err;  // which files ran, then the report
   EXPECT_NE(out.err.find("\nflat-walk: completed\n"), std::string::npos) << out.err;
-  const Result trace = runStairlab({"run", kFlat, kShort, "--trace", "-", "--json"}, dir);
+  const CliResult trace = runStairlab({"run", kFlat, kShort, "--trace", "-", "--json"}, dir);
   EXPECT_EQ(trace.status, kExitDone) << trace.err;
   EXPECT_EQ(trace.out.rfind(std::string(kTraceFormatLine) + "\ntime_s,phase,step,", 0), 0u) << trace.out.substr(0, 80);
   EXPECT_EQ(std::count(trace.out.begin(), trace.out.end(), '\n'), 12) << "only the trace on stdout";
   EXPECT_EQ(trace.err.rfind("{\n  \"status\": \"done\"", 0), 0u) << trace.err.substr(0, 80);
-  const Result both = runStairlab({"run", kFlat, kShort, "--trace", "-", "--out", "-"}, dir);
+  const CliResult both = runStairlab({"run", kFlat, kShort, "--trace", "-", "--out", "-"}, dir);
   EXPECT_EQ(both.status, kExitBadInput);
   EXPECT_EQ(both.err, "stairlab: command line: options '--out' and '--trace' are both - (stdout): give one of them a file\n");
 
   const std::string db = oneRunDatabase(dir);
-  const Result csv = runStairlab({"export", db, "--csv", "-"}, dir);
+  const CliResult csv = runStairlab({"export", db, "--csv", "-"}, dir);
   EXPECT_EQ(csv.status, kExitDone) << csv.err;
   EXPECT_EQ(csv.out.rfind("run_id,experiment,status,", 0), 0u) << csv.out.substr(0, 80);
   EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 2) << "header and the one run";
@@ -291,7 +272,7 @@ TEST(OutputCli, DashIsStdout) {
 TEST(OutputCli, DevStdoutIsWrittenThroughTheDescriptor) {
   requireBinary();
   const fs::path dir = scratchDir();
-  const Result r = runStairlab({"run", kFlat, kShort, "--json", "--out", "/dev/stdout"}, dir);
+  const CliResult r = runStairlab({"run", kFlat, kShort, "--json", "--out", "/dev/stdout"}, dir);
   EXPECT_EQ(r.status, kExitDone) << r.err;
   ASSERT_EQ(r.out.size() % 2, 0u) << r.out;
   EXPECT_EQ(r.out.substr(0, r.out.size() / 2), r.out.substr(r.out.size() / 2));
@@ -345,7 +326,7 @@ TEST(OutputCli, LostStdoutIsAStorageFailure) {
   for (const Case& c : cases) {
     std::string words;
     for (const auto& a : c.args) words += " " + a;
-    const Result r = runStairlab(c.args, dir, c.redirect);
+    const CliResult r = runStairlab(c.args, dir, c.redirect);
     EXPECT_EQ(r.status, kExitStorageFailed) << "stairlab" << words << " " << c.redirect;
     // One line of stairlab's, the last; before it only the report that "-" moved to stderr.
     EXPECT_TRUE(r.err.ends_with(c.message)) << "stairlab" << words << " " << c.redirect << ": " << r.err;
@@ -364,11 +345,7 @@ TEST(OutputCli, WallClockOptionsMustBePositiveFiniteSeconds) {
       "stairlab: command line: option '--timeout': expected a positive finite number of seconds, at most 604800 (a week), got ";
   const std::string poll =
       "stairlab: command line: option '--poll': expected a positive finite number of seconds, at most 604800 (a week), got ";
-  struct Case {
-    std::vector<std::string> args;
-    std::string message;
-  };
-  std::vector<Case> cases;
+  std::vector<BadInputCase> cases;
   for (const auto& [value, printed] : std::vector<std::pair<std::string, std::string>>{
            {"inf", "inf"}, {"1e400", "inf"}, {"nan", "nan"}, {"-1", "-1"}, {"1e300", "1e+300"}}) {
     cases.push_back({{"sweep", kFlat, "--dry-run", "--run-timeout", value}, run_timeout + printed});
@@ -379,18 +356,11 @@ TEST(OutputCli, WallClockOptionsMustBePositiveFiniteSeconds) {
   }
   cases.push_back({{"query", db, "SELECT 1", "--timeout", "0"}, timeout + "0"});
   cases.push_back({{"export", db, "--csv", (dir / "out.csv").string(), "--timeout=-0.5"}, timeout + "-0.5"});
-  for (const Case& c : cases) {
-    std::string words;
-    for (const auto& a : c.args) words += " " + a;
-    const Result r = runStairlab(c.args, dir);
-    EXPECT_EQ(r.status, kExitBadInput) << "stairlab" << words;
-    EXPECT_EQ(r.err, c.message + "\n") << "stairlab" << words;
-    EXPECT_EQ(r.out, "") << "stairlab" << words;
-  }
+  expectBadInput(cases, dir);
   EXPECT_FALSE(fs::exists(dir / "tune.db"));
   EXPECT_FALSE(fs::exists(dir / "out.csv"));
   EXPECT_FALSE(fs::exists(dir / "slurm.slurm"));
-  const Result zero = runStairlab({"sweep", kFlat, "--dry-run", "--run-timeout", "0"}, dir);
+  const CliResult zero = runStairlab({"sweep", kFlat, "--dry-run", "--run-timeout", "0"}, dir);
   EXPECT_EQ(zero.status, kExitDone) << "0: the default limit\n" << zero.err;
 }
 
