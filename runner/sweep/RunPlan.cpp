@@ -78,9 +78,7 @@ PointResolver::Files PointResolver::filesOf(const ExperimentConfig& config) {
 
 PlannedRun PointResolver::resolve(const SweepPoint& point, const ExperimentConfig& config) {
   const Files files = filesOf(config);
-  // What the gait derived from the scene, each distinct line once (SceneDerivation.h).
-  for (const std::string& line : config.derived)
-    if (derived_lines_.insert(line).second) std::fprintf(stderr, "stairlab: %s\n", line.c_str());
+  derivation_lines_->print(config.derived);  // what the gait derived from the scene (SceneDerivation.h)
   PlannedRun run;
   run.config_json = resolvedConfigJson(config);
   run.config_hash = ResultsDatabase::runHash(stripSourceDir(run.config_json), *files.model);
@@ -93,18 +91,19 @@ PlannedRun PointResolver::resolve(const SweepPoint& point, const ExperimentConfi
 }
 
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args, PlanDetail detail,
-                 const Shard& shard, double progress_s) {
-  return planRuns(loadExperiment(experiment_path), experiment_path, args, detail, shard, progress_s);
+                 const Shard& shard, double progress_s, std::shared_ptr<DerivationLines> derivation_lines) {
+  return planRuns(loadExperiment(experiment_path), experiment_path, args, detail, shard, progress_s,
+                  std::move(derivation_lines));
 }
 
 RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
-                 PlanDetail detail, const Shard& shard, double progress_s) {
+                 PlanDetail detail, const Shard& shard, double progress_s, std::shared_ptr<DerivationLines> derivation_lines) {
   RunPlan plan;
   plan.name = base.name;
   using Clock = std::chrono::steady_clock;
   const Clock::time_point started = Clock::now();
   Clock::time_point next_report = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_s));
-  PointResolver resolver(experiment_path);
+  PointResolver resolver(experiment_path, std::move(derivation_lines));
   std::set<std::string> hashes;
   // Each run's resolved config comes from the expansion itself: no experiment is loaded per point.
   const auto add_run = [&](const SweepPoint& point, const ExperimentConfig& config) {
@@ -148,10 +147,11 @@ RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_pat
 
 RunStream::RunStream(std::string experiment_path, std::vector<std::string> args, Shard shard)
     : experiment_path_(std::move(experiment_path)), args_(std::move(args)), shard_(shard),
-      base_(loadExperiment(experiment_path_)), resolver_(experiment_path_) {}
+      base_(loadExperiment(experiment_path_)), derivation_lines_(std::make_shared<DerivationLines>()),
+      resolver_(experiment_path_, derivation_lines_) {}
 
 const RunPlan& RunStream::validate(double progress_s) {
-  plan_ = planRuns(base_, experiment_path_, args_, PlanDetail::kCount, shard_, progress_s);
+  plan_ = planRuns(base_, experiment_path_, args_, PlanDetail::kCount, shard_, progress_s, derivation_lines_);
   return plan_;
 }
 

@@ -17,6 +17,7 @@
 
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/sweep/DerivationLines.h"
 #include "runner/sweep/Shard.h"
 
 namespace stairlab {
@@ -54,22 +55,28 @@ inline constexpr size_t kCountedRunsKept = 10;
 // With a `shard`, every point is still validated but only the shard's points (by point index) are
 // resolved, hashed and planned; a point repeating another shard's config is planned in both
 // (same hash: `stairlab merge` keeps one row). With `progress_s` > 0 a line on stderr every that
-// many seconds counts the points validated so far.
+// many seconds counts the points validated so far. What the gait derives from a resolved point's
+// scene goes to `derivation_lines` (null: one of this plan's own), each distinct line once.
 RunPlan planRuns(const std::string& experiment_path, const std::vector<std::string>& args,
-                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0);
+                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0,
+                 std::shared_ptr<DerivationLines> derivation_lines = nullptr);
 // The same from the experiment already loaded without overrides (`base`, from experiment_path); its
 // `sweep` member is the section expanded (`stairlab tune` clears it and passes its own axes).
 RunPlan planRuns(const ExperimentConfig& base, const std::string& experiment_path, const std::vector<std::string>& args,
-                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0);
+                 PlanDetail detail = PlanDetail::kConfigs, const Shard& shard = {}, double progress_s = 0.0,
+                 std::shared_ptr<DerivationLines> derivation_lines = nullptr);
 
 struct SweepPoint;
 
 // Makes the PlannedRun of a point from its resolved config; hashes each model file once and shares
-// the assets of the points that read the same files. Throws std::invalid_argument naming the
+// the assets of the points that read the same files; prints what the gait derived from each
+// point's scene to `derivation_lines` (null: its own). Throws std::invalid_argument naming the
 // experiment file and the key when a model file cannot be read.
 class PointResolver {
  public:
-  explicit PointResolver(std::string experiment_path) : experiment_path_(std::move(experiment_path)) {}
+  explicit PointResolver(std::string experiment_path, std::shared_ptr<DerivationLines> derivation_lines = nullptr)
+      : experiment_path_(std::move(experiment_path)),
+        derivation_lines_(derivation_lines ? std::move(derivation_lines) : std::make_shared<DerivationLines>()) {}
 
   struct Files {
     std::shared_ptr<const RunAssets> assets;
@@ -90,7 +97,7 @@ class PointResolver {
   std::string experiment_path_;
   FileHashes hashes_;
   std::map<std::string, Files> files_by_key_;  // urdf, half-sitting and scene file paths -> hashes
-  std::set<std::string> derived_lines_;         // the gait's derivation lines printed so far
+  std::shared_ptr<DerivationLines> derivation_lines_;
 };
 
 // A sweep that runs, point by point. validate() expands and checks every point as the dry run does
@@ -121,6 +128,7 @@ class RunStream {
   Shard shard_;
   ExperimentConfig base_;
   RunPlan plan_;
+  std::shared_ptr<DerivationLines> derivation_lines_;  // validate() and forEachRun() print each line once
   PointResolver resolver_;
   std::unordered_set<HashKey, HashKeyHash> seen_;
   int duplicates_ = 0;

@@ -1,12 +1,15 @@
 // What every run of a tuning's evaluation and of a push-limit bisection shares: the experiment
 // file loaded once without overrides (its sweep section cleared: the runs' keys are words), the
-// command line's fixed key=value words and how the runs are started. Filled once per command.
+// command line's fixed key=value words, how the runs are started, and the scene-derivation lines
+// printed so far (shared by copies: each line once per command, not once per plan).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/sweep/DerivationLines.h"
 #include "runner/sweep/SweepCommand.h"
 
 namespace stairlab {
@@ -16,6 +19,7 @@ struct ExperimentRuns {
   std::string experiment_path;
   std::vector<std::string> fixed_overrides;  // key=value words every run gets
   SweepOptions sweep;                        // jobs, executable, run timeout, db path
+  std::shared_ptr<DerivationLines> derivation_lines = std::make_shared<DerivationLines>();
 };
 
 // Loads `experiment_path` (throws the loader's one-line error) into the runs' base.

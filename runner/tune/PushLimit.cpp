@@ -44,7 +44,7 @@ struct Batch {
   void add(const PushLimitSetup& setup, std::vector<std::string> words) {
     std::vector<std::string> args = setup.fixed_overrides;
     args.insert(args.end(), words.begin(), words.end());
-    RunPlan one = planRuns(setup.base, setup.experiment_path, args);
+    RunPlan one = planRuns(setup.base, setup.experiment_path, args, PlanDetail::kConfigs, {}, 0.0, setup.derivation_lines);
     std::string label;  // the probe's own words, for the progress line
     for (const std::string& w : words) {
       if (!label.empty()) label.push_back(' ');

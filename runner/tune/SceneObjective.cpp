@@ -49,7 +49,8 @@ double aggregateValues(const std::string& aggregate, const std::vector<double>& 
 }
 
 RunPlan planEvaluation(const SceneObjectiveSetup& setup, const std::vector<double>& values) {
-  return planRuns(setup.base, setup.experiment_path, evaluationArgs(setup, values));
+  return planRuns(setup.base, setup.experiment_path, evaluationArgs(setup, values), PlanDetail::kConfigs, {}, 0.0,
+                  setup.derivation_lines);
 }
 
 int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,

@@ -339,6 +339,22 @@ TEST_F(SweepCommandTest, DryRunPrintsThePointsAndCreatesNoFile) {
   EXPECT_NE(note.find("2 points repeat"), std::string::npos) << note;
 }
 
+// A sweep validates every point, then runs them: what the gait derives from the scene is printed
+// once per distinct line, not once in each pass (before: twice each).
+TEST_F(SweepCommandTest, SceneDerivationIsPrintedOnce) {
+  const SweepOptions o = options("derived.db", {"stabilizer.dcm.kp=4,5", "scene.step_height_m=0.2", "simulation.duration_s=0.3"}, 1);
+  testing::internal::CaptureStderr();
+  const int code = runSweepCommand(o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(code, 0) << err;
+  std::map<std::string, int> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("(derived from scene.step_height_m = 0.2") != std::string::npos) ++lines[line];
+  EXPECT_EQ(lines.size(), 5u) << err;  // swing apex, CoM lift before and after, CoM height, setback
+  for (const auto& [line, count] : lines) EXPECT_EQ(count, 1) << line;
+}
+
 TEST_F(SweepCommandTest, BadInputExitsTwoAndLeavesTheDatabaseUntouched) {
   // A misspelt key: exit 2, one line naming it, no file.
   testing::internal::CaptureStderr();

@@ -17,6 +17,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -343,6 +344,50 @@ std::map<std::string, std::string> doneRuns(const std::string& db_path) {
   std::map<std::string, std::string> out;
   for (const auto& row : db.query("SELECT id, ended_at FROM runs WHERE status = 'done'").rows) out[row[0].text] = row[1].text;
   return out;
+}
+
+// How often each "derived from scene.step_height_m" line stands in `text`.
+std::map<std::string, int> derivationLines(const std::string& text) {
+  std::map<std::string, int> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("(derived from scene.step_height_m = ") != std::string::npos) ++lines[line];
+  return lines;
+}
+
+// What the gait derives from each scene is printed once per distinct line (5 lines a rise above
+// the paper's), not again for every evaluation, nor for the best point and the file's values
+// read back at the end: here before, 7 times each (3 evaluations + 2 + 2).
+TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
+  const std::string file = write("rises.yaml",
+                                 "name: rises\nscene: {num_steps: 1}\nsimulation: {duration_s: 0.3}\n"
+                                 "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
+                                 "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
+                                 "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: [0.19, 0.2]}}\n"
+                                 "  budget: 3\n");
+  TuneOptions o;
+  o.experiment_path = file;
+  o.db_path = path("rises.db");
+  o.executable = stairlabBinary();
+  o.jobs = 1;
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const int code = runTuneCommand(o);
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(out.find("3 evaluations"), std::string::npos) << out;
+  const std::map<std::string, int> lines = derivationLines(err);
+  int low = 0, high = 0;
+  for (const auto& [line, count] : lines) {
+    EXPECT_EQ(count, 1) << line;
+    low += line.find("scene.step_height_m = 0.19") != std::string::npos;
+    high += line.find("scene.step_height_m = 0.2 ") != std::string::npos ||
+            line.find("scene.step_height_m = 0.2:") != std::string::npos;
+  }
+  EXPECT_EQ(low, 5) << err;
+  EXPECT_EQ(high, 5) << err;
+  EXPECT_EQ(lines.size(), 10u) << err;
 }
 
 TEST_F(TuneTest, KilledTuningResumesWithoutRunningFinishedEvaluationsAgain) {
