@@ -1,7 +1,8 @@
-// One controller step of the paper (Fig. 2): measurements in (encoders, IMU, two ankle wrenches),
-// joint position targets out. Pattern generation (MPC), DCM observer, touchdown detection, DCM
-// feedback, wrench distribution, whole-body admittance (foot damping, foot force difference
-// control, CoM admittance) and whole-body IK, in that order, every control period. The plan's
+// The walking controller: each control period, the walking pattern (the paper's LIPM MPC, or with
+// gait.pattern=dcm_vrp the 3-D DCM plan of VrpDcmPlan.h), the stabilizer and the whole-body IK.
+// Encoders, IMU and two ankle wrenches in, joint position targets out; in the order of Fig. 2:
+// pattern, DCM observer, touchdown detection, DCM feedback, wrench distribution, whole-body
+// admittance (foot damping, foot force difference control, CoM admittance), IK. The plan's
 // timing is fixed: a touchdown detected before the end of a single support switches the rest of
 // it to double-support control (as the paper's code does); the MPC and the phases do not shift.
 // A plan without steps (makeStandPlan) is a stand: the MPC is fed the soles' midpoint as a constant
