@@ -19,6 +19,7 @@ stairlab_fuzz_target(fuzz_resolved_config LIBS runner_experiment)
 stairlab_fuzz_target(fuzz_trace_table SOURCES ${R}/replay/TraceTable.cpp)
 stairlab_fuzz_target(fuzz_sql_guard
   SOURCES ${R}/store/ResultsDatabase.cpp ${R}/store/NewDatabaseFile.cpp ${R}/store/StorageReserve.cpp ${R}/store/ValueFormat.cpp
+          ${R}/store/SqliteHeapLimit.cpp
   LIBS runner_config SQLite::SQLite3 yaml-cpp)
 target_compile_definitions(fuzz_sql_guard PRIVATE STAIRLAB_BULLET_VERSION="${BULLET_VERSION}")
 add_custom_target(fuzz_targets DEPENDS ${STAIRLAB_FUZZ_TARGETS})

@@ -10,11 +10,10 @@
 #include <memory>
 #include <string>
 
-#include <sqlite3.h>
-
 #include "fuzz/FuzzSupport.h"
 #include "runner/common/Json.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/SqliteHeapLimit.h"
 
 namespace {
 
@@ -50,11 +49,11 @@ void makeDatabase(const std::string& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // SQLite's memory held as `query` and `export` hold it (runner/store/QueryCommands.h, 512 MiB
-  // there; 256 MiB here, under libFuzzer's 2 GB RSS limit with ASan's overhead): a statement that
-  // builds a huge value (`SELECT zeroblob(1e9)`) is then SQLite's out-of-memory error, not the
+  // SQLite's memory held as `query` and `export` hold it (SqliteHeapLimit; 512 MiB there, 256 MiB
+  // here, under libFuzzer's 2 GB RSS limit with ASan's overhead), for the whole process: a statement
+  // that builds a huge value (`SELECT zeroblob(1e9)`) is then SQLite's out-of-memory error, not the
   // fuzzer's.
-  sqlite3_hard_heap_limit64(sqlite3_int64{256} << 20);
+  static const SqliteHeapLimit heap_limit(size_t{256} << 20);
   const std::string path = fuzz::scratchDir() + "/results.db";
   try {
     makeDatabase(path);

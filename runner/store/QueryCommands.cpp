@@ -26,6 +26,7 @@
 #include "runner/common/Json.h"
 #include "runner/common/OutputFile.h"
 #include "runner/common/StorageError.h"
+#include "runner/store/SqliteHeapLimit.h"
 #include "runner/store/ValueFormat.h"
 
 namespace stairlab {
@@ -222,22 +223,6 @@ class StdoutWriter {
 // The limits of `query` and `export`: their deadline, the value cap (QueryCommands.h).
 QueryLimits queryLimits(const QueryDeadline& deadline) { return QueryLimits{&deadline, kMaxQueryValueBytes}; }
 
-// SQLite's memory held to kMaxQuerySqliteHeapBytes for the command (its allocations then fail
-// with SQLITE_NOMEM: exit 3, out of memory), the previous limit restored after it.
-class SqliteHeapLimit {
- public:
-  SqliteHeapLimit() : previous_(sqlite3_hard_heap_limit64(-1)) {
-    if (previous_ == 0 || previous_ > static_cast<sqlite3_int64>(kMaxQuerySqliteHeapBytes))
-      sqlite3_hard_heap_limit64(static_cast<sqlite3_int64>(kMaxQuerySqliteHeapBytes));
-  }
-  ~SqliteHeapLimit() { sqlite3_hard_heap_limit64(previous_); }
-  SqliteHeapLimit(const SqliteHeapLimit&) = delete;
-  SqliteHeapLimit& operator=(const SqliteHeapLimit&) = delete;
-
- private:
-  sqlite3_int64 previous_;
-};
-
 int fail(const std::exception& e) {
   if (dynamic_cast<const std::bad_alloc*>(&e) != nullptr) return exitOutOfMemory();
   std::cerr << "stairlab: " << e.what() << "\n";
@@ -383,7 +368,7 @@ int runQueryCommand(const std::string& db_path, const std::string& sql, const st
     requireWallClockSeconds("--timeout", timeout_s);
     if (format != "table" && format != "csv" && format != "json")
       throw std::invalid_argument("query format: " + format + " (expected table, csv or json)");
-    const SqliteHeapLimit heap_limit;
+    const SqliteHeapLimit heap_limit(kMaxQuerySqliteHeapBytes);
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
     const QueryDeadline deadline(db_path, timeout_s);
     StdoutWriter out(deadline);
@@ -450,7 +435,7 @@ int runExportCommand(const std::string& db_path, const std::string& csv_path, co
   try {
     requireWallClockSeconds("--timeout", timeout_s);
     refuseDatabaseTarget(db_path, csv_path);
-    const SqliteHeapLimit heap_limit;
+    const SqliteHeapLimit heap_limit(kMaxQuerySqliteHeapBytes);
     ResultsDatabase db = ResultsDatabase::openReadOnly(db_path);
     // The condition may read the results view only (the authorizer refuses anything else), so
     // text that closes the parenthesis and appends a UNION can at most select results rows.

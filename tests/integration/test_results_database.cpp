@@ -30,6 +30,7 @@
 #include "runner/store/CompareCommand.h"
 #include "runner/store/QueryCommands.h"
 #include "runner/store/ResultsDatabase.h"
+#include "runner/store/SqliteHeapLimit.h"
 
 namespace stairlab {
 namespace {
@@ -1074,6 +1075,24 @@ TEST(QueryCommands, AValueOverTheCapIsAOneLineErrorNamingItsColumn) {
             2u + 16777216u + 1u);
   EXPECT_EQ(code, 0);
   EXPECT_EQ(sqlite3_hard_heap_limit64(-1), heap_limit);
+}
+
+// The heap limit lowers SQLite's limit for its scope only, keeps a lower one already set, and
+// nests (the fuzz target holds 256 MiB for the process while `query` would hold 512 MiB).
+TEST(QueryCommands, SqliteHeapLimitLowersForItsScopeAndKeepsALowerOne) {
+  const sqlite3_int64 before = sqlite3_hard_heap_limit64(-1);
+  {
+    const SqliteHeapLimit outer(size_t{256} << 20);
+    EXPECT_EQ(sqlite3_hard_heap_limit64(-1), sqlite3_int64{256} << 20);
+    {
+      const SqliteHeapLimit inner(kMaxQuerySqliteHeapBytes);  // higher: the lower one stays
+      EXPECT_EQ(sqlite3_hard_heap_limit64(-1), sqlite3_int64{256} << 20);
+      const SqliteHeapLimit lower(size_t{64} << 20);
+      EXPECT_EQ(sqlite3_hard_heap_limit64(-1), sqlite3_int64{64} << 20);
+    }
+    EXPECT_EQ(sqlite3_hard_heap_limit64(-1), sqlite3_int64{256} << 20);
+  }
+  EXPECT_EQ(sqlite3_hard_heap_limit64(-1), before);
 }
 
 // The aligned table holds its rows to size the columns, up to 128 MiB (one wide value pads every
