@@ -25,6 +25,7 @@
 #include <sqlite3.h>
 #include <yaml-cpp/yaml.h>
 
+#include "runner/common/JoinWords.h"
 #include "runner/common/Json.h"
 
 #ifndef STAIRLAB_VERSION
@@ -359,12 +360,6 @@ void removeWalFilesLeftByReading(const std::string& path) {
   sqlite3_close(handle);
 }
 
-std::string commaList(const std::vector<std::string>& items) {
-  std::string text;
-  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text;
-}
-
 }  // namespace
 
 const std::vector<SchemaTable>& ResultsDatabase::schemaTables() {
@@ -551,7 +546,7 @@ void ResultsDatabase::checkSchemaTables(int64_t version) {
     if (std::find(present.begin(), present.end(), table.name) == present.end()) {
       if (table.optional) continue;
       throw ResultsDatabaseError(path_ + ": not a stairlab results database (no table '" + table.name + "', expected " +
-                                 commaList(required) + ")");
+                                 joinWords(required, ", ") + ")");
     }
     std::vector<std::string> expected = table.columns;
     if (version == 1 && table.name == "runs")
@@ -562,7 +557,7 @@ void ResultsDatabase::checkSchemaTables(int64_t version) {
     std::sort(got_sorted.begin(), got_sorted.end());
     if (got_sorted != expected_sorted)
       throw ResultsDatabaseError(path_ + ": not a stairlab results database (table '" + table.name + "' has columns " +
-                                 commaList(got) + ", expected " + commaList(expected) + ")");
+                                 joinWords(got, ", ") + ", expected " + joinWords(expected, ", ") + ")");
   }
 }
 

@@ -26,6 +26,7 @@
 #include "runner/common/CommandLineNumber.h"
 #include "runner/common/ExitCode.h"
 #include "runner/common/FileBytes.h"
+#include "runner/common/JoinWords.h"
 #include "runner/store/ResultsDatabase.h"
 #include "runner/store/RunQueries.h"
 #include "runner/store/StorageReserve.h"
@@ -448,12 +449,6 @@ void checkOptions(const SweepOptions& options) {
   requireJobCount("--jobs", options.jobs);
   checkRunTimeout(options.run_timeout_s);
   if (!options.dry_run && options.db_path.empty()) throw std::invalid_argument("sweep: --db: expected a results database path");
-}
-
-std::string joinWords(const std::vector<std::string>& words) {
-  std::string text;
-  for (const std::string& w : words) text += (text.empty() ? "" : " ") + w;
-  return text;
 }
 
 void printDryRun(const RunPlan& plan) {

@@ -22,6 +22,7 @@
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/SceneDerivation.h"
 
+#include "runner/common/JoinWords.h"
 #include "runner/common/Json.h"
 #include "runner/experiment/YamlConfig.h"
 
@@ -89,12 +90,6 @@ std::string canonical(const std::string& key, const std::string& text) {
   double value = 0;
   if (kindOf(key) == Kind::kNumber && parseNumber(text, value)) return jsonNumber(value);
   return trim(text);
-}
-
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
-  return out;
 }
 
 std::string parameterLabel(const std::string& key) { return "sweep parameter '" + key + "'"; }
@@ -414,7 +409,7 @@ class Expander {
                  held.end());
       if (held.size() == before) continue;
       if (first == std::string::npos) first = i;
-      axes_[i].key = join(held, "+");
+      axes_[i].key = joinWords(held, "+");
     }
     size_t position = first == std::string::npos ? axes_.size() : first;
     for (size_t i = axes_.size(); i-- > 0;)
@@ -717,7 +712,7 @@ class Expander {
         if (std::find(a.keys.begin(), a.keys.end(), key) != a.keys.end()) origin = a.origin;
       for (const auto& w : fixed_)
         if (keyOf(w) == key) origin = kCommandLine;
-      fail(origin, "sweep point " + std::to_string(d) + " (" + join(overrides, ", ") + "): " + message);
+      fail(origin, "sweep point " + std::to_string(d) + " (" + joinWords(overrides, ", ") + "): " + message);
     }
     const int k = spec.replicates;
     const std::vector<unsigned> seeds = k > 1 ? replicateSeeds(seed, k) : std::vector<unsigned>{seed};
@@ -790,7 +785,7 @@ std::string describePoint(const SweepPoint& point) {
   std::vector<std::string> shown;
   for (const auto& o : point.overrides)
     if (o.rfind("simulation.seed=", 0) != 0) shown.push_back(o);
-  std::string line = "#" + std::to_string(point.index) + " " + (shown.empty() ? "(no overrides)" : join(shown, " "));
+  std::string line = "#" + std::to_string(point.index) + " " + (shown.empty() ? "(no overrides)" : joinWords(shown));
   if (point.replicate != 0) line += " (replicate " + std::to_string(point.replicate) + ", seed " + std::to_string(point.seed) + ")";
   else line += " (seed " + std::to_string(point.seed) + ")";
   return line;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "runner/common/ExitCode.h"
+#include "runner/common/JoinWords.h"
 #include "runner/common/Json.h"
 #include "runner/config/StairPush.h"
 #include "runner/experiment/YamlConfig.h"
@@ -30,12 +31,6 @@ bool parseSeed(const std::string& text, unsigned& seed) {
     return false;
   seed = static_cast<unsigned>(std::stoul(text));
   return true;
-}
-
-std::string listed(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& i : items) text += (text.empty() ? "" : ", ") + i;
-  return text;
 }
 
 // One batch of runs (the probes of one round) as a sweep: each planned on its own, then run together.
@@ -104,7 +99,7 @@ std::vector<unsigned> noiseSeeds(const PushLimitSpec& spec) {
 }
 
 std::string describePushLimitSpec(const PushLimitSpec& spec) {
-  return listed(spec.directions) + " x noise seeds " + listed(spec.noise_seeds) + ", impulse in [0, " +
+  return joinWords(spec.directions, ", ") + " x noise seeds " + joinWords(spec.noise_seeds, ", ") + ", impulse in [0, " +
          jsonNumber(spec.max_impulse_ns) + "] N·s to " + jsonNumber(spec.tolerance_ns) + " N·s";
 }
 
@@ -198,7 +193,7 @@ int findPushLimits(const PushLimitSetup& setup, ResultsDatabase& db, int64_t exp
   PushLimitRow row;
   row.experiment = setup.base.name;
   row.point_hash = ResultsDatabase::runHash(describePushLimitSpec(spec) + "\n" + storedConfigJson(point), *point.model_hashes);
-  for (const std::string& w : setup.fixed_overrides) row.overrides += (row.overrides.empty() ? "" : " ") + w;
+  row.overrides = joinWords(setup.fixed_overrides);
   row.params_json = storedConfigJson(point);
   const YAML::Node config = YAML::Load(point.config_json);
   row.push_tread = config["simulation.plant.push_tread"].as<int>();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "runner/common/JoinWords.h"
 #include "runner/common/Json.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
@@ -69,12 +70,6 @@ std::vector<std::string> metricNames() {
   return names;
 }
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& what) {
   throw YamlConfigError(source + ": key '" + key + "': " + what);
 }
@@ -91,7 +86,7 @@ void checkKeys(const YAML::Node& map, const std::string& source, const std::stri
   for (const auto& item : map) {
     const std::string key = item.first.as<std::string>();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw YamlConfigError(source + ": unknown key '" + prefix + "." + key + "' (expected one of: " + joined(allowed) + ")");
+      throw YamlConfigError(source + ": unknown key '" + prefix + "." + key + "' (expected one of: " + joinWords(allowed, ", ") + ")");
   }
 }
 
@@ -210,7 +205,7 @@ void checkTuneSpec(const TuneSpec& spec, const std::string& source, const TuneCo
         fail(source, "tune.variables." + v.key, "expected a key the push bisection does not set");
   } else if (std::find(metrics.begin(), metrics.end(), spec.objective.metric) == metrics.end()) {
     failAt(!command_line.metric.empty(), "--objective", source, "tune.objective.metric",
-           "expected a numeric run metric that is not a timing (" + joined(metrics) + "), or " + kPushLimitMetric + ", got '" +
+           "expected a numeric run metric that is not a timing (" + joinWords(metrics, ", ") + "), or " + kPushLimitMetric + ", got '" +
                spec.objective.metric + "'");
   }
   if (spec.algorithm == "LN_BOBYQA" && spec.variables.size() < 2)
