@@ -33,12 +33,7 @@ fs::path scratchDir() {
   return dir;
 }
 
-using test_support::BadInputCase;
-using test_support::CliResult;
-using test_support::expectBadInput;
-using test_support::readText;
-using test_support::runStairlab;
-using test_support::stairlabBinary;
+using namespace test_support;  // stairlabBinary, runStairlab, expectBadInput, ... (tests/StairlabCli.h)
 
 const std::string kFlat = "experiments/flat-walk.yaml";
 

@@ -44,12 +44,7 @@ fs::path scratchDir() {
   return dir;
 }
 
-using test_support::BadInputCase;
-using test_support::CliResult;
-using test_support::expectBadInput;
-using test_support::readText;
-using test_support::runStairlab;
-using test_support::stairlabBinary;
+using namespace test_support;  // stairlabBinary, runStairlab, expectBadInput, ... (tests/StairlabCli.h)
 
 // What a descriptor still reads from its start: the content of the file it opened, even after
 // that file was renamed over.

@@ -58,6 +58,24 @@ class TuneTest : public testing::Test {
     std::ofstream(path(name)) << text;
     return path(name);
   }
+  // An experiment tuning kp and kz over the rises `rises` (a YAML list), `budget` evaluations.
+  std::string smallTune(const std::string& file_name, const std::string& name_and_scene, const std::string& duration_s,
+                        const std::string& rises, int budget) const {
+    return write(file_name, name_and_scene + "simulation: {duration_s: " + duration_s + "}\n"
+                            "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
+                            "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
+                            "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: " + rises + "}}\n"
+                            "  budget: " + std::to_string(budget) + "\n");
+  }
+  // `file` tuned into `db` by the stairlab binary's runs, one at a time.
+  TuneOptions tuneOptions(const std::string& file, const std::string& db) const {
+    TuneOptions o;
+    o.experiment_path = file;
+    o.db_path = path(db);
+    o.executable = stairlabBinary();
+    o.jobs = 1;
+    return o;
+  }
   std::string specError(const std::string& tune_section) const {
     const std::string file = write("e.yaml", "name: e\n" + tune_section);
     try {
@@ -359,17 +377,8 @@ std::map<std::string, int> derivationLines(const std::string& text) {
 // the paper's), not again for every evaluation, nor for the best point and the file's values
 // read back at the end: here before, 7 times each (3 evaluations + 2 + 2).
 TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
-  const std::string file = write("rises.yaml",
-                                 "name: rises\nscene: {num_steps: 1}\nsimulation: {duration_s: 0.3}\n"
-                                 "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
-                                 "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
-                                 "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: [0.19, 0.2]}}\n"
-                                 "  budget: 3\n");
-  TuneOptions o;
-  o.experiment_path = file;
-  o.db_path = path("rises.db");
-  o.executable = stairlabBinary();
-  o.jobs = 1;
+  const TuneOptions o =
+      tuneOptions(smallTune("rises.yaml", "name: rises\nscene: {num_steps: 1}\n", "0.3", "[0.19, 0.2]", 3), "rises.db");
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
   const int code = runTuneCommand(o);
@@ -393,19 +402,11 @@ TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
 TEST_F(TuneTest, KilledTuningResumesWithoutRunningFinishedEvaluationsAgain) {
   ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0) << stairlabBinary() << " missing: build the stairlab target first";
   // Two scenes per evaluation (two rises), kp and kz tuned, 0.5 s of simulation a run.
-  const std::string file = write("small.yaml",
-                                 "name: small-tune\nscene: {file: " + std::string(STAIRLAB_SOURCE_DIR) +
-                                     "/assets/scenes/airbus-staircase.yaml, num_steps: 1}\n"
-                                     "simulation: {duration_s: 0.5}\n"
-                                     "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
-                                     "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
-                                     "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: [0.10, 0.15]}}\n"
-                                     "  budget: 6\n");
-  TuneOptions o;
-  o.experiment_path = file;
-  o.db_path = path("killed.db");
-  o.executable = stairlabBinary();
-  o.jobs = 1;
+  const std::string file = smallTune("small.yaml",
+                                     "name: small-tune\nscene: {file: " + std::string(STAIRLAB_SOURCE_DIR) +
+                                         "/assets/scenes/airbus-staircase.yaml, num_steps: 1}\n",
+                                     "0.5", "[0.10, 0.15]", 6);
+  TuneOptions o = tuneOptions(file, "killed.db");
   std::fflush(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
