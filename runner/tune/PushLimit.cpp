@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <utility>
 
 #include "runner/common/ExitCode.h"
+#include "runner/common/JoinWords.h"
 #include "runner/common/Json.h"
 #include "runner/config/StairPush.h"
 #include "runner/experiment/YamlConfig.h"
-#include "runner/store/PushLimitStore.h"
 #include "runner/store/RunQueries.h"
 #include "runner/sweep/RunPlan.h"
 #include "runner/tune/ImpulseBisection.h"
@@ -31,19 +33,13 @@ bool parseSeed(const std::string& text, unsigned& seed) {
   return true;
 }
 
-std::string listed(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& i : items) text += (text.empty() ? "" : ", ") + i;
-  return text;
-}
-
 // One batch of runs (the probes of one round) as a sweep: each planned on its own, then run together.
 struct Batch {
   RunPlan plan;
   void add(const PushLimitSetup& setup, std::vector<std::string> words) {
     std::vector<std::string> args = setup.fixed_overrides;
     args.insert(args.end(), words.begin(), words.end());
-    RunPlan one = planRuns(setup.base, setup.experiment_path, args);
+    RunPlan one = planRuns(setup.base, setup.experiment_path, args, PlanDetail::kConfigs, {}, 0.0, setup.derivation_lines);
     std::string label;  // the probe's own words, for the progress line
     for (const std::string& w : words) {
       if (!label.empty()) label.push_back(' ');
@@ -103,7 +99,7 @@ std::vector<unsigned> noiseSeeds(const PushLimitSpec& spec) {
 }
 
 std::string describePushLimitSpec(const PushLimitSpec& spec) {
-  return listed(spec.directions) + " x noise seeds " + listed(spec.noise_seeds) + ", impulse in [0, " +
+  return joinWords(spec.directions, ", ") + " x noise seeds " + joinWords(spec.noise_seeds, ", ") + ", impulse in [0, " +
          jsonNumber(spec.max_impulse_ns) + "] N·s to " + jsonNumber(spec.tolerance_ns) + " N·s";
 }
 
@@ -197,7 +193,7 @@ int findPushLimits(const PushLimitSetup& setup, ResultsDatabase& db, int64_t exp
   PushLimitRow row;
   row.experiment = setup.base.name;
   row.point_hash = ResultsDatabase::runHash(describePushLimitSpec(spec) + "\n" + storedConfigJson(point), *point.model_hashes);
-  for (const std::string& w : setup.fixed_overrides) row.overrides += (row.overrides.empty() ? "" : " ") + w;
+  row.overrides = joinWords(setup.fixed_overrides);
   row.params_json = storedConfigJson(point);
   const YAML::Node config = YAML::Load(point.config_json);
   row.push_tread = config["simulation.plant.push_tread"].as<int>();
@@ -206,24 +202,16 @@ int findPushLimits(const PushLimitSetup& setup, ResultsDatabase& db, int64_t exp
   row.max_impulse_ns = spec.max_impulse_ns;
   row.tolerance_ns = spec.tolerance_ns;
   for (const Bisection& b : bisections) {
-    PushLimitResult r;
+    PushLimitResult r{row, b.unpushed_fell};
     r.direction = b.direction;
     r.noise_seed = b.seed;
-    r.unpushed_fell = b.unpushed_fell;
     r.survived_ns = b.unpushed_fell ? 0.0 : b.search.survivedNs();
     r.fell_ns = b.unpushed_fell ? 0.0 : b.search.fellNs();
     r.probes = b.search.probes();
     r.survived_run_id = b.survived_run;
     r.fell_run_id = b.fell_run;
-    row.direction = r.direction;
-    row.noise_seed = r.noise_seed;
-    row.survived_ns = r.survived_ns;
-    row.fell_ns = r.fell_ns;
-    row.probes = r.probes;
-    row.survived_run_id = r.survived_run_id;
-    row.fell_run_id = r.fell_run_id;
-    store.record(row);
-    out.push_back(r);
+    store.record(r);
+    out.push_back(std::move(r));
   }
   return kExitDone;
 }

@@ -8,13 +8,12 @@
 #pragma once
 
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
-#include "runner/experiment/ExperimentConfig.h"
+#include "runner/store/PushLimitStore.h"
 #include "runner/store/ResultsDatabase.h"
-#include "runner/sweep/SweepCommand.h"
+#include "runner/tune/ExperimentRuns.h"
 #include "stabilizer/FieldInfo.h"
 
 namespace stairlab {
@@ -43,22 +42,16 @@ std::vector<unsigned> noiseSeeds(const PushLimitSpec& spec);  // checked spec on
 // "forward, backward, left, right x noise seeds 0, 1, 2, impulse in [0, 64] N·s to 1 N·s"
 std::string describePushLimitSpec(const PushLimitSpec& spec);
 
-struct PushLimitSetup {
-  ExperimentConfig base;                     // the file loaded without overrides, its sweep section cleared
-  std::string experiment_path;
-  std::vector<std::string> fixed_overrides;  // key=value words every run gets (the point's)
-  PushLimitSpec spec;                        // checked
-  SweepOptions sweep;                        // jobs, executable, run timeout, db path
+// The runs' shared setting (fixed_overrides: the point's key=value words) and the checked spec.
+struct PushLimitSetup : ExperimentRuns {
+  PushLimitSpec spec;
 };
 
-struct PushLimitResult {
-  std::string direction;
-  unsigned noise_seed = 0;
-  double survived_ns = 0.0;                                  // largest impulse survived (0: the unpushed run fell)
-  double fell_ns = std::numeric_limits<double>::infinity();  // smallest fallen (inf: survived max)
-  int probes = 0;                                            // pushed runs of the bisection
+// One bisection's limit: its push_limits row (direction, noise_seed, survived_ns: largest impulse
+// survived, 0 when the unpushed run fell; fell_ns: smallest fallen, inf when max survived, 0 when
+// the unpushed run fell; probes: pushed runs; run ids, 0 for none) and whether the unpushed run fell.
+struct PushLimitResult : PushLimitRow {
   bool unpushed_fell = false;
-  int64_t survived_run_id = 0, fell_run_id = 0;              // 0: none
 };
 
 // The runs of every probe, validated before any runs (throws on bad input). Runs the bisections

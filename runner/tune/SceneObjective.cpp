@@ -49,7 +49,8 @@ double aggregateValues(const std::string& aggregate, const std::vector<double>& 
 }
 
 RunPlan planEvaluation(const SceneObjectiveSetup& setup, const std::vector<double>& values) {
-  return planRuns(setup.base, setup.experiment_path, evaluationArgs(setup, values));
+  return planRuns(setup.base, setup.experiment_path, evaluationArgs(setup, values), PlanDetail::kConfigs, {}, 0.0,
+                  setup.derivation_lines);
 }
 
 int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
@@ -82,12 +83,8 @@ int evaluateOnScenes(const SceneObjectiveSetup& setup, const std::vector<double>
 
 int evaluatePushLimits(const SceneObjectiveSetup& setup, const std::vector<double>& values, ResultsDatabase& db,
                        int64_t experiment, SceneEvaluation& out) {
-  PushLimitSetup push;
-  push.base = setup.base;
-  push.experiment_path = setup.experiment_path;
+  PushLimitSetup push{setup, setup.spec.objective.push_limit};
   push.fixed_overrides = evaluationArgs(setup, values);
-  push.spec = setup.spec.objective.push_limit;
-  push.sweep = setup.sweep;
   std::vector<PushLimitResult> limits;
   PushLimitCounts counts;
   const int code = findPushLimits(push, db, experiment, limits, counts);

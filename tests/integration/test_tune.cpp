@@ -17,6 +17,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -56,6 +57,24 @@ class TuneTest : public testing::Test {
   std::string write(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;
     return path(name);
+  }
+  // An experiment tuning kp and kz over the rises `rises` (a YAML list), `budget` evaluations.
+  std::string smallTune(const std::string& file_name, const std::string& name_and_scene, const std::string& duration_s,
+                        const std::string& rises, int budget) const {
+    return write(file_name, name_and_scene + "simulation: {duration_s: " + duration_s + "}\n"
+                            "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
+                            "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
+                            "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: " + rises + "}}\n"
+                            "  budget: " + std::to_string(budget) + "\n");
+  }
+  // `file` tuned into `db` by the stairlab binary's runs, one at a time.
+  TuneOptions tuneOptions(const std::string& file, const std::string& db) const {
+    TuneOptions o;
+    o.experiment_path = file;
+    o.db_path = path(db);
+    o.executable = stairlabBinary();
+    o.jobs = 1;
+    return o;
   }
   std::string specError(const std::string& tune_section) const {
     const std::string file = write("e.yaml", "name: e\n" + tune_section);
@@ -345,22 +364,49 @@ std::map<std::string, std::string> doneRuns(const std::string& db_path) {
   return out;
 }
 
+// How often each "derived from scene.step_height_m" line stands in `text`.
+std::map<std::string, int> derivationLines(const std::string& text) {
+  std::map<std::string, int> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("(derived from scene.step_height_m = ") != std::string::npos) ++lines[line];
+  return lines;
+}
+
+// What the gait derives from each scene is printed once per distinct line (5 lines a rise above
+// the paper's), not again for every evaluation, nor for the best point and the file's values
+// read back at the end: here before, 7 times each (3 evaluations + 2 + 2).
+TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
+  const TuneOptions o =
+      tuneOptions(smallTune("rises.yaml", "name: rises\nscene: {num_steps: 1}\n", "0.3", "[0.19, 0.2]", 3), "rises.db");
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const int code = runTuneCommand(o);
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(out.find("3 evaluations"), std::string::npos) << out;
+  const std::map<std::string, int> lines = derivationLines(err);
+  int low = 0, high = 0;
+  for (const auto& [line, count] : lines) {
+    EXPECT_EQ(count, 1) << line;
+    low += line.find("scene.step_height_m = 0.19") != std::string::npos;
+    high += line.find("scene.step_height_m = 0.2 ") != std::string::npos ||
+            line.find("scene.step_height_m = 0.2:") != std::string::npos;
+  }
+  EXPECT_EQ(low, 5) << err;
+  EXPECT_EQ(high, 5) << err;
+  EXPECT_EQ(lines.size(), 10u) << err;
+}
+
 TEST_F(TuneTest, KilledTuningResumesWithoutRunningFinishedEvaluationsAgain) {
   ASSERT_EQ(access(stairlabBinary().c_str(), X_OK), 0) << stairlabBinary() << " missing: build the stairlab target first";
   // Two scenes per evaluation (two rises), kp and kz tuned, 0.5 s of simulation a run.
-  const std::string file = write("small.yaml",
-                                 "name: small-tune\nscene: {file: " + std::string(STAIRLAB_SOURCE_DIR) +
-                                     "/assets/scenes/airbus-staircase.yaml, num_steps: 1}\n"
-                                     "simulation: {duration_s: 0.5}\n"
-                                     "tune:\n  variables:\n    stabilizer.dcm.kp: {low: 1, high: 30, log: true}\n"
-                                     "    stabilizer.dcm.kz: {low: 0.1, high: 20, log: true}\n"
-                                     "  objective: {metric: dcm_error_rms_m, scenes: {scene.step_height_m: [0.10, 0.15]}}\n"
-                                     "  budget: 6\n");
-  TuneOptions o;
-  o.experiment_path = file;
-  o.db_path = path("killed.db");
-  o.executable = stairlabBinary();
-  o.jobs = 1;
+  const std::string file = smallTune("small.yaml",
+                                     "name: small-tune\nscene: {file: " + std::string(STAIRLAB_SOURCE_DIR) +
+                                         "/assets/scenes/airbus-staircase.yaml, num_steps: 1}\n",
+                                     "0.5", "[0.10, 0.15]", 6);
+  TuneOptions o = tuneOptions(file, "killed.db");
   std::fflush(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
