@@ -2,6 +2,7 @@
 
 #include "runner/sim/AnkleBush.h"
 #include "runner/sim/ContactSums.h"
+#include "runner/sim/FactorisedContactSolver.h"
 #include "runner/sim/JointSpaceInertia.h"
 #include "runner/sim/PdServoMotor.h"
 #include "runner/sim/SceneGeometry.h"
@@ -110,7 +111,7 @@ struct BulletWorld::Impl {
   btDefaultCollisionConfiguration collision_config{collisionPools()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  FactorisedContactSolver solver;  // Bullet's, with the robot's contact responses from `inertia` when it exists
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> statics;
@@ -271,9 +272,10 @@ void BulletWorld::Impl::addServosAndLimits(const RobotModel& model, const ServoM
   position_gain = realistic_servo != nullptr ? realistic_gains.kp : ideal_servo.servo_position_gain;
   const double velocity_gain = realistic_servo != nullptr ? realistic_gains.kd : ideal_servo.servo_velocity_gain;
   if (pd_law) {
-    std::vector<int> servo_rows;  // the velocity coordinate of each servo's dof
-    for (int j = 0; j < model.numJoints(); ++j) servo_rows.push_back(6 + body->getLink(joint_link[j]).m_dofOffset);
-    inertia = std::make_unique<JointSpaceInertia>(*body, servo_rows);
+    // Every row of M⁻¹: each servo's dof, and the base's and the bushes' coordinates that a contact
+    // Jacobian's path to the root also crosses (FactorisedContactSolver).
+    inertia = std::make_unique<JointSpaceInertia>(*body);
+    solver.useInertia(body.get(), inertia.get());
   }
   for (int j = 0; j < model.numJoints(); ++j) {
     const auto& joint = model.joints[j];
@@ -357,7 +359,7 @@ void BulletWorld::advance() {
     if (b == 0) w.body->addBaseForce(toBt(p.force_W()));
     else w.body->addLinkForce(b - 1, toBt(p.force_W()));
   });
-  if (w.inertia) w.inertia->invalidate();  // the servos' first row of this step refactorises M
+  if (w.inertia) w.inertia->invalidate();  // the first contact or servo row of this step refactorises M
   w.world.stepSimulation(dt_, 0, dt_);
 }
 

@@ -42,6 +42,8 @@ JointSpaceInertia::JointSpaceInertia(const btMultiBody& body, const std::vector<
     : size_(6 + body.getNumDofs()), num_links_(body.getNumLinks()), rows_(rows) {
   if (rows_.empty())
     for (int k = 0; k < size_; ++k) rows_.push_back(k);
+  formed_.assign(size_, 0);
+  for (const int k : rows_) formed_[k] = 1;
   parent_dof_.assign(size_, -1);
   dof_body_.assign(size_, 0);
   body_parent_.assign(num_links_ + 1, -1);
@@ -166,6 +168,16 @@ void JointSpaceInertia::unitResponse(int index, double* x) const {
 void JointSpaceInertia::response(const double* force, double* x) const {
   for (int i = 0; i < size_; ++i) x[i] = force[i];
   solveInPlace(x);
+}
+
+void JointSpaceInertia::responseFromRows(const double* force, double* x) const {
+  Eigen::Map<Eigen::VectorXd> out(x, size_);
+  out.setZero();
+  for (int k = 0; k < size_; ++k) {
+    if (force[k] == 0.0) continue;
+    assert(formed_[k] && "a nonzero entry whose row the constructor was not given");
+    out += force[k] * inverse_.row(k).transpose();
+  }
 }
 
 }  // namespace stairlab

@@ -37,6 +37,11 @@ class JointSpaceInertia {
   // response = M⁻¹ force (dense, for tests and any row).
   void response(const double* force, double* response) const;
 
+  // response = M⁻¹ force as the sum of the formed rows of M⁻¹ that force's nonzero entries pick
+  // (a contact Jacobian's path to the root): every such entry must be one of the constructor's
+  // `rows`. Cheaper than `response` for a few nonzero entries; equal to it to round-off.
+  void responseFromRows(const double* force, double* response) const;
+
   int size() const { return size_; }
   // The lower triangle of M as last built (before factorising), for tests.
   const Eigen::MatrixXd& massMatrix() const { return mass_; }
@@ -55,6 +60,7 @@ class JointSpaceInertia {
   std::vector<int> dof_body_;      // per velocity coordinate: the body (0 base, link + 1) it moves
   std::vector<int> body_parent_;   // per body: its parent body, -1 for the base
   std::vector<int> rows_;          // the rows of M⁻¹ formed by update()
+  std::vector<char> formed_;       // per velocity coordinate: whether its row is in rows_
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> composite_;  // per body, about the W origin
   Eigen::Matrix<double, 6, Eigen::Dynamic> motion_;  // per coordinate: its unit twist [ω; v at the W origin]
   Eigen::MatrixXd mass_;    // lower triangle of M (entries along the tree only)

@@ -111,6 +111,31 @@ TEST(JointSpaceInertia, DenseResponsesEqualBullets) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// A contact Jacobian (a point force along a direction on one link: nonzero along the link's path
+// to the root only) answers the same from the formed rows as from Bullet's pass.
+TEST(JointSpaceInertia, ResponsesFromRowsEqualBulletsOnContactJacobians) {
+  double worst = 0.0;
+  for (unsigned seed = 41; seed <= 50; ++seed) {
+    RandomTree tree(seed);
+    JointSpaceInertia inertia(*tree.body);
+    inertia.update(*tree.body);
+    const int n = inertia.size();
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int link = -1; link < tree.body->getNumLinks(); ++link) {
+      std::vector<double> jacobian(n), ours(n);
+      const btVector3 point(u(tree.rng), u(tree.rng), u(tree.rng));
+      const btVector3 normal = btVector3(u(tree.rng), u(tree.rng), u(tree.rng)).normalized();
+      tree.body->fillContactJacobianMultiDof(link, point, normal, jacobian.data(), tree.scratch_r, tree.scratch_v,
+                                             tree.scratch_m);
+      const std::vector<double> bullet = tree.bulletResponse(jacobian);
+      inertia.responseFromRows(jacobian.data(), ours.data());
+      const double scale = maxAbs(bullet);
+      for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(ours[i] - bullet[i]) / scale);
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
 // The factor follows the configuration: after a move, update() gives the new responses, and
 // nothing allocates once constructed.
 TEST(JointSpaceInertia, UpdateFollowsTheConfigurationWithoutAllocating) {
