@@ -1,6 +1,5 @@
 #include "runner/sim/JointSpaceInertia.h"
 
-#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -38,12 +37,8 @@ Eigen::Matrix<double, 6, 6> inertiaAboutOrigin(double m, const Eigen::Vector3d& 
 
 }  // namespace
 
-JointSpaceInertia::JointSpaceInertia(const btMultiBody& body, const std::vector<int>& rows)
-    : size_(6 + body.getNumDofs()), num_links_(body.getNumLinks()), rows_(rows) {
-  if (rows_.empty())
-    for (int k = 0; k < size_; ++k) rows_.push_back(k);
-  formed_.assign(size_, 0);
-  for (const int k : rows_) formed_[k] = 1;
+JointSpaceInertia::JointSpaceInertia(const btMultiBody& body)
+    : size_(6 + body.getNumDofs()), num_links_(body.getNumLinks()) {
   parent_dof_.assign(size_, -1);
   dof_body_.assign(size_, 0);
   body_parent_.assign(num_links_ + 1, -1);
@@ -125,9 +120,12 @@ void JointSpaceInertia::factorise() {
   }
 }
 
-// The asked rows of M⁻¹ = L⁻¹ L⁻ᵀ. L⁻¹ first, entry by entry along each coordinate's path to the
-// root (L L⁻¹ = I: L⁻¹_ij = −Σ L_im L⁻¹_mj / L_ii over m from i's parent up to j), then row k of
-// M⁻¹ = Σ over j on k's path of L⁻¹_kj times column j of L⁻¹ (nonzero from row j on).
+// M⁻¹ = L⁻¹ L⁻ᵀ. L⁻¹ first, entry by entry along each coordinate's path to the root (L L⁻¹ = I:
+// L⁻¹_ij = −Σ L_im L⁻¹_mj / L_ii over m from i's parent up to j), then the lower triangle of M⁻¹,
+// row k the sum over j on k's path of L⁻¹_kj times column j of L⁻¹ (nonzero from row j on) up to
+// column k, and the upper triangle copied from it. A full row k summed the same way gives entry
+// (k, i > k) the same nonzero terms L⁻¹_kj L⁻¹_ij in the same order (the common ancestors of k
+// and i, deepest first) plus exact zeros: the copy is that row's entry bit for bit, at half the work.
 void JointSpaceInertia::invert() {
   for (int i = 0; i < size_; ++i) {
     const double d = factor_(i, i);
@@ -141,11 +139,14 @@ void JointSpaceInertia::invert() {
       factor_inverse_(i, j) = -sum / d;
     }
   }
-  for (const int k : rows_) {
-    inverse_.row(k).setZero();
+  for (int k = 0; k < size_; ++k) {
+    inverse_.row(k).head(k + 1).setZero();
     for (int j = k; j != -1; j = parent_dof_[j])
-      inverse_.row(k).tail(size_ - j) += factor_inverse_(k, j) * factor_inverse_.col(j).tail(size_ - j).transpose();
+      inverse_.row(k).segment(j, k + 1 - j) +=
+          factor_inverse_(k, j) * factor_inverse_.col(j).segment(j, k + 1 - j).transpose();
   }
+  for (int k = 0; k < size_; ++k)
+    for (int i = k + 1; i < size_; ++i) inverse_(k, i) = inverse_(i, k);
 }
 
 // x ← M⁻¹ x = L⁻¹ L⁻ᵀ x.
@@ -161,7 +162,7 @@ void JointSpaceInertia::solveInPlace(double* x) const {
 }
 
 void JointSpaceInertia::unitResponse(int index, double* x) const {
-  assert(std::find(rows_.begin(), rows_.end(), index) != rows_.end() && "a row the constructor was not given");
+  assert(index >= 0 && index < size_);
   for (int i = 0; i < size_; ++i) x[i] = inverse_(index, i);
 }
 
@@ -174,9 +175,7 @@ void JointSpaceInertia::responseFromRows(const double* force, double* x) const {
   Eigen::Map<Eigen::VectorXd> out(x, size_);
   out.setZero();
   for (int k = 0; k < size_; ++k) {
-    if (force[k] == 0.0) continue;
-    assert(formed_[k] && "a nonzero entry whose row the constructor was not given");
-    out += force[k] * inverse_.row(k).transpose();
+    if (force[k] != 0.0) out += force[k] * inverse_.row(k).transpose();
   }
 }
 

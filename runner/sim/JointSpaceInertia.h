@@ -1,11 +1,10 @@
 // The joint-space inertia M of a btMultiBody in Bullet's own velocity coordinates (base angular
 // velocity and CoM velocity in W, then the dofs in link order), built once per step by the
 // composite-rigid-body algorithm, factorised as M = Lᵀ L along the tree (Featherstone's LTL), and
-// the rows of M⁻¹ = L⁻¹ L⁻ᵀ that the servos need formed with the tree's sparsity, so that every
-// servo row's response M⁻¹ e_k is a row of one per-step inverse instead of one articulated-body
-// pass each (Bullet's
-// calcAccelerationDeltasMultiDof), the dominant cost of the Bullet step (issue 21). Equal to
-// Bullet's responses to round-off, not bit for bit.
+// M⁻¹ = L⁻¹ L⁻ᵀ formed with the tree's sparsity, so that every servo row's response M⁻¹ e_k is a
+// row of one per-step inverse, and a contact row's M⁻¹ Jᵀ a sum of a few rows, instead of one
+// articulated-body pass each (Bullet's calcAccelerationDeltasMultiDof), the dominant cost of the
+// Bullet step (issue 21). Equal to Bullet's responses to round-off, not bit for bit.
 #pragma once
 
 #include <vector>
@@ -18,9 +17,8 @@ namespace stairlab {
 
 class JointSpaceInertia {
  public:
-  // Sized for `body` (finalized, fixed topology); nothing allocates afterwards. `rows`: the
-  // velocity coordinates whose unit responses will be asked for (empty: all of them).
-  explicit JointSpaceInertia(const btMultiBody& body, const std::vector<int>& rows = {});
+  // Sized for `body` (finalized, fixed topology); nothing allocates afterwards.
+  explicit JointSpaceInertia(const btMultiBody& body);
 
   // M and its factor for `body`'s current configuration (the links' cached world transforms, which
   // Bullet's forwardKinematics refreshes at the start of its constraint solve).
@@ -30,16 +28,16 @@ class JointSpaceInertia {
   void invalidate() { current_ = false; }
   bool current() const { return current_; }
 
-  // response = M⁻¹ e_index (row `index` of the inverse, M being symmetric), `index` one of the
-  // constructor's `rows` (over the 6 + dofs velocity coordinates); `response` has 6 + dofs entries.
+  // response = M⁻¹ e_index (row `index` of the inverse, M being symmetric), `index` over the
+  // 6 + dofs velocity coordinates; `response` has 6 + dofs entries.
   void unitResponse(int index, double* response) const;
 
   // response = M⁻¹ force (dense, for tests and any row).
   void response(const double* force, double* response) const;
 
-  // response = M⁻¹ force as the sum of the formed rows of M⁻¹ that force's nonzero entries pick
-  // (a contact Jacobian's path to the root): every such entry must be one of the constructor's
-  // `rows`. Cheaper than `response` for a few nonzero entries; equal to it to round-off.
+  // response = M⁻¹ force as the sum of the rows of M⁻¹ that force's nonzero entries pick (a
+  // contact Jacobian's path to the root). Cheaper than `response` for a few nonzero entries;
+  // equal to it to round-off.
   void responseFromRows(const double* force, double* response) const;
 
   int size() const { return size_; }
@@ -59,14 +57,12 @@ class JointSpaceInertia {
   std::vector<int> parent_dof_;    // per velocity coordinate: its parent coordinate in the tree, -1 at the root
   std::vector<int> dof_body_;      // per velocity coordinate: the body (0 base, link + 1) it moves
   std::vector<int> body_parent_;   // per body: its parent body, -1 for the base
-  std::vector<int> rows_;          // the rows of M⁻¹ formed by update()
-  std::vector<char> formed_;       // per velocity coordinate: whether its row is in rows_
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> composite_;  // per body, about the W origin
   Eigen::Matrix<double, 6, Eigen::Dynamic> motion_;  // per coordinate: its unit twist [ω; v at the W origin]
   Eigen::MatrixXd mass_;    // lower triangle of M (entries along the tree only)
   Eigen::MatrixXd factor_;  // L, M = Lᵀ L, same sparsity
   Eigen::MatrixXd factor_inverse_;  // L⁻¹, lower triangular with L's sparsity (column j nonzero from row j)
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inverse_;  // M⁻¹
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inverse_;  // M⁻¹, every row
 };
 
 }  // namespace stairlab
