@@ -32,6 +32,7 @@ void FactorisedContactSolver::convertContacts(btPersistentManifold** manifolds, 
                                               const btContactSolverInfo& info) {
   const bool bullet_only = inertia_ == nullptr ||
                            (info.m_solverMode & (SOLVER_ENABLE_FRICTION_DIRECTION_CACHING | SOLVER_USE_ARTICULATED_WARMSTARTING));
+  unit_rows_found_ = false;
   if (bullet_only) {
     btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
     return;
@@ -52,6 +53,109 @@ void FactorisedContactSolver::convertContacts(btPersistentManifold** manifolds, 
     m_data.m_fixedBodyId = m_fixedBodyId;
     m_tmpMultiBodyConstraints[i]->createConstraintRows(m_multiBodyNonContactConstraints, m_data, info);
   }
+  findUnitRows();
+}
+
+void FactorisedContactSolver::findUnitRows() {
+  unit_rows_.resize(m_multiBodyNonContactConstraints.size());
+  for (int r = 0; r < m_multiBodyNonContactConstraints.size(); ++r) {
+    const btMultiBodySolverConstraint& row = m_multiBodyNonContactConstraints[r];
+    unit_rows_[r] = -1;
+    if (row.m_multiBodyA == nullptr || row.m_multiBodyB != nullptr || row.m_solverBodyIdB >= 0) continue;
+    const btScalar* jacobian = &m_data.m_jacobians[row.m_jacAindex];
+    int unit = -1;
+    bool other_nonzero = false;
+    for (int i = 0; i < row.m_multiBodyA->getNumDofs() + 6; ++i) {
+      if (jacobian[i] == btScalar(1) && unit < 0) unit = i;
+      else if (jacobian[i] != btScalar(0)) other_nonzero = true;
+    }
+    if (!other_nonzero) unit_rows_[r] = unit;
+  }
+  unit_rows_found_ = true;
+}
+
+// Bullet's row update (resolveSingleConstraintRowGeneric) for J = e_k on side A alone: J Δv is
+// Δv_k, side B adds nothing; the clamp, the solver's velocity change and the body's velocities
+// are updated as Bullet updates them.
+btScalar FactorisedContactSolver::resolveUnitRow(const btMultiBodySolverConstraint& row, int coordinate) {
+  btScalar impulse_change = row.m_rhs - btScalar(row.m_appliedImpulse) * row.m_cfm;
+  impulse_change -= m_data.m_deltaVelocities[row.m_deltaVelAindex + coordinate] * row.m_jacDiagABInv;
+  const btScalar total = btScalar(row.m_appliedImpulse) + impulse_change;
+  if (total < row.m_lowerLimit) {
+    impulse_change = row.m_lowerLimit - row.m_appliedImpulse;
+    row.m_appliedImpulse = row.m_lowerLimit;
+  } else if (total > row.m_upperLimit) {
+    impulse_change = row.m_upperLimit - row.m_appliedImpulse;
+    row.m_appliedImpulse = row.m_upperLimit;
+  } else {
+    row.m_appliedImpulse = total;
+  }
+  btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+  applyDeltaVee(response, impulse_change, row.m_deltaVelAindex, row.m_multiBodyA->getNumDofs() + 6);
+#ifdef DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS  // as Bullet's header sets it
+  row.m_multiBodyA->applyDeltaVeeMultiDof2(response, impulse_change);
+#endif
+  return impulse_change / row.m_jacDiagABInv;
+}
+
+// Bullet 3.24's iteration for what this solver's set-up produces (one inner non-contact pass,
+// two friction directions in an implicit cone, no spinning or torsional friction): non-contact
+// rows forward on odd iterations and backward on even ones, normal rows, then each point's two
+// friction rows bounded by the friction coefficient times its normal impulse. Anything else:
+// Bullet's own iteration.
+btScalar FactorisedContactSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
+                                                       btPersistentManifold** manifolds, int num_manifolds,
+                                                       btTypedConstraint** constraints, int num_constraints,
+                                                       const btContactSolverInfo& info, btIDebugDraw* debug_drawer) {
+  const bool ours = unit_rows_found_ && unit_rows_.size() == m_multiBodyNonContactConstraints.size() &&
+                    info.m_numNonContactInnerIterations == 1 && m_multiBodySpinningFrictionContactConstraints.size() == 0 &&
+                    m_multiBodyTorsionalFrictionContactConstraints.size() == 0 &&
+                    (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) &&
+                    !(info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION);
+  if (!ours)
+    return btMultiBodyConstraintSolver::solveSingleIteration(iteration, bodies, num_bodies, manifolds, num_manifolds,
+                                                             constraints, num_constraints, info, debug_drawer);
+  btScalar residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
+      iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug_drawer);
+  auto touched = [](const btMultiBodySolverConstraint& row) {
+    if (row.m_multiBodyA) row.m_multiBodyA->setPosUpdated(false);
+    if (row.m_multiBodyB) row.m_multiBodyB->setPosUpdated(false);
+  };
+
+  btScalar non_contact = 0;
+  const int num_rows = m_multiBodyNonContactConstraints.size();
+  for (int j = 0; j < num_rows; ++j) {
+    const int r = (iteration & 1) ? j : num_rows - 1 - j;
+    btMultiBodySolverConstraint& row = m_multiBodyNonContactConstraints[r];
+    const btScalar change = unit_rows_[r] >= 0 ? resolveUnitRow(row, unit_rows_[r]) : resolveSingleConstraintRowGeneric(row);
+    non_contact = btMax(non_contact, change * change);
+    touched(row);
+  }
+  residual = btMax(residual, non_contact);
+
+  const bool within = iteration < info.m_numIterations;
+  for (int j = 0; j < m_multiBodyNormalContactConstraints.size(); ++j) {
+    btMultiBodySolverConstraint& row = m_multiBodyNormalContactConstraints[j];
+    const btScalar change = within ? resolveSingleConstraintRowGeneric(row) : btScalar(0);
+    residual = btMax(residual, change * change);
+    touched(row);
+  }
+  if (!within) return residual;
+  for (int j = 0; j + 1 < m_multiBodyFrictionContactConstraints.size(); j += 2) {
+    btMultiBodySolverConstraint& first = m_multiBodyFrictionContactConstraints[j];
+    btMultiBodySolverConstraint& second = m_multiBodyFrictionContactConstraints[j + 1];
+    if (first.m_frictionIndex != second.m_frictionIndex) continue;
+    const btScalar normal_impulse = m_multiBodyNormalContactConstraints[first.m_frictionIndex].m_appliedImpulse;
+    first.m_lowerLimit = -(first.m_friction * normal_impulse);
+    first.m_upperLimit = first.m_friction * normal_impulse;
+    second.m_lowerLimit = -(second.m_friction * normal_impulse);
+    second.m_upperLimit = second.m_friction * normal_impulse;
+    const btScalar change = resolveConeFrictionConstraintRows(first, second);
+    residual = btMax(residual, change * change);
+    touched(second);
+    touched(first);
+  }
+  return residual;
 }
 
 // Per point within the processing threshold: a normal row and two friction rows along the plane

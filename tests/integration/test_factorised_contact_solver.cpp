@@ -1,7 +1,8 @@
 // FactorisedContactSolver (runner/sim/FactorisedContactSolver.h): a floating multibody whose
 // box foot lands and rocks on a static box, soft contacts with friction anchors and two friction
-// directions as BulletWorld sets them, moves as under Bullet's own solver to round-off, with its
-// contact rows built by our code (their responses from JointSpaceInertia).
+// directions as BulletWorld sets them, PD servo rows, moves as under Bullet's own solver: bit for
+// bit with Bullet's responses (our contact rows and our iteration over unit servo rows), to
+// round-off with the contact responses from JointSpaceInertia.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -13,12 +14,12 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
 #include "runner/sim/FactorisedContactSolver.h"
 #include "runner/sim/JointSpaceInertia.h"
+#include "runner/sim/PdServoMotor.h"
 
 namespace stairlab {
 namespace {
@@ -91,11 +92,11 @@ struct FootOnGround {
       ours->useInertia(body.get(), inertia.get());
       ours->useBulletResponses(bullet_responses);
     }
-    // Stiff position servos hold the legs' posture (the bush stays passive).
+    // Torque-level PD servos (unit-Jacobian rows, Bullet's response pass) hold the legs' posture;
+    // the bush stays passive.
     for (int link : {0, 1, 3}) {
-      auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), link, 0.0, 50.0 * 1e-3);
-      motor->setPositionTarget(body->getJointPos(link), 0.3);
-      motor->setVelocityTarget(0.0, 1.0);
+      auto motor = std::make_unique<PdServoMotor>(body.get(), link, PdServoGains{200.0, 5.0, 50.0}, 1e-3);
+      motor->setTarget(body->getJointPos(link));
       world->addMultiBodyConstraint(motor.get());
       motors.push_back(std::move(motor));
     }
@@ -135,7 +136,7 @@ struct FootOnGround {
   btCollisionObject ground;
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
+  std::vector<std::unique_ptr<PdServoMotor>> motors;
   std::unique_ptr<JointSpaceInertia> inertia;
 };
 
@@ -145,8 +146,8 @@ double maxDifference(const std::vector<double>& a, const std::vector<double>& b)
   return worst;
 }
 
-// Our row set-up with Bullet's response pass is Bullet's solver, bit for bit, through landing,
-// sliding, rocking onto an edge and back (400 steps, contacts from 1 to 4 points).
+// Our row set-up with Bullet's response pass, and our iteration, are Bullet's solver, bit for bit,
+// through landing, sliding, rocking onto an edge and back (400 steps, contacts from 1 to 4 points).
 TEST(FactorisedContactSolver, RowsAreBulletsBitForBit) {
   FootOnGround bullet(false), ours(true, true);
   int steps_in_contact = 0;
