@@ -247,12 +247,16 @@ void FactorisedContactSolver::setupRow(btMultiBodySolverConstraint& row, const b
   btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
   btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
   const btVector3& point = robot_is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
-  body->fillContactJacobianMultiDof(link, point, robot_is_a ? normal : -normal, jacobian, m_data.scratch_r,
-                                    m_data.scratch_v, m_data.scratch_m);
+  const btVector3 direction = robot_is_a ? normal : -normal;
   if (bullet_responses_) {
+    body->fillContactJacobianMultiDof(link, point, direction, jacobian, m_data.scratch_r, m_data.scratch_v,
+                                      m_data.scratch_m);
     body->calcAccelerationDeltasMultiDof(jacobian, response, m_data.scratch_r, m_data.scratch_v);
   } else {
     if (!inertia_->current()) inertia_->update(*body);
+    const double point_W[3] = {point.x(), point.y(), point.z()};
+    const double direction_W[3] = {direction.x(), direction.y(), direction.z()};
+    inertia_->pointJacobian(link + 1, point_W, direction_W, jacobian);
     inertia_->responseFromRows(jacobian, response);
   }
 

@@ -1,7 +1,7 @@
-// Bullet's multibody constraint solver with the robot's contact rows' responses M⁻¹ Jᵀ read from
-// the once-per-step JointSpaceInertia factor instead of one articulated-body pass per row (Bullet's
-// calcAccelerationDeltasMultiDof, the largest cost of the realistic Bullet step after the servo
-// rows had moved to the factor; issue 21). Rows are otherwise built as Bullet 3.24 builds them
+// Bullet's multibody constraint solver with the robot's contact rows' Jacobians J and responses
+// M⁻¹ Jᵀ read from the once-per-step JointSpaceInertia instead of Bullet's per-row chain walk and
+// one articulated-body pass per row (calcAccelerationDeltasMultiDof, the largest cost of the
+// realistic Bullet step after the servo rows had moved to the factor; issue 21). Rows are otherwise built as Bullet 3.24 builds them
 // for a multibody touching a static object; any other contact (two multibodies, a rigid body,
 // rolling or spinning friction, friction-direction caching, articulated warm starting) is left
 // to Bullet. Equal to Bullet's rows to round-off, not bit for bit. Its iterations are Bullet's, in
@@ -27,7 +27,7 @@ class FactorisedContactSolver : public btMultiBodyConstraintSolver {
     body_ = body;
     inertia_ = inertia;
   }
-  // For tests: the rows built here with Bullet's own per-row response pass, which then must give
+  // For tests: the rows built here with Bullet's own per-row Jacobian and response pass, which then must give
   // Bullet's solver's numbers bit for bit (the row set-up is ours either way).
   void useBulletResponses(bool bullet_responses) { bullet_responses_ = bullet_responses; }
 

@@ -57,6 +57,7 @@ JointSpaceInertia::JointSpaceInertia(const btMultiBody& body)
     }
     last_dof[i + 1] = previous;
   }
+  body_last_dof_ = last_dof;
   composite_.resize(num_links_ + 1);
   motion_.setZero(6, size_);
   mass_.setZero(size_, size_);
@@ -169,6 +170,16 @@ void JointSpaceInertia::unitResponse(int index, double* x) const {
 void JointSpaceInertia::response(const double* force, double* x) const {
   for (int i = 0; i < size_; ++i) x[i] = force[i];
   solveInPlace(x);
+}
+
+void JointSpaceInertia::pointJacobian(int body, const double* point_W, const double* direction_W, double* jacobian) const {
+  const Eigen::Map<const Eigen::Vector3d> p(point_W), n(direction_W);
+  for (int i = 0; i < size_; ++i) jacobian[i] = 0.0;
+  for (int k = body_last_dof_[body]; k != -1; k = parent_dof_[k]) {
+    const Eigen::Vector3d omega = motion_.col(k).head<3>();
+    const Eigen::Vector3d velocity = motion_.col(k).tail<3>() + omega.cross(p);
+    jacobian[k] = n.dot(velocity);
+  }
 }
 
 void JointSpaceInertia::responseFromRows(const double* force, double* x) const {

@@ -40,6 +40,11 @@ class JointSpaceInertia {
   // equal to it to round-off.
   void responseFromRows(const double* force, double* response) const;
 
+  // jacobian = the row J with J v = direction · (velocity of the point fixed to `body` (0 the base,
+  // link + 1) at `point_W`), from the last update's unit twists: nonzero along the body's path to
+  // the root only. Bullet's fillContactJacobianMultiDof to round-off.
+  void pointJacobian(int body, const double* point_W, const double* direction_W, double* jacobian) const;
+
   int size() const { return size_; }
   // The lower triangle of M as last built (before factorising), for tests.
   const Eigen::MatrixXd& massMatrix() const { return mass_; }
@@ -57,6 +62,7 @@ class JointSpaceInertia {
   std::vector<int> parent_dof_;    // per velocity coordinate: its parent coordinate in the tree, -1 at the root
   std::vector<int> dof_body_;      // per velocity coordinate: the body (0 base, link + 1) it moves
   std::vector<int> body_parent_;   // per body: its parent body, -1 for the base
+  std::vector<int> body_last_dof_; // per body: the last velocity coordinate on its path (5: the base's)
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> composite_;  // per body, about the W origin
   Eigen::Matrix<double, 6, Eigen::Dynamic> motion_;  // per coordinate: its unit twist [ω; v at the W origin]
   Eigen::MatrixXd mass_;    // lower triangle of M (entries along the tree only)

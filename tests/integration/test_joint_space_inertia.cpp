@@ -136,6 +136,34 @@ TEST(JointSpaceInertia, ResponsesFromRowsEqualBulletsOnContactJacobians) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The point Jacobian from the update's unit twists is Bullet's contact Jacobian, on every body
+// (base included) of random trees, to round-off.
+TEST(JointSpaceInertia, PointJacobianEqualsBulletsContactJacobian) {
+  double worst = 0.0, largest = 0.0;
+  for (unsigned seed = 51; seed <= 60; ++seed) {
+    RandomTree tree(seed);
+    JointSpaceInertia inertia(*tree.body);
+    inertia.update(*tree.body);
+    const int n = inertia.size();
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int link = -1; link < tree.body->getNumLinks(); ++link) {
+      std::vector<double> bullet(n), ours(n);
+      const btVector3 point(u(tree.rng), u(tree.rng), u(tree.rng));
+      const btVector3 normal = btVector3(u(tree.rng), u(tree.rng), u(tree.rng)).normalized();
+      tree.body->fillContactJacobianMultiDof(link, point, normal, bullet.data(), tree.scratch_r, tree.scratch_v,
+                                             tree.scratch_m);
+      const double p[3] = {point.x(), point.y(), point.z()}, d[3] = {normal.x(), normal.y(), normal.z()};
+      inertia.pointJacobian(link + 1, p, d, ours.data());
+      for (int i = 0; i < n; ++i) {
+        worst = std::max(worst, std::abs(ours[i] - bullet[i]));
+        largest = std::max(largest, std::abs(bullet[i]));
+      }
+    }
+  }
+  EXPECT_GT(largest, 0.5);
+  EXPECT_LT(worst, 1e-12);
+}
+
 // The factor follows the configuration: after a move, update() gives the new responses, and
 // nothing allocates once constructed.
 TEST(JointSpaceInertia, UpdateFollowsTheConfigurationWithoutAllocating) {
