@@ -1,8 +1,9 @@
 """docs/findings/convergence.md: the paper staircase against the physics rate (`scene.physics_rate_hz`),
-noise seed 0: Bullet on the realistic plant (the default), and MuJoCo on the ideal and realistic
-plants. Candidate rates the validation refuses (the 5 ms control period must be a whole number of
-physics steps; MuJoCo's contact time constant at least two) are listed with stairlab's message,
-from `stairlab sweep --dry-run`. Each rate is compared with the highest one (4 kHz); the converged
+noise seed 0, in both engines on the realistic (the default), ideal and rigid plants: the table of
+default rates (runner/config/ConvergedPhysicsRate.h) is read from it. Candidate rates the
+validation refuses (the 5 ms control period must be a whole number of physics steps; MuJoCo's
+contact time constant at least two) are listed with stairlab's message, from `stairlab sweep
+--dry-run`. Each rate is compared with the highest one (4 kHz); the converged
 rate is the lowest rate from which every rate up to the highest has the same falls and steps and
 DCM, ZMP and CoM rms errors within TOLERANCE of it (issue 21: the default physics rate is the
 largest step within 3 % of 4 kHz; runner/sim/README.md, step-size dependence)."""
@@ -15,8 +16,9 @@ from findings_common import Document, fmt
 CLIMB_FILE = "experiments/paper-airbus-staircase.yaml"
 CANDIDATE_RATES_HZ = [200, 400, 600, 800, 1000, 2000, 4000]
 SMOKE_RATES_HZ = [250, 1000, 2000]
-CONFIGS = [("bullet", "realistic"), ("mujoco", "ideal"), ("mujoco", "realistic"), ("bullet", "implicit"),
-           ("mujoco", "explicit")]
+CONFIGS = [("bullet", "realistic"), ("bullet", "ideal"), ("bullet", "rigid"), ("mujoco", "ideal"), ("mujoco", "realistic"),
+           ("mujoco", "rigid"), ("bullet", "implicit"), ("mujoco", "explicit")]
+SMOKE_CONFIGS = [("bullet", "realistic"), ("mujoco", "realistic")]
 # The realistic plant with the other ankle-bush law than its engine's default (`auto`: implicit in
 # MuJoCo, explicit in Bullet), for comparison (not summary columns).
 PLANT_WORDS = {**fc.PLANTS,
@@ -33,7 +35,7 @@ DIGITS = {"climb_time_s": 3, "touchdown_force_peak_n": 0, "wall_time_s": 1}
 
 
 def configs(ctx):
-    return [CONFIGS[0], CONFIGS[2]] if ctx.smoke else CONFIGS
+    return SMOKE_CONFIGS if ctx.smoke else CONFIGS
 
 
 def words(ctx, engine, plant):
@@ -119,7 +121,8 @@ def write(ctx):
           "explicit in Bullet) and, for comparison, the other law. "
           "The converged rate is the lowest rate from which every rate up to the highest has the same falls and steps "
           f"as the highest and DCM, ZMP and CoM rms errors within {100 * TOLERANCE:.0f} % of the highest rate's; the "
-          "default physics rate of each engine is its converged rate on the realistic plant (docs/simulation.md).")
+          "default physics rate of each engine and plant is its converged rate (runner/config/ConvergedPhysicsRate.h, "
+          "docs/simulation.md).")
     cells = {}
     for (engine, plant), a in results.items():
         doc.h(2, f"{engine}, {TITLES.get(plant, plant + ' plant')}")

@@ -15,6 +15,7 @@
 #include "runner/sim/PlantBench.h"
 #include "runner/experiment/HalfSitting.h"
 #include "runner/common/Json.h"
+#include "runner/config/ConvergedPhysicsRate.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
 #include "stabilizer/WalkingController.h"
@@ -79,6 +80,7 @@ int runBenchCommand(bool json, double seconds) {
   setup.half_sitting_path = defaultHalfSittingPath();
   readYaml(loadYamlFile(scene_path, "scene"), setup.scene, scene_path, "scene");
   checkDomains(setup.scene, "scene", [&](const std::string&) { return scene_path; });
+  setup.scene.physics_rate_hz = convergedPhysicsRate(setup.scene.engine, setup.plant)->rate_hz;
 
   // The recording's plan comes from the setup alone, so its duration is known only afterwards:
   // record the whole plan unless a shorter span is asked for.
@@ -95,6 +97,8 @@ int runBenchCommand(bool json, double seconds) {
   std::vector<double> physics = rec.physics_step_us;
   ClosedLoopSetup mujoco_setup = setup;
   mujoco_setup.scene.engine = "mujoco";
+  // Each engine at its default rate on this plant, as a run of the staircase would be.
+  mujoco_setup.scene.physics_rate_hz = convergedPhysicsRate("mujoco", mujoco_setup.plant)->rate_hz;
   const ClosedLoopRecording mujoco_rec = recordControllerInputs(mujoco_setup, seconds > 0.0 ? seconds : 0.0);
   std::vector<double> mujoco_physics = mujoco_rec.physics_step_us;
   const double runs_bullet = runsPerCoreHour(rec), runs_mujoco = runsPerCoreHour(mujoco_rec);
@@ -132,9 +136,10 @@ int runBenchCommand(bool json, double seconds) {
   std::printf("%-30s %12s %10s %14s\n", "figure", "measured_us", "goal_us", "paper_us");
   for (const Row& row : rows) std::printf("%-30s %12.2f %10s %14s\n", row.key, row.value_us, row.goal, row.paper);
   std::printf("(paper: mean +- std on a consumer laptop, LSSOL and QLD solvers; timings are not pass/fail)\n");
-  std::printf("runs_per_core_hour: bullet %.0f, mujoco %.0f (this staircase, realistic plant, %.0f Hz physics: "
-              "CPU time of set-up + closed loop, scaled to a %.1f s run)\n",
-              runs_bullet, runs_mujoco, setup.scene.physics_rate_hz, rec.plan.duration_s() + kRunTailS);
+  std::printf("runs_per_core_hour: bullet %.0f (%.0f Hz physics), mujoco %.0f (%.0f Hz) (this staircase, %s plant, each "
+              "engine's default rate: CPU time of set-up + closed loop, scaled to a %.1f s run)\n",
+              runs_bullet, setup.scene.physics_rate_hz, runs_mujoco, mujoco_setup.scene.physics_rate_hz,
+              plantName(setup.plant), rec.plan.duration_s() + kRunTailS);
   std::fflush(stdout);
   return 0;
 }

@@ -15,6 +15,8 @@ struct SceneConfig : StairGeometry {
   double contact_stiffness = 3e5;   // N/m per contact point (soft contact)
   double contact_damping = 3e3;     // N s/m per contact point
   int solver_iterations = 10;
+  // Unset in every file and override: derived from scene.engine and the plant
+  // (ConvergedPhysicsRate.h, runner/experiment/SceneDerivation.cpp); 1 kHz is Bullet's.
   double physics_rate_hz = 1000.0;
   std::string engine = "bullet";  // physics engine: "bullet" or "mujoco" (runner/sim/SimWorld.h)
   // MuJoCo's ideal-plant servo: a position actuator of stiffness mujoco_servo_stiffness × the
@@ -34,7 +36,9 @@ void visitFields(SceneConfig& c, V&& v) {
   v("contact_stiffness", c.contact_stiffness, FieldInfo{"N/m", positive(1e9), "soft contact stiffness per contact point"});
   v("contact_damping", c.contact_damping, FieldInfo{"N·s/m", nonNegative(1e7), "soft contact damping per contact point"});
   v("solver_iterations", c.solver_iterations, FieldInfo{"1", interval(1, 1000), "Bullet constraint solver iterations per step"});
-  v("physics_rate_hz", c.physics_rate_hz, FieldInfo{"Hz", interval(100.0, 20000.0), "physics steps per second"});
+  v("physics_rate_hz", c.physics_rate_hz, FieldInfo{"Hz", interval(100.0, 20000.0),
+              "physics steps per second; unset: derived from scene.engine and the plant (simulation.plant.model, "
+              "ankle_flexibility), its converged rate in docs/findings/convergence.md (runner/config/ConvergedPhysicsRate.h)"});
   v("engine", c.engine, FieldInfo{"", oneOf("bullet|mujoco"), "physics engine: 'bullet' (contacts per point: the contact_* and solver_iterations keys) or 'mujoco' (the mujoco_* keys)"});
   v("mujoco_servo_stiffness", c.mujoco_servo_stiffness,
     FieldInfo{"1/rad", positive(1e4), "MuJoCo servo stiffness per N·m of the joint's effort limit (N·m/rad per N·m)"});

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <type_traits>
 
 #include "runner/common/Json.h"
+#include "runner/config/ConvergedPhysicsRate.h"
+#include "runner/experiment/FieldDomains.h"
 #include "stabilizer/FootstepPlan.h"
 
 namespace stairlab {
@@ -29,10 +32,41 @@ bool derives(const KeySources& sources, const std::string& key, std::initializer
   return input_rank > sources.rank(key);
 }
 
+// The physics rate of the engine and plant (ConvergedPhysicsRate.h) when no file or override set
+// it, raised to the next whole number of physics steps per control period if it is not one.
+void derivePhysicsRate(ExperimentConfig& c, const KeySources& sources, std::vector<std::string>& lines) {
+  const ConvergedPhysicsRate* row = convergedPhysicsRate(c.scene.engine, c.simulation.plant);
+  if (row == nullptr || sources.userSet("scene.physics_rate_hz")) return;
+  const double period_s = c.simulation.control_period_s;
+  const double steps = std::max(1.0, std::ceil(row->rate_hz * period_s - 1e-6));
+  const double rate_hz = std::abs(row->rate_hz * period_s - steps) < 1e-6 ? row->rate_hz : steps / period_s;
+  bool in_domain = true;  // else the rules refuse the control period, as for a rate set by hand
+  visitFields(c.scene, [&](const char* key, auto& field, const FieldInfo& info) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, double>)
+      if (std::string(key) == "physics_rate_hz") in_domain = domainViolation(rate_hz, info).empty();
+  });
+  if (!in_domain || rate_hz == c.scene.physics_rate_hz) return;
+  std::string why = row->measured;
+  if (rate_hz != row->rate_hz)
+    why += ", " + jsonNumber(row->rate_hz) + " Hz raised to " + jsonNumber(steps) +
+           " physics steps per simulation.control_period_s = " + jsonNumber(period_s) + " s";
+  const PlantConfig& plant = c.simulation.plant;
+  const std::string plant_keys = std::string("simulation.plant.model = ") + toString(plant.model) +
+                                 (plant.model == PlantModel::kRealistic && !plant.ankle.ankle_flexibility
+                                      ? ", simulation.plant.ankle.ankle_flexibility = false"
+                                      : "");
+  lines.push_back("scene.physics_rate_hz = " + jsonNumber(rate_hz) + " Hz (derived from scene.engine = " + c.scene.engine +
+                  " and " + plant_keys + ": " + why + "; was " + jsonNumber(c.scene.physics_rate_hz) +
+                  " Hz; set scene.physics_rate_hz to choose)");
+  c.scene.physics_rate_hz = rate_hz;
+}
+
 }  // namespace
 
 bool derivationInput(const std::string& key) {
-  for (const char* k : {"scene.step_height_m", "scene.num_steps", "gait.stair_mode", "gait.footsteps", "gait.swing_height_m",
+  for (const char* k : {"scene.engine", "simulation.plant.model", "simulation.plant.ankle.ankle_flexibility",
+                        "simulation.control_period_s", "scene.physics_rate_hz",
+                        "scene.step_height_m", "scene.num_steps", "gait.stair_mode", "gait.footsteps", "gait.swing_height_m",
                         "gait.single_support_s", "gait.com_lift_before_s", "gait.com_lift_after_s", "gait.com_height_m",
                         "gait.tread_setback_m"})
     if (key == k) return true;
@@ -41,6 +75,7 @@ bool derivationInput(const std::string& key) {
 
 std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& sources) {
   std::vector<std::string> lines;
+  derivePhysicsRate(c, sources, lines);
   if (c.gait.footsteps != "stairs" || c.scene.num_steps < 1) return lines;
   GaitConfig& plan = c.gait.plan;
 

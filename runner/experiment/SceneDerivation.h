@@ -1,5 +1,7 @@
 // What the gait derives from the scene when the user did not set it (issue 22): the swing apex
-// from the largest rise a swing climbs, and with one foot per tread a longer single support. A key is derived when no file or override set it, or when
+// from the largest rise a swing climbs, and with one foot per tread a longer single support; and
+// the physics rate from the engine and plant (issue 21), only when no file or override set it. A
+// gait key is derived when no file or override set it, or when
 // the scene key it depends on was set more specifically (the paper's experiment file writes the
 // paper's 0.24 m apex; `scene.step_height_m=0.24` on the command line then derives it). Derived
 // values are written into the config, so the resolved config, its hash and the stored params hold

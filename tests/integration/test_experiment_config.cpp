@@ -7,11 +7,14 @@
 #include <iterator>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include "runner/cli/KeysCommand.h"
+#include "runner/common/Json.h"
+#include "runner/config/ConvergedPhysicsRate.h"
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/experiment/FieldDomains.h"
 #include "runner/experiment/YamlConfig.h"
@@ -124,6 +127,67 @@ TEST(ExperimentConfig, SwingApexFollowsARiseSetMoreSpecifically) {
   EXPECT_EQ(loadExperiment(unset).gait.plan.swing_height_m, 0.315);
   const std::string set = writeFile(dir, "set.yaml", "scene: high.yaml\ngait:\n  swing_height_m: 0.3\n");
   EXPECT_EQ(loadExperiment(set).gait.plan.swing_height_m, 0.3);
+}
+
+// Issue 21: no file or override sets scene.physics_rate_hz, so each engine and plant runs at its
+// converged rate (runner/config/ConvergedPhysicsRate.h), stored as run and said in one line; a
+// rate set anywhere is kept.
+TEST(ExperimentConfig, PhysicsRateFollowsTheEngineAndPlant) {
+  const auto rate = [](const std::vector<std::string>& overrides) { return loadExperiment(kAirbus, overrides).scene.physics_rate_hz; };
+  const auto table = [](const char* engine, const char* plant) {
+    for (const auto& row : kConvergedPhysicsRates)
+      if (std::string(row.engine) == engine && std::string(row.plant) == plant) return row.rate_hz;
+    ADD_FAILURE() << engine << " " << plant << " not in the table";
+    return 0.0;
+  };
+  for (const auto& row : kConvergedPhysicsRates) {
+    SCOPED_TRACE(std::string(row.engine) + " " + row.plant);
+    const double steps = row.rate_hz * 0.005;
+    EXPECT_EQ(steps, std::round(steps)) << "a whole number of physics steps per 5 ms control period";
+  }
+  EXPECT_EQ(table("bullet", "realistic"), 1000.0) << "Bullet's figures and runs stay at 1 kHz";
+  EXPECT_NE(table("mujoco", "realistic"), table("bullet", "realistic")) << "a rate per engine";
+
+  const ExperimentConfig paper = loadExperiment(kAirbus, {});
+  EXPECT_EQ(paper.scene.physics_rate_hz, table("bullet", "realistic"));
+  EXPECT_TRUE(paper.derived.empty()) << "Bullet keeps the rate it had: nothing to say";
+  EXPECT_EQ(rate({"simulation.plant.model=ideal"}), table("bullet", "ideal"));
+  EXPECT_EQ(rate({"simulation.plant.ankle.ankle_flexibility=false"}), table("bullet", "rigid"));
+  EXPECT_EQ(rate({"scene.engine=mujoco", "simulation.plant.model=ideal"}), table("mujoco", "ideal"));
+  EXPECT_EQ(rate({"scene.engine=mujoco", "simulation.plant.ankle.ankle_flexibility=false"}), table("mujoco", "rigid"));
+
+  const ExperimentConfig mujoco = loadExperiment(kAirbus, {"scene.engine=mujoco"});
+  EXPECT_EQ(mujoco.scene.physics_rate_hz, table("mujoco", "realistic"));
+  ASSERT_EQ(mujoco.derived.size(), 1u);
+  EXPECT_EQ(mujoco.derived[0].rfind("scene.physics_rate_hz = " + jsonNumber(table("mujoco", "realistic")) +
+                                        " Hz (derived from scene.engine = mujoco and simulation.plant.model = realistic: ",
+                                    0),
+            0u)
+      << mujoco.derived[0];
+  EXPECT_NE(resolvedConfigJson(mujoco).find("\"scene.physics_rate_hz\": " + jsonNumber(table("mujoco", "realistic"))),
+            std::string::npos)
+      << "stored as run";
+
+  // Another control period: the next whole number of physics steps at or above the table's rate.
+  const double period_s = 0.004;
+  const double steps = std::ceil(table("mujoco", "realistic") * period_s - 1e-9);
+  EXPECT_EQ(rate({"scene.engine=mujoco", "simulation.control_period_s=0.004"}), steps / period_s);
+  EXPECT_EQ(rate({"simulation.control_period_s=0.001"}), 1000.0);
+
+  // Set on the command line, in an inline scene or in a scene file: kept, nothing derived.
+  const ExperimentConfig set = loadExperiment(kAirbus, {"scene.engine=mujoco", "scene.physics_rate_hz=1000"});
+  EXPECT_EQ(set.scene.physics_rate_hz, 1000.0);
+  EXPECT_TRUE(set.derived.empty());
+  const std::string dir = scratchDir();
+  writeFile(dir, "fast.yaml", "num_steps: 1\nphysics_rate_hz: 4000\n");
+  EXPECT_EQ(loadExperiment(writeFile(dir, "file.yaml", "scene: fast.yaml\n"), {"scene.engine=mujoco"}).scene.physics_rate_hz,
+            4000.0);
+  EXPECT_EQ(loadExperiment(writeFile(dir, "inline.yaml", "scene: {num_steps: 1, engine: mujoco, physics_rate_hz: 800}\n"))
+                .scene.physics_rate_hz,
+            800.0);
+  EXPECT_EQ(loadExperiment(writeFile(dir, "engine.yaml", "scene: {num_steps: 1, engine: mujoco}\n")).scene.physics_rate_hz,
+            table("mujoco", "realistic"))
+      << "the engine set in a file derives as on the command line";
 }
 
 TEST(ExperimentConfig, Fig4HasOneInlineStepAndAZipSweep) {

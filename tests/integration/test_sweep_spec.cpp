@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "runner/experiment/ExperimentConfig.h"
 #include "runner/common/Json.h"
+#include "runner/config/ConvergedPhysicsRate.h"
 #include "runner/sweep/SweepSpec.h"
 #include "runner/experiment/YamlConfig.h"
 
@@ -490,7 +492,10 @@ TEST(SweepSpec, PointConfigsEqualWhatARunLoads) {
       {"scene.file=assets/scenes/airbus-staircase.yaml,assets/scenes/flat.yaml", "gait.footsteps=flat"},
       // What the gait derives from the scene, per point (SceneDerivation.h): the apex, the timing
       // and the high-rise plan of each rise and mode, nothing at 0.185 m.
-      {kHeight + "=0.24,0.185,0.2", "gait.stair_mode=both_feet_per_tread,one_foot_per_tread"}};
+      {kHeight + "=0.24,0.185,0.2", "gait.stair_mode=both_feet_per_tread,one_foot_per_tread"},
+      // The physics rate of each engine and plant (issue 21), and a rate axis kept as given.
+      {"scene.engine=bullet,mujoco", "simulation.plant.model=ideal,realistic"},
+      {"scene.engine=mujoco", "scene.physics_rate_hz=1000,2000"}};
   for (const auto& words : sweeps) {
     SCOPED_TRACE(words.front());
     std::vector<std::pair<SweepPoint, std::string>> visited;
@@ -505,6 +510,33 @@ TEST(SweepSpec, PointConfigsEqualWhatARunLoads) {
       EXPECT_EQ(json, resolvedConfigJson(loadExperiment(path, runOverrides(spec, point)))) << describePoint(point);
     }
   }
+}
+
+// A sweep over the engine derives each point's physics rate (issue 21); a sweep over the rate runs
+// each point at its value and says nothing was derived.
+TEST(SweepSpec, PhysicsRateIsDerivedPerPoint) {
+  const std::string path = writeExperiment("");
+  std::map<std::string, double> rate_of;
+  std::vector<std::string> lines;
+  const auto visit = [&](const SweepPoint&, const ExperimentConfig& c) {
+    rate_of[c.scene.engine + " " + jsonNumber(c.scene.physics_rate_hz)] = c.scene.physics_rate_hz;
+    lines.insert(lines.end(), c.derived.begin(), c.derived.end());
+  };
+  expandSweep(loadExperiment(path), {"scene.engine=bullet,mujoco"}, path, visit);
+  const PlantConfig realistic;
+  EXPECT_EQ(rate_of, (std::map<std::string, double>{
+                         {"bullet " + jsonNumber(convergedPhysicsRate("bullet", realistic)->rate_hz),
+                          convergedPhysicsRate("bullet", realistic)->rate_hz},
+                         {"mujoco " + jsonNumber(convergedPhysicsRate("mujoco", realistic)->rate_hz),
+                          convergedPhysicsRate("mujoco", realistic)->rate_hz}}));
+  ASSERT_EQ(lines.size(), 1u) << "the MuJoCo point's rate, Bullet's unchanged";
+  EXPECT_EQ(lines[0].rfind("scene.physics_rate_hz = ", 0), 0u) << lines[0];
+
+  rate_of.clear();
+  lines.clear();
+  expandSweep(loadExperiment(path), {"scene.engine=mujoco", "scene.physics_rate_hz=1000,4000"}, path, visit);
+  EXPECT_EQ(rate_of, (std::map<std::string, double>{{"mujoco 1000", 1000.0}, {"mujoco 4000", 4000.0}}));
+  EXPECT_TRUE(lines.empty()) << lines.front();
 }
 
 // streamSweep hands on the points expandSweep lists, in order with the same configs, keeping none.
