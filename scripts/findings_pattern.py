@@ -4,7 +4,7 @@
 (`gait.pattern=dcm_vrp`, stabilizer/VrpDcmPlan), the paper's future work ("a pattern generation
 method taking height variations into account"): DCM and ZMP rms, knee torque, mechanical power and
 steps on the paper staircase over noise seeds 0-2, and the highest rise each climbs on every seed
-(rises 0.18-0.23 m: the paper's 0.24 m swing apex clears no higher one). Realistic plant, Bullet, the scene's physics rate.
+(rises 0.18-0.23 m: the paper's 0.24 m swing apex clears no higher one). Realistic plant, Bullet, its default physics rate.
 
 As a section of scripts/findings.py: SECTION. Alone (the lead wires it into findings.py):
   scripts/findings_pattern.py [--jobs N] [--write-only] [--stairlab BIN]

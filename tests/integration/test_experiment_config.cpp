@@ -173,6 +173,7 @@ TEST(ExperimentConfig, PhysicsRateFollowsTheEngineAndPlant) {
   const double steps = std::ceil(table("mujoco", "realistic") * period_s - 1e-9);
   EXPECT_EQ(rate({"scene.engine=mujoco", "simulation.control_period_s=0.004"}), steps / period_s);
   EXPECT_EQ(rate({"simulation.control_period_s=0.001"}), 1000.0);
+  EXPECT_EQ(rate({"simulation.control_period_s=0.0055"}), 6 / 0.0055) << "6 steps: the largest step within 1 ms";
 
   // Set on the command line, in an inline scene or in a scene file: kept, nothing derived.
   const ExperimentConfig set = loadExperiment(kAirbus, {"scene.engine=mujoco", "scene.physics_rate_hz=1000"});
@@ -426,7 +427,7 @@ TEST(ExperimentConfig, BadInputsAreRefusedAtLoadWithTheirMessage) {
       {{"gait.takeoff_duration_s=1.3"},
        "command line: key 'gait.takeoff_duration_s': expected takeoff_duration_s + landing_duration_s < "
        "single_support_s (1.4 s), got 1.3 + 0.1"},
-      {{"simulation.control_period_s=0.0055"},
+      {{"simulation.control_period_s=0.0055", "scene.physics_rate_hz=1000"},  // unset, the rate is derived to fit
        "command line: key 'simulation.control_period_s': expected a period in (0, 0.1] s that is a whole number of "
        "physics steps (1 / scene.physics_rate_hz = 0.001 s), got 0.0055"},
       {{"stabilizer.wrench.min_pressure_n=200"},

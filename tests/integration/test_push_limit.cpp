@@ -185,7 +185,7 @@ TEST(StairPushSweep, TwoImpulsesStoreTwoRunsPushedAtTheResolvedTime) {
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(std::stod(rows[i][0].text), impulses[i]);
     EXPECT_NEAR(std::stod(rows[i][1].text), 1.3, 1e-12);
-    // 100 physics steps of 1 ms at impulse / 0.1 s: the asked impulse, to the steps' round-off.
+    // The 0.1 s of physics steps (MuJoCo's default rate) at impulse / 0.1 s: the asked impulse, to the steps' round-off.
     EXPECT_NEAR(std::stod(rows[i][2].text), impulses[i], 1e-9);
     EXPECT_EQ(rows[i][3].text, "done");
   }
