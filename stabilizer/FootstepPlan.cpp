@@ -145,15 +145,26 @@ FootstepPlan makeStairPlan(const StairGeometry& stairs, const GaitConfig& gait) 
   contacts.push_back(flatContact(x0, footY(gait, trail), 0.0, trail, 0));
   for (int k = 1; k <= stairs.num_steps; ++k) {
     // The landing keeps its centre: it is as deep as the robot needs.
-    const double x = k * stairs.step_length_m + shift - (k < stairs.num_steps ? gait.tread_setback_m : 0.0);
+    const double centre = k * stairs.step_length_m + shift;
+    const double x = centre - (k < stairs.num_steps ? gait.tread_setback_m : 0.0);
     const double z = treadHeight(stairs, k);
     if (one_per_tread) {
       const Foot foot = (k % 2 == 1) ? lead : trail;
       contacts.push_back(flatContact(x, footY(gait, foot), z, foot, k));
     } else {
       contacts.push_back(flatContact(x, footY(gait, lead), z, lead, k));
-      contacts.push_back(flatContact(x, footY(gait, trail), z, trail, k));
+      const double x_trail = centre - (k < stairs.num_steps ? gait.trailing_tread_setback_m : 0.0);
+      contacts.push_back(flatContact(x_trail, footY(gait, trail), z, trail, k));
     }
+  }
+  // A heel set back over the tread's edge is not supported: the contact's sole is the part of it
+  // on the tread that is symmetric about the sole centre, so that the wrench distribution and the
+  // pattern keep the CoP there.
+  for (Contact& c : contacts) {
+    if (c.surface_id < 1 || c.surface_id >= stairs.num_steps) continue;
+    const double heel_x = c.pose_W.translation().x() - c.half_length_m;
+    const double edge_x = riserX(stairs, c.surface_id);
+    if (heel_x < edge_x) c.half_length_m -= edge_x - heel_x;
   }
   if (one_per_tread) {
     const Foot foot = otherFoot(contacts.back().foot);

@@ -29,10 +29,15 @@ struct GaitConfig {
   double com_height_m = 0.78;             // LIPM height h above the support surface
   double foot_spacing_m = 0.18;           // lateral distance between the two sole centres
   StairMode stair_mode = StairMode::kBothFeetPerTread;
-  // Stair plans: footsteps on the treads this far behind the tread centre, so that the stance
-  // shank, bent forward as the weight comes onto a high step, stays off the next nosing (the heel
-  // overhangs the tread's edge by setback - (run - sole length) / 2). 0: the centre (the paper).
+  // Stair plans: the first foot on each tread (with one foot per tread, every foot) lands this
+  // far behind the tread centre, so that its stance shank, bent forward as the weight comes onto
+  // the higher tread while the trailing foot is still a rise below, stays off the next nosing (the
+  // heel overhangs the tread's edge by setback - (run - sole length) / 2). 0: the centre (the paper).
   double tread_setback_m = 0.0;
+  // Both feet per tread: the second foot on each tread (it joins the first) this far behind the
+  // tread centre. The weight comes onto it with the other foot beside it, its shank far from the
+  // next nosing; kept apart so that it need not overhang the edge.
+  double trailing_tread_setback_m = 0.0;
   double step_length_m = 0.2;             // flat plans: x distance between successive footsteps
   int num_flat_steps = 10;                // flat plans: number of steps (swings), project choice
   // Foot that swings first. Right, as in the paper's code (its takeoff pitch is given for the
@@ -51,7 +56,10 @@ void visitFields(GaitConfig& c, V&& v) {
   v("foot_spacing_m", c.foot_spacing_m, FieldInfo{"m", positive(1.0), "lateral distance between the two sole centres"});
   v("stair_mode", c.stair_mode, FieldInfo{"", anyValue(), "stair plan: both feet on each tread, or one foot per tread"});
   v("tread_setback_m", c.tread_setback_m,
-    FieldInfo{"m", interval(0.0, 0.1), "stair plans: footsteps this far behind the tread centre (the heel may overhang the edge)"});
+    FieldInfo{"m", interval(0.0, 0.1),
+              "stair plans: the first foot on each tread (every foot with one foot per tread) this far behind the tread centre (the heel may overhang the edge)"});
+  v("trailing_tread_setback_m", c.trailing_tread_setback_m,
+    FieldInfo{"m", interval(0.0, 0.1), "both feet per tread: the second foot on each tread this far behind the tread centre"});
   // `scene.step_length_m` is the stair run.
   v("flat_step_length_m", c.step_length_m, FieldInfo{"m", interval(-1.0, 1.0), "flat plans: x distance between successive footsteps"});
   v("num_flat_steps", c.num_flat_steps, FieldInfo{"1", interval(2, 1000), "flat plans: number of steps (swings)"});

@@ -341,6 +341,12 @@ void WalkingController::dcmFeedback() {
 void WalkingController::distributeWrench() {
   const Cycle& c = cycle_;
   const auto start = Clock::now();
+  // Each sole's supported half-length on its contact (less than the sole's where its heel
+  // overhangs a tread: makeStairPlan); the landing contact for a foot touching down early.
+  const auto half_length = [&](int contact) {
+    return plan_.contacts[contact >= 0 ? contact : std::max(c.phase.swing_to_contact, 0)].half_length_m;
+  };
+  distributor_.setHalfLengths(half_length(c.phase.left_contact), half_length(c.phase.right_contact));
   if (c.single_support && !c.early_contact) {
     distributor_.distributeSingleSupport(c.phase.support_foot, c.desired, c.zmp_ref,
                                          estimatedPose(c.phase.support_contact), distribution_);

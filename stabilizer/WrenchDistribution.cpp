@@ -53,7 +53,13 @@ Eigen::Vector3d zmpOfWrench(const Wrench& w, const Eigen::Vector3d& o_W, double 
 
 WrenchDistributor::WrenchDistributor(const WrenchDistributionConfig& config, double half_length_m, double half_width_m,
                                      const Eigen::Isometry3d& X_C_A_left, const Eigen::Isometry3d& X_C_A_right)
-    : config_(config), U_(contactWrenchCone(half_length_m, half_width_m, config.friction)) {
+    : config_(config),
+      U_(contactWrenchCone(half_length_m, half_width_m, config.friction)),
+      half_width_m_(half_width_m),
+      left_half_length_m_(half_length_m),
+      right_half_length_m_(half_length_m),
+      U_left_(U_),
+      U_right_(U_) {
   requireNonNegative("net_wrench_weight", config.net_wrench_weight);
   requireNonNegative("ankle_torque_weight", config.ankle_torque_weight);
   requireNonNegative("pressure_ratio_weight", config.pressure_ratio_weight);
@@ -154,6 +160,19 @@ WrenchDistributionStatus WrenchDistributor::distributeDoubleSupport(const Wrench
 // Costs:       (qp-cost-1) net_wrench_weight * ||T_ZC w_C - w_des_Z||^2, in Z (the paper omits
 //              qp-cost-2 and qp-cost-3 in single support).
 // Constraints: (qp-cons-1) U w_C <= 0 (16 rows); (qp-cons-2) -f_z <= -p_min (1 row).
+void WrenchDistributor::setHalfLengths(double left_m, double right_m) {
+  if (left_m != left_half_length_m_) {
+    U_left_ = contactWrenchCone(left_m, half_width_m_, config_.friction);
+    left_half_length_m_ = left_m;
+    double_qp_.A_in.block<kConeRows, 6>(0, 0) = U_left_;
+  }
+  if (right_m != right_half_length_m_) {
+    U_right_ = contactWrenchCone(right_m, half_width_m_, config_.friction);
+    right_half_length_m_ = right_m;
+    double_qp_.A_in.block<kConeRows, 6>(kConeRows, 6) = U_right_;
+  }
+}
+
 WrenchDistributionStatus WrenchDistributor::distributeSingleSupport(Foot foot, const Wrench& w_des_Z,
                                                                     const Eigen::Vector3d& p_ref_W,
                                                                     const Eigen::Isometry3d& X_W_C,
@@ -163,6 +182,7 @@ WrenchDistributionStatus WrenchDistributor::distributeSingleSupport(Foot foot, c
   if (!w_des_Z.allFinite() || !p_ref_W.allFinite() || !isFinite(X_W_C)) {
     return fail(WrenchDistributionStatus::kInvalidInput, support, w_des_Z, 1.0, p_ref_W, X_W_C, X_W_C, result);
   }
+  single_qp_.A_in.topRows<kConeRows>() = left ? U_left_ : U_right_;
   J_net_.leftCols<6>() = wrenchTransform(poseInZ(X_W_C, p_ref_W));
   const auto T = J_net_.leftCols<6>();
   const double w_net = config_.net_wrench_weight;

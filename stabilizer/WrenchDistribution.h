@@ -114,6 +114,11 @@ class WrenchDistributor {
                                                    const Eigen::Isometry3d& X_W_C,
                                                    WrenchDistributionResult& result);
 
+  // Half-lengths of the two soles' supports from now on [m] (a sole whose heel overhangs a tread's
+  // edge is supported on less than its length: Contact::half_length_m); the half-width stays the
+  // constructor's. Allocation-free; throws std::invalid_argument for a half-length not positive.
+  void setHalfLengths(double left_m, double right_m);
+
   const ContactWrenchConeMatrix& cone() const { return U_; }
   const WrenchDistributionConfig& config() const { return config_; }
   int failureCount() const { return failure_count_; }
@@ -132,6 +137,9 @@ class WrenchDistributor {
 
   WrenchDistributionConfig config_;
   ContactWrenchConeMatrix U_;
+  double half_width_m_ = 0.0;
+  double left_half_length_m_ = 0.0, right_half_length_m_ = 0.0;
+  ContactWrenchConeMatrix U_left_, U_right_;  // U_ unless setHalfLengths changed them
   Eigen::Matrix<double, 6, 6> H_ankle_left_;   // ankle_torque_weight * T_AC' W_ankle T_AC
   Eigen::Matrix<double, 6, 6> H_ankle_right_;
   QpSolver solver_;

@@ -39,6 +39,10 @@ struct ClosedLoopMetrics {
   double base_tilt_max_rad = 0.0;
   double max_knee_torque_nm = 0.0;
   double peak_mech_power_w = 0.0;
+  double min_shank_clearance_m = 0.0;
+  double min_shank_clearance_time_s = 0.0;
+  int min_shank_clearance_tread = 0;
+  double min_swing_shank_clearance_m = 0.0;
   int qp_failures = 0;
   int mpc_failures = 0;
   int ik_failures = 0;
@@ -123,6 +127,18 @@ void visitFields(M& m, auto&& v) {
               "stops a run at 0.5"});
   v("max_knee_torque_nm", m.max_knee_torque_nm, FieldInfo{"N·m", nonNegative(), "largest absolute knee motor torque"});
   v("peak_mech_power_w", m.peak_mech_power_w, FieldInfo{"W", nonNegative(), "max over time of Σ_j max(τ_j q̇_j, 0)"});
+  v("min_shank_clearance_m", m.min_shank_clearance_m,
+    FieldInfo{"m", interval(-1.0, 100.0),
+              "smallest distance of either shank's collision shapes (knee link, URDF) from the staircase's blocks over "
+              "the run (truth; -radius in contact; runner/sim/ShankClearance.h)"});
+  v("min_shank_clearance_time_s", m.min_shank_clearance_time_s,
+    FieldInfo{"s", nonNegative(), "when min_shank_clearance_m was reached"});
+  v("min_shank_clearance_tread", m.min_shank_clearance_tread,
+    FieldInfo{"1", nonNegative(), "the block min_shank_clearance_m was measured to: 0 the ground, k the block under tread k"});
+  v("min_swing_shank_clearance_m", m.min_swing_shank_clearance_m,
+    FieldInfo{"m", interval(-1.0, 100.0),
+              "the same for the swinging leg's shank in single supports only (min_shank_clearance_m below it: the stance "
+              "shank came closer)"});
   v("qp_failures", m.qp_failures, FieldInfo{"1", nonNegative(), "wrench distribution QP failures (each falls back)"});
   v("mpc_failures", m.mpc_failures, FieldInfo{"1", nonNegative(), "MPC solve failures (each falls back)"});
   v("ik_failures", m.ik_failures, FieldInfo{"1", nonNegative(), "whole-body IK failures (each falls back)"});

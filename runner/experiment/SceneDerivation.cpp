@@ -34,7 +34,7 @@ bool derives(const KeySources& sources, const std::string& key, std::initializer
 bool derivationInput(const std::string& key) {
   for (const char* k : {"scene.step_height_m", "scene.num_steps", "gait.stair_mode", "gait.footsteps", "gait.swing_height_m",
                         "gait.single_support_s", "gait.com_lift_before_s", "gait.com_lift_after_s", "gait.com_height_m",
-                        "gait.tread_setback_m"})
+                        "gait.tread_setback_m", "gait.trailing_tread_setback_m"})
     if (key == k) return true;
   return false;
 }
@@ -76,6 +76,7 @@ std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& 
     derive("gait.com_lift_after_s", c.gait.com_lift.com_lift_after_s, 0.8, "s", "and ends early in the upper single support");
     derive("gait.com_height_m", plan.com_height_m, 0.80, "m", "a straighter stance knee, its shank off the next nosing");
     derive("gait.tread_setback_m", plan.tread_setback_m, 0.05, "m", "footsteps further from the next nosing");
+    derive("gait.trailing_tread_setback_m", plan.trailing_tread_setback_m, 0.05, "m", "the second foot on each tread as the first");
   }
 
   // One foot per tread: a swing covers two runs and two rises. At the paper's 1.4 s single

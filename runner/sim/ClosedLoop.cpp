@@ -137,7 +137,7 @@ ClosedLoopMetrics runClosedLoop(const ClosedLoopSetup& setup) {
   }
   Configuration truth_q(rig.model);
   const TraceSoleFrames soles = traceSoleFrames(world.simModel());
-  MetricsAccumulator metrics(rig.model, rig.plan, world, control_steps, setup.control_period_s,
+  MetricsAccumulator metrics(rig.model, rig.plan, world, setup.scene, control_steps, setup.control_period_s,
                              rig.physics_per_control);
   const FallDetector fall_detector(setup.scene);
   std::string fall_reason;

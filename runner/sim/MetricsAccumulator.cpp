@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "runner/common/Statistics.h"
@@ -21,8 +22,9 @@ constexpr double kSlipSettle_s = 0.1;
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world,
-                                       int control_steps, double control_period_s, int physics_per_control)
-    : model_(model), plan_(plan), world_(world), control_period_s_(control_period_s) {
+                                       const StairGeometry& stairs, int control_steps, double control_period_s,
+                                       int physics_per_control)
+    : model_(model), plan_(plan), world_(world), shanks_(world.simModel(), stairs), control_period_s_(control_period_s) {
   const RobotModel& sim = world.simModel();
   sim_lsole_ = sim.requireFrame("l_sole");
   sim_rsole_ = sim.requireFrame("r_sole");
@@ -30,6 +32,7 @@ MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPl
   knees_[1] = model.jointIndex("R_KNEE_P");
   m_.steps_planned = plan.numSteps();
   m_.plan_duration_s = plan.duration_s();
+  m_.min_shank_clearance_m = m_.min_swing_shank_clearance_m = std::numeric_limits<double>::infinity();
   cycle_ms_.reserve(control_steps);
   walking_dcm_error_.reserve(control_steps);
   physics_ms_.reserve(static_cast<size_t>(control_steps) * physics_per_control);
@@ -73,6 +76,17 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
 
   const GaitPhase phase = phaseAt(plan_, std::min(t, plan_.duration_s() - 1e-9));
   if (phase.kind == PhaseKind::kSingleSupport) walking_ = true;
+  const ShankClearance::Reading shanks = shanks_.measure(world_);
+  for (const bool left : {true, false}) {
+    const double clearance = left ? shanks.left_m : shanks.right_m;
+    if (clearance < m_.min_shank_clearance_m) {
+      m_.min_shank_clearance_m = clearance;
+      m_.min_shank_clearance_time_s = t;
+      m_.min_shank_clearance_tread = left ? shanks.left_tread : shanks.right_tread;
+    }
+    if (phase.kind == PhaseKind::kSingleSupport && (phase.swing_foot == Foot::kLeft) == left)
+      m_.min_swing_shank_clearance_m = std::min(m_.min_swing_shank_clearance_m, clearance);
+  }
   if (walking_) {
     walking_sums_.dcm_sq += dcm_err * dcm_err;
     ++walking_sums_.samples;
@@ -135,6 +149,8 @@ void MetricsAccumulator::trackSlip(int contact, int& current, Eigen::Vector3d& a
 ClosedLoopMetrics MetricsAccumulator::finish(const std::string& fall_reason, const ControllerDiagnostics& d,
                                              double wall_time_s) const {
   ClosedLoopMetrics m = m_;
+  if (!std::isfinite(m.min_shank_clearance_m)) m.min_shank_clearance_m = 0.0;  // no cycle, or no shank shapes
+  if (!std::isfinite(m.min_swing_shank_clearance_m)) m.min_swing_shank_clearance_m = 0.0;
   if (!fall_reason.empty()) {
     m.fell = 1;
     m.fall_time_s = world_.time();

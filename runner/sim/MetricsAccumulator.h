@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "runner/config/ClosedLoopMetrics.h"
+#include "runner/sim/ShankClearance.h"
 #include "stabilizer/FootstepPlan.h"
 
 namespace stairlab {
@@ -18,12 +19,13 @@ struct RobotModel;
 
 class MetricsAccumulator {
  public:
-  // `model` is the controller's (its joint order is the world's); all three must outlive this.
+  // `model` is the controller's (its joint order is the world's); `stairs` the scene the world
+  // was built from; all four must outlive this.
   // Reserves room for `control_steps` cycles of `control_period_s` [s], `physics_per_control`
   // physics steps each: the walking part's DCM error is kept sample by sample (for its
   // oscillation, stabilizer/DcmOscillation.h), at most one per cycle.
-  MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world, int control_steps,
-                     double control_period_s, int physics_per_control);
+  MetricsAccumulator(const RobotModel& model, const FootstepPlan& plan, const SimWorld& world,
+                     const StairGeometry& stairs, int control_steps, double control_period_s, int physics_per_control);
 
   // Wall times of every physics step [ms], appended by the loop that steps the world.
   std::vector<double>& physicsStepTimes() { return physics_ms_; }
@@ -44,6 +46,7 @@ class MetricsAccumulator {
   const RobotModel& model_;
   const FootstepPlan& plan_;
   const SimWorld& world_;
+  ShankClearance shanks_;
   int sim_lsole_ = -1, sim_rsole_ = -1;
   int knees_[2] = {-1, -1};
   ClosedLoopMetrics m_;

@@ -171,6 +171,22 @@ TEST(ClosedLoop, HighRisePlanKeepsTheShankOffTheNosingAt24cm) {
   EXPECT_LT(paper.fall_time_s, 2.5);
 }
 
+// Issue 22 §1, cheap: three 0.24 m rises (the third tread the landing) at the paper's timing with
+// the derived plan, one override more than the paper's experiment. Every step, no body contact,
+// and the shanks' collision shapes stay off the stairs (min_shank_clearance_m, from the URDF
+// geometry and the stair blocks: 1.1 cm on the default noise seed, at the weight transfer onto
+// tread 2 with riser 3's nosing ahead; the swinging shank passes further away).
+TEST(ClosedLoop, ThreeRisesOf24cmWithoutBodyContact) {
+  const ClosedLoopMetrics m = run("paper-airbus-staircase.yaml", {"scene.step_height_m=0.24", "scene.num_steps=3"});
+  EXPECT_EQ(m.fell, 0) << m.fall_reason << " at " << m.fall_time_s << " s";
+  EXPECT_EQ(m.steps_planned, 6);
+  EXPECT_EQ(m.steps_completed, 6);
+  EXPECT_LT(m.landing_error_max_m, 0.03);
+  EXPECT_GT(m.min_shank_clearance_m, 0.0) << "at " << m.min_shank_clearance_time_s << " s";
+  EXPECT_EQ(m.min_shank_clearance_tread, 3);
+  EXPECT_GT(m.min_swing_shank_clearance_m, m.min_shank_clearance_m) << "the stance shank comes closest";
+}
+
 // The flat walk with the paper's laws: every step on the ideal plant; on the realistic plant
 // (the default) no fall, and at most one landing beyond 3 cm of its footstep (measured on seeds
 // 0-3: 9, 10, 10, 9 of 10, the two misses 3.3 and 4.0 cm short; the ankle bushes tilt the robot

@@ -100,8 +100,9 @@ TEST(ExperimentConfig, SwingApexFollowsARiseSetMoreSpecifically) {
   EXPECT_EQ(high.gait.com_lift.com_lift_after_s, 0.8);
   EXPECT_EQ(high.gait.plan.com_height_m, 0.80);
   EXPECT_EQ(high.gait.plan.tread_setback_m, 0.05);
+  EXPECT_EQ(high.gait.plan.trailing_tread_setback_m, 0.05);
   EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "gait.com_height_m=0.78"}).gait.plan.com_height_m, 0.78);
-  ASSERT_EQ(high.derived.size(), 5u);
+  ASSERT_EQ(high.derived.size(), 6u);
   EXPECT_EQ(high.derived[0].rfind("gait.swing_height_m = 0.295 m (derived from scene.step_height_m = 0.24", 0), 0u)
       << high.derived[0];
   EXPECT_NE(resolvedConfigJson(high).find("\"gait.swing_height_m\": 0.295"), std::string::npos) << "stored as run";

@@ -64,11 +64,11 @@ TEST(FootstepPlan, FieldListsNameEveryFieldOnceWithUniqueKeys) {
   };
   GaitConfig gait;
   visitFields(gait, collect);
-  EXPECT_EQ(count, 12);
+  EXPECT_EQ(count, 13);
   StairGeometry stairs;
   visitFields(stairs, collect);
-  EXPECT_EQ(count, 18);
-  EXPECT_EQ(keys.size(), 18u);  // leaf keys are unique across the config
+  EXPECT_EQ(count, 19);
+  EXPECT_EQ(keys.size(), 19u);  // leaf keys are unique across the config
 }
 
 TEST(FootstepPlan, EnumNamesRoundTrip) {
@@ -203,6 +203,7 @@ TEST(FootstepPlan, TreadSetbackMovesTreadFootstepsBack) {
     gait.swing_height_m = 0.45;
     const FootstepPlan centred = makeStairPlan(stairs, gait);
     gait.tread_setback_m = 0.02;
+    gait.trailing_tread_setback_m = 0.02;  // both feet per tread: the second foot's own key
     const FootstepPlan back = makeStairPlan(stairs, gait);
     ASSERT_EQ(back.contacts.size(), centred.contacts.size());
     for (size_t i = 0; i < back.contacts.size(); ++i) {
@@ -213,6 +214,34 @@ TEST(FootstepPlan, TreadSetbackMovesTreadFootstepsBack) {
           << "contact " << i << " on tread " << tread;
     }
   }
+}
+
+// Both feet per tread: the second foot on each tread has its own setback; a heel set back over
+// the tread's edge leaves the contact the supported part of the sole, symmetric about its centre
+// (the paper's centred footsteps keep the whole sole: 0.224 m on a 0.24 m run).
+TEST(FootstepPlan, TrailingSetbackAndSupportedSoleOnTheTread) {
+  const StairGeometry stairs;
+  GaitConfig gait;
+  for (const Contact& c : makeStairPlan(stairs, gait).contacts) EXPECT_EQ(c.half_length_m, 0.112);
+  gait.tread_setback_m = 0.07;
+  gait.trailing_tread_setback_m = 0.03;
+  const FootstepPlan plan = makeStairPlan(stairs, gait);
+  ASSERT_EQ(plan.numSteps(), 10);
+  for (int k = 1; k < stairs.num_steps; ++k) {
+    const Contact& lead = plan.contacts[2 * k];
+    const Contact& trail = plan.contacts[2 * k + 1];
+    ASSERT_EQ(lead.surface_id, k);
+    ASSERT_EQ(trail.surface_id, k);
+    const double centre = riserX(stairs, k) + 0.12;
+    EXPECT_NEAR(lead.pose_W.translation().x(), centre - 0.07, kGeometryTol);
+    EXPECT_NEAR(trail.pose_W.translation().x(), centre - 0.03, kGeometryTol);
+    // Heel overhangs 0.07 - 0.008 and 0.03 - 0.008 m.
+    EXPECT_NEAR(lead.half_length_m, 0.112 - 0.062, kGeometryTol);
+    EXPECT_NEAR(trail.half_length_m, 0.112 - 0.022, kGeometryTol);
+  }
+  const Contact& top = plan.contacts.back();  // the landing keeps its centre and its sole
+  EXPECT_EQ(top.surface_id, stairs.num_steps);
+  EXPECT_EQ(top.half_length_m, 0.112);
 }
 
 // Paper, Sec. IV-C, mode (iii): exactly one foot contact per step.

@@ -391,6 +391,32 @@ TEST_F(WrenchDistributionTest, OutsideDesiredZmpSaturatesCopOnSoleEdge) {
   EXPECT_LT((d.zmp_W - weighted).norm(), kSolveTolM);
 }
 
+// A sole supported on less than its length (its heel over a tread's edge: setHalfLengths) has its
+// CoP saturated on that shorter support, per foot, in single and double support; back to the full
+// sole, the full one.
+TEST_F(WrenchDistributionTest, ShorterSupportSaturatesCopThere) {
+  const double left_half = 0.05, right_half = 0.08;
+  distributor_.setHalfLengths(left_half, right_half);
+  WrenchDistributionResult r;
+  for (const Foot foot : {Foot::kLeft, Foot::kRight}) {
+    const Eigen::Isometry3d X_W_C = foot == Foot::kLeft ? scene_.X_W_LC : scene_.X_W_RC;
+    const Eigen::Vector3d behind = X_W_C.translation() - Eigen::Vector3d(0.2, 0.0, 0.0);
+    ASSERT_EQ(distributor_.distributeSingleSupport(foot, verticalForceAt(behind, behind, kWeightN), behind, X_W_C, r),
+              WrenchDistributionStatus::kSolved);
+    const FootWrenchTarget& t = foot == Foot::kLeft ? r.left : r.right;
+    EXPECT_NEAR(t.cop_C.x(), foot == Foot::kLeft ? -left_half : -right_half, kSolveTolM);
+  }
+  const Eigen::Vector3d zmp_front(0.3, 0.0, 0.0);
+  const WrenchDistributionResult d = solveDouble(verticalForceAt(zmp_front, scene_.p_ref_W, kWeightN), 0.5);
+  ASSERT_EQ(d.status, WrenchDistributionStatus::kSolved);
+  EXPECT_NEAR(d.left.cop_C.x(), left_half, kSolveTolM);
+  EXPECT_NEAR(d.right.cop_C.x(), right_half, kSolveTolM);
+  distributor_.setHalfLengths(kX, kX);
+  const WrenchDistributionResult full = solveDouble(verticalForceAt(zmp_front, scene_.p_ref_W, kWeightN), 0.5);
+  EXPECT_NEAR(full.left.cop_C.x(), kX, kSolveTolM);
+  EXPECT_NEAR(full.right.cop_C.x(), kX, kSolveTolM);
+}
+
 // Claim: invalid input or a failed solve is a status with a documented fallback, counted, and
 // returns (the original code looped on infeasible wrench QPs).
 TEST_F(WrenchDistributionTest, InvalidInputGivesStatusAndFallback) {
