@@ -394,9 +394,10 @@ TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
     high += line.find("scene.step_height_m = 0.2 ") != std::string::npos ||
             line.find("scene.step_height_m = 0.2:") != std::string::npos;
   }
-  EXPECT_EQ(low, 5) << err;
-  EXPECT_EQ(high, 5) << err;
-  EXPECT_EQ(lines.size(), 10u) << err;
+  // Per rise: swing apex, CoM lift before and after, CoM height, both setbacks.
+  EXPECT_EQ(low, 6) << err;
+  EXPECT_EQ(high, 6) << err;
+  EXPECT_EQ(lines.size(), 12u) << err;
 }
 
 TEST_F(TuneTest, KilledTuningResumesWithoutRunningFinishedEvaluationsAgain) {
