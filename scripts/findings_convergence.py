@@ -145,8 +145,8 @@ def write(ctx):
                   [[fc.fmt_value(r.get(fc.RATE_KEY))] + [("–" if a["rel"](r, n) is None else f"{100 * a['rel'](r, n):+.2f} %")
                                                         for n in names] for r in sel[:-1]])
         c = a["converged"]
-        if c is None:
-            text, verdict = "no rate below the highest agrees with it", "no"
+        if c is None or c is top:  # the highest rate agreeing with itself is no convergence
+            text, verdict = f"not converged: no rate below {fc.fmt_value(top.get(fc.RATE_KEY))} Hz agrees with it", "no"
         else:
             worst = max(abs(a["rel"](r, n)) for r in sel[sel.index(c):-1] for n in TRACKING) if c is not top else 0.0
             text = (f"converged from {fc.fmt_value(c.get(fc.RATE_KEY))} Hz (DCM, ZMP, CoM rms within {100 * worst:.1f} % "
