@@ -41,6 +41,10 @@ struct MjcfPlant {
   double dt_s = 0.0;
 };
 
+// The MJCF's bounds on contacts and constraint rows per step (buildMjcf).
+constexpr int kMaxContacts = 80;
+constexpr int kMaxConstraintRows = 400;
+
 // The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
 // (contype 1, conaffinity 0; the world's are the reverse).
 void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const MjcfPlant& plant, std::string& xml) {
@@ -105,7 +109,11 @@ std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const M
   xml += "<option timestep=\"" + num(dt) + "\" gravity=\"0 0 " + num(-kGravity_mps2) +
          "\" integrator=\"Euler\" solver=\"Newton\" cone=\"pyramidal\" iterations=\"" +
          std::to_string(scene.mujoco_solver_iterations) + "\"/>\n";
-  xml += "<size njmax=\"1000\" nconmax=\"200\"/>\n";
+  // MuJoCo 2.2 sizes its arena from these bounds (about 5 njmax² numbers, all zeroed when the
+  // data are made: 43 MB at njmax 1000, 7.8 MB at 400), and the paper climb uses at most 8 contacts
+  // and 32 rows. 80 contacts of 4 pyramidal rows plus every joint limit fit in 400 rows; a step
+  // that needs more is reported as a divergence (MujocoWorld::advance), not run on without them.
+  xml += "<size njmax=\"" + std::to_string(kMaxConstraintRows) + "\" nconmax=\"" + std::to_string(kMaxContacts) + "\"/>\n";
   xml += "<default><geom solref=\"" + num(scene.mujoco_contact_time_constant_s) + " 1\"/></default>\n";
   xml += "<worldbody>\n";
   for (const SceneBox& box : sceneBoxes(scene))
@@ -276,9 +284,12 @@ void MujocoWorld::advance() {
     f[2] += p.force_z_n;
   });
   const int bad_before = w.d->warning[mjWARN_BADQACC].number;
+  const int full_before = w.d->warning[mjWARN_CONTACTFULL].number + w.d->warning[mjWARN_CNSTRFULL].number;
   mj_step(w.m, w.d);
   // MuJoCo resets the state of a diverged simulation; the run reports it as a divergence instead.
   if (w.d->warning[mjWARN_BADQACC].number != bad_before) w.diverged = true;
+  // MuJoCo drops the contacts or rows beyond the MJCF's bounds and steps on without them.
+  if (w.d->warning[mjWARN_CONTACTFULL].number + w.d->warning[mjWARN_CNSTRFULL].number != full_before) w.diverged = true;
 }
 
 // As BulletWorld's: the foot's rotation from its rest pose on the ankle, as a rotation vector.
