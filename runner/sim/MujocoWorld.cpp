@@ -45,9 +45,13 @@ struct MjcfPlant {
 constexpr int kMaxContacts = 80;
 constexpr int kMaxConstraintRows = 400;
 
+std::string colliderName(int collision) { return "collider_" + std::to_string(collision); }
+
 // The robot's part of the MJCF: body `b` and its subtree. Geoms collide with the world only
-// (contype 1, conaffinity 0; the world's are the reverse).
-void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const MjcfPlant& plant, std::string& xml) {
+// (contype 1, conaffinity 0; the world's are the reverse), through the pairs of scenePairs; their
+// indices in model.collisions are appended to `colliders` in the order written.
+void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const MjcfPlant& plant, std::string& xml,
+               std::vector<int>& colliders) {
   const RobotModel::Body& body = model.bodies[b];
   xml += "<body name=\"" + body.name + "\" " + pose(b == 0 ? Eigen::Isometry3d::Identity() : body.X_parent_body) + ">\n";
   if (b == 0) xml += "<freejoint name=\"root\"/>\n";
@@ -82,9 +86,11 @@ void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const M
   xml += "<inertial pos=\"" + vec(body.com_B) + "\" mass=\"" + num(std::max(body.mass_kg, 1e-6)) + "\" fullinertia=\"" +
          num(I(0, 0)) + " " + num(I(1, 1)) + " " + num(I(2, 2)) + " " + num(I(0, 1)) + " " + num(I(0, 2)) + " " +
          num(I(1, 2)) + "\"/>\n";
-  for (const CollisionShape& c : model.collisions) {
+  for (int i = 0; i < static_cast<int>(model.collisions.size()); ++i) {
+    const CollisionShape& c = model.collisions[i];
     if (c.body != b) continue;
-    std::string geom = "<geom " + pose(c.X_body_shape) + " contype=\"1\" conaffinity=\"0\" friction=\"" +
+    colliders.push_back(i);
+    std::string geom = "<geom name=\"" + colliderName(i) + "\" " + pose(c.X_body_shape) + " contype=\"1\" conaffinity=\"0\" friction=\"" +
                        num(scene.friction) + " 0 0\" ";
     switch (c.type) {
       case CollisionShape::Type::kBox: geom += "type=\"box\" size=\"" + vec(0.5 * c.box_size_m) + "\""; break;
@@ -99,15 +105,40 @@ void writeBody(const RobotModel& model, int b, const SceneConfig& scene, const M
     if (f.body == b && (f.name == "LeftFootForceSensor" || f.name == "RightFootForceSensor" || f.name == "imu"))
       xml += "<site name=\"" + f.name + "\" " + pose(f.X_body_frame) + "/>\n";
   for (int child = 1; child < static_cast<int>(model.bodies.size()); ++child)
-    if (model.bodies[child].parent == b) writeBody(model, child, scene, plant, xml);
+    if (model.bodies[child].parent == b) writeBody(model, child, scene, plant, xml, colliders);
   xml += "</body>\n";
+}
+
+// The MJCF's contact pairs: each scene box with each robot collider, the only pairs the contype
+// and conaffinity bits let collide, listed so that MuJoCo skips its broad phase (option collision
+// "predefined"; 3 % of the paper run's instructions) and in the order that broad phase found them
+// (per robot body, box, then the body's colliders), with the parameters MuJoCo would have mixed
+// from the two geoms (condim 3, friction "f f 0 0 0", the default class's solref).
+std::string scenePairs(const RobotModel& model, size_t num_boxes, const std::vector<int>& colliders,
+                       const SceneConfig& scene) {
+  std::string xml = "<contact>\n";
+  const std::string params = "condim=\"3\" friction=\"" + num(scene.friction) + " " + num(scene.friction) +
+                             " 0 0 0\" solref=\"" + num(scene.mujoco_contact_time_constant_s) + " 1\"";
+  // colliders are in the order written, body by body (depth first, as MuJoCo numbers bodies).
+  size_t first = 0;
+  while (first < colliders.size()) {
+    const int body = model.collisions[colliders[first]].body;
+    size_t end = first;
+    while (end < colliders.size() && model.collisions[colliders[end]].body == body) ++end;
+    for (size_t k = 0; k < num_boxes; ++k)
+      for (size_t g = first; g < end; ++g)
+        xml += "<pair geom1=\"scene_box_" + std::to_string(k) + "\" geom2=\"" + colliderName(colliders[g]) + "\" " +
+               params + "/>\n";
+    first = end;
+  }
+  return xml + "</contact>\n";
 }
 
 std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const MjcfPlant& plant, double dt) {
   std::string xml = "<mujoco model=\"stairlab\">\n";
   xml += "<compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n";
   xml += "<option timestep=\"" + num(dt) + "\" gravity=\"0 0 " + num(-kGravity_mps2) +
-         "\" integrator=\"Euler\" solver=\"Newton\" cone=\"pyramidal\" iterations=\"" +
+         "\" integrator=\"Euler\" solver=\"Newton\" cone=\"pyramidal\" collision=\"predefined\" iterations=\"" +
          std::to_string(scene.mujoco_solver_iterations) + "\"/>\n";
   // MuJoCo 2.2 sizes its arena from these bounds (about 5 njmax² numbers, all zeroed when the
   // data are made: 43 MB at njmax 1000, 7.8 MB at 400), and the paper climb uses at most 8 contacts
@@ -116,11 +147,16 @@ std::string buildMjcf(const RobotModel& model, const SceneConfig& scene, const M
   xml += "<size njmax=\"" + std::to_string(kMaxConstraintRows) + "\" nconmax=\"" + std::to_string(kMaxContacts) + "\"/>\n";
   xml += "<default><geom solref=\"" + num(scene.mujoco_contact_time_constant_s) + " 1\"/></default>\n";
   xml += "<worldbody>\n";
-  for (const SceneBox& box : sceneBoxes(scene))
-    xml += "<geom type=\"box\" size=\"" + vec(box.half_extents_m) + "\" pos=\"" + vec(box.centre_W) +
-           "\" contype=\"0\" conaffinity=\"1\" friction=\"" + num(scene.friction) + " 0 0\"/>\n";
-  writeBody(model, 0, scene, plant, xml);
-  xml += "</worldbody>\n<actuator>\n";
+  const std::vector<SceneBox> boxes = sceneBoxes(scene);
+  for (size_t k = 0; k < boxes.size(); ++k)
+    xml += "<geom name=\"scene_box_" + std::to_string(k) + "\" type=\"box\" size=\"" + vec(boxes[k].half_extents_m) +
+           "\" pos=\"" + vec(boxes[k].centre_W) + "\" contype=\"0\" conaffinity=\"1\" friction=\"" + num(scene.friction) +
+           " 0 0\"/>\n";
+  std::vector<int> colliders;
+  writeBody(model, 0, scene, plant, xml, colliders);
+  xml += "</worldbody>\n";
+  xml += scenePairs(model, boxes.size(), colliders, scene);
+  xml += "<actuator>\n";
   for (const RobotModel::Joint& joint : model.joints) {
     const double kp = plant.servo_stiffness_per_effort_1_rad * joint.effort_limit_nm;
     xml += "<position name=\"" + joint.name + "\" joint=\"" + joint.name + "\" kp=\"" + num(kp) +

@@ -1,7 +1,8 @@
 // The simulated world in MuJoCo 2.2.2 (runner/sim/SimWorld.h), beside BulletWorld so that a
 // result can be checked in a second engine. The MJCF is written at construction from the robot
 // model parsed from the URDF (feet as their own bodies, locked joints merged) and the scene keys:
-// a free root joint, the ground and stairs as boxes (SceneGeometry.h), one position servo per joint
+// a free root joint, the ground and stairs as boxes (SceneGeometry.h) listed in contact pairs with
+// the robot's colliders (no broad phase), one position servo per joint
 // bounded by the URDF effort, force/torque sites at the ankle sensor frames, an IMU site, and for
 // the realistic plant the ankle bushes as three passive hinges per foot. What it shares with
 // BulletWorld (both plants above the engine: limits, latency, sensor chain and noise) is in

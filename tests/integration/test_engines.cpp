@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -309,6 +310,31 @@ TEST(MujocoWorld, GeneratedModelHasFreeRootServosAndSensorSites) {
   size_t boxes = 0;
   for (size_t at = 0; (at = xml.find("contype=\"0\" conaffinity=\"1\"", at)) != std::string::npos; ++at) ++boxes;
   EXPECT_EQ(boxes, 1u + static_cast<size_t>(SceneConfig{}.num_steps));
+}
+
+// MuJoCo skips its broad phase (option collision "predefined"), so every pair that may touch is
+// listed: each scene box with each robot collider, none twice; a box or collider left out of the
+// list would let the robot pass through it.
+TEST(MujocoWorld, ContactPairsListEveryBoxWithEveryCollider) {
+  const SceneConfig scene;
+  const MujocoWorld world(defaultUrdfPath(), scene);
+  const std::string& xml = world.mjcf();
+  EXPECT_NE(xml.find("collision=\"predefined\""), std::string::npos);
+  const size_t num_boxes = sceneBoxes(scene).size();
+  const size_t num_colliders = world.simModel().collisions.size();
+  ASSERT_GT(num_colliders, 0u);
+  std::set<std::string> pairs;
+  size_t count = 0;
+  for (size_t at = 0; (at = xml.find("<pair geom1=\"", at)) != std::string::npos; ++at, ++count) {
+    const size_t end = xml.find("\" condim", at);
+    pairs.insert(xml.substr(at, end - at));
+  }
+  EXPECT_EQ(count, num_boxes * num_colliders);
+  EXPECT_EQ(pairs.size(), count);
+  for (size_t k = 0; k < num_boxes; ++k)
+    for (size_t c = 0; c < num_colliders; ++c)
+      EXPECT_EQ(pairs.count("<pair geom1=\"scene_box_" + std::to_string(k) + "\" geom2=\"collider_" + std::to_string(c)), 1u)
+          << k << " " << c;
 }
 
 // The scene's boxes are the staircase the plan and the metrics assume (stabilizer/FootstepPlan.h):
