@@ -69,8 +69,9 @@ Derivatives evalQuintic(const Q& q, double t) {
 
 }  // namespace
 
-SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot) {
+SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot, double sole_half_length_m) {
   SwingFootShape shape;
+  shape.pivot_half_length_m = config.takeoff_pitch_pivot == "sole_edge" ? sole_half_length_m : 0.0;
   shape.takeoff_offset_m = foot == Foot::kLeft ? config.takeoff_offset_left_m : config.takeoff_offset_right_m;
   shape.takeoff_pitch_rad = foot == Foot::kLeft ? config.takeoff_pitch_left_rad : config.takeoff_pitch_right_rad;
   shape.landing_pitch_rad = config.landing_pitch_rad;
@@ -94,6 +95,11 @@ SwingFootTrajectory::SwingFootTrajectory(const Eigen::Isometry3d& takeoff_W,
   }
   requireRatio("takeoff_height_ratio", config.takeoff_height_ratio);
   requireRatio("landing_height_ratio", config.landing_height_ratio);
+  if (!(std::isfinite(shape.pivot_half_length_m) && shape.pivot_half_length_m >= 0.0)) {
+    throw std::invalid_argument("SwingFootTrajectory: pivot_half_length_m = " +
+                                std::to_string(shape.pivot_half_length_m));
+  }
+  pivot_half_length_m_ = shape.pivot_half_length_m;
   const Eigen::Vector3d p0 = takeoff_W.translation();
   const Eigen::Vector3d p1 = landing_W.translation();
   if (!(std::isfinite(swing_height_m) && swing_height_m > std::abs(p1.z() - p0.z()))) {
@@ -193,8 +199,24 @@ SwingFootState SwingFootTrajectory::evaluate(double t_s) const {
   const Eigen::Vector3d omega_A = (s.v * rotation_angle_rad_) * rotation_axis_W_;
   state.pose_W.linear() = A * Eigen::AngleAxisd(theta.p, Eigen::Vector3d::UnitY()).toRotationMatrix();
   state.angular_velocity_W = omega_A + theta.v * y_W;
-  state.angular_acceleration_W =
-      (s.a * rotation_angle_rad_) * rotation_axis_W_ + omega_A.cross(theta.v * y_W) + theta.a * y_W;
+  const Eigen::Vector3d alpha_A = (s.a * rotation_angle_rad_) * rotation_axis_W_;
+  state.angular_acceleration_W = alpha_A + omega_A.cross(theta.v * y_W) + theta.a * y_W;
+  if (pivot_half_length_m_ > 0.0 && theta.p != 0.0) {
+    // Pivot at the edge the pitch lowers: u = r - Ry(θ) r in the frame A, r = (l sign θ, 0, 0),
+    // i.e. u = l (sign θ (1 - cos θ), 0, |sin θ|), and its time derivatives through θ.
+    const double l = theta.p > 0.0 ? pivot_half_length_m_ : -pivot_half_length_m_;
+    const double c = std::cos(theta.p), sn = std::sin(theta.p);
+    const Eigen::Vector3d u(l * (1.0 - c), 0.0, l * sn);
+    const Eigen::Vector3d du_dtheta(l * sn, 0.0, l * c);
+    const Eigen::Vector3d d2u_dtheta2(l * c, 0.0, -l * sn);
+    const Eigen::Vector3d u_W = A * u;
+    const Eigen::Vector3d du_W = A * (du_dtheta * theta.v);
+    const Eigen::Vector3d d2u_W = A * (du_dtheta * theta.a + d2u_dtheta2 * (theta.v * theta.v));
+    state.pose_W.translation() += u_W;
+    state.velocity_W += omega_A.cross(u_W) + du_W;
+    state.acceleration_W +=
+        alpha_A.cross(u_W) + omega_A.cross(omega_A.cross(u_W)) + 2.0 * omega_A.cross(du_W) + d2u_W;
+  }
   return state;
 }
 

@@ -35,6 +35,11 @@ struct SwingFootConfig {
   // support and one down to the landing height over the second half, the ratios unused (the
   // paper's code, lipm_walking_controller SwingFoot: z independent of the takeoff phase).
   std::string swing_height_profile = "half_swing";
+  // Point the sole pitches about: "sole_centre" (the paper's code), or "sole_edge": the toe for a
+  // toe-down pitch, the heel for toe-up, so that edge stays where the lift puts it instead of
+  // sinking by half a sole length times sin(pitch) (derived in one foot per tread, whose slow lift
+  // to a high apex would otherwise press the toe into the floor: runner/experiment/SceneDerivation).
+  std::string takeoff_pitch_pivot = "sole_centre";
 };
 
 template <class V>
@@ -60,17 +65,24 @@ void visitFields(SwingFootConfig& c, V&& v) {
   v("swing_height_profile", c.swing_height_profile,
     FieldInfo{"", oneOf("knots|half_swing"),
               "'knots': height through the takeoff/apex/landing knots and ratios; 'half_swing': rest-to-rest up to the apex at half the single support, then down (paper's code)"});
+  v("takeoff_pitch_pivot", c.takeoff_pitch_pivot,
+    FieldInfo{"", oneOf("sole_centre|sole_edge"),
+              "point the swing sole pitches about: 'sole_centre' (paper's code) or 'sole_edge' (toe when toe-down, heel when toe-up; it does not sink)"});
 }
 
 // Shape of one swing, read from the config for the swinging foot: takeoff offset along the
 // takeoff sole's x axis [m], toe-down takeoff pitch and toe-up landing pitch [rad], both about
-// the sole frame's y axis.
+// the sole frame's y axis, through the point pivot_half_length_m ahead of the sole centre (the toe,
+// when pitched toe-down) or behind it (the heel, toe-up); 0 pitches about the centre.
 struct SwingFootShape {
   double takeoff_offset_m = 0.0;
   double takeoff_pitch_rad = 0.0;
   double landing_pitch_rad = 0.0;
+  double pivot_half_length_m = 0.0;
 };
-SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot);
+// sole_half_length_m: half length of the swinging sole [m], the pivot's distance from its centre
+// with takeoff_pitch_pivot = sole_edge.
+SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot, double sole_half_length_m);
 
 // Reference of the sole frame (origin at the sole centre on its bottom surface) in W.
 struct SwingFootState {
@@ -93,6 +105,8 @@ struct SwingFootState {
 // rest-to-rest quintic time law 10s³ - 15s⁴ + 6s⁵. Orientation R(t) = slerp(R0, R1, s(t)) Ry(θ(t)),
 // s(t) the time law of [t1, t3], θ the pitch about the sole's y axis: 0 -> takeoff pitch on
 // [t0, t1] -> 0 on [t1, t2] -> landing pitch on [t2, t3] -> 0 on [t3, t4], rest to rest on each.
+// With a pivot at distance l from the centre the origin moves further by A (r - Ry(θ) r),
+// r = (l sign θ, 0, 0): l (1 - cos θ) along the sole's x axis towards the pivot and l |sin θ| up.
 class SwingFootTrajectory {
  public:
   // Holds the identity pose at rest (duration 0), so owners can default-construct then assign.
@@ -135,6 +149,7 @@ class SwingFootTrajectory {
   Eigen::Vector3d rotation_axis_W_ = Eigen::Vector3d::UnitZ();  // unit, W
   double rotation_angle_rad_ = 0.0;
   double apex_z_W_m_ = 0.0;
+  double pivot_half_length_m_ = 0.0;  // SwingFootShape::pivot_half_length_m
 };
 
 }  // namespace stairlab

@@ -383,7 +383,8 @@ void WalkingController::footAdmittance() {
       landing.translation().head<2>() += modelOffset();
       swing_ = SwingFootTrajectory(modelPose(phase.swing_from_contact), landing,
                                    phase.end_s - phase.start_s, gait_.plan.swing_height_m, gait_.swing,
-                                   swingFootShape(gait_.swing, phase.swing_foot));
+                                   swingFootShape(gait_.swing, phase.swing_foot,
+                                                  plan_.contacts[phase.swing_from_contact].half_length_m));
       swing_phase_index_ = phase.index;
     }
     const SwingFootState s = swing_.evaluate(time_s_ - phase.start_s);

@@ -68,7 +68,7 @@ bool derivationInput(const std::string& key) {
                         "simulation.control_period_s", "scene.physics_rate_hz",
                         "scene.step_height_m", "scene.num_steps", "gait.stair_mode", "gait.footsteps", "gait.swing_height_m",
                         "gait.single_support_s", "gait.com_lift_before_s", "gait.com_lift_after_s", "gait.com_height_m",
-                        "gait.tread_setback_m", "gait.trailing_tread_setback_m"})
+                        "gait.tread_setback_m", "gait.trailing_tread_setback_m", "gait.takeoff_pitch_pivot"})
     if (key == k) return true;
   return false;
 }
@@ -125,6 +125,24 @@ std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& 
                     "climb two rises per swing; was " + jsonNumber(plan.single_support_s) +
                     " s; set gait.single_support_s to choose)");
     plan.single_support_s = kOneFootPerTreadSingleSupport_s;
+  }
+
+  // One foot per tread: the lift to the two-rise apex, half_swing over half the single support,
+  // is slow next to the takeoff pitch (takeoff_duration_s), so a sole pitched toe-down about its
+  // centre lowers its toe into the floor it leaves (the reference's toe: 17.7 mm at 0.10 m rises,
+  // 11.0 at 0.14, 5.9 at 0.185; 0.6 mm in the paper's plan): the sole is held on its toe, the
+  // robot rolls onto the swing foot (over 400 N on it, none on the stance foot at 0.10 m) and fell
+  // at the first takeoff on 0.10 and 0.14 m rises (Bullet, realistic plant, noise seed 0). About
+  // the toe the toe stays at the lift's height: measured (same, noise seeds 0-9, 2 and 5 treads of
+  // 0.10, 0.14 and 0.185 m rises) every run climbs every step.
+  SwingFootConfig& swing = c.gait.swing;
+  if (plan.stair_mode == StairMode::kOneFootPerTread && c.scene.num_steps >= 2 &&
+      swing.takeoff_pitch_pivot != "sole_edge" &&
+      derives(sources, "gait.takeoff_pitch_pivot", {"gait.stair_mode"})) {
+    lines.push_back("gait.takeoff_pitch_pivot = sole_edge (derived from gait.stair_mode = one_foot_per_tread: the "
+                    "slow lift to a two-rise apex would lower the toe of the takeoff pitch into the floor; was " +
+                    swing.takeoff_pitch_pivot + "; set gait.takeoff_pitch_pivot to choose)");
+    swing.takeoff_pitch_pivot = "sole_edge";
   }
   return lines;
 }

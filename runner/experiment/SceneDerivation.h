@@ -1,12 +1,13 @@
 // What the gait derives from the scene when the user did not set it (issue 22): the swing apex
-// from the largest rise a swing climbs, and with one foot per tread a longer single support; and
+// from the largest rise a swing climbs, and with one foot per tread a longer single support and a
+// takeoff pitched about the toe; and
 // the physics rate from the engine and plant (issue 21), only when no file or override set it. A
 // gait key is derived when no file or override set it, or when
 // the scene key it depends on was set more specifically (the paper's experiment file writes the
 // paper's 0.24 m apex; `scene.step_height_m=0.24` on the command line then derives it). Derived
 // values are written into the config, so the resolved config, its hash and the stored params hold
 // what ran; each comes with one line saying what was chosen. At or below the paper's rise nothing
-// is derived but the one-foot-per-tread apex and timing.
+// is derived but the one-foot-per-tread apex, timing and takeoff pivot.
 #pragma once
 
 #include <string>

@@ -155,6 +155,18 @@ TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircase) {
   expectClimbed(m);
 }
 
+// Issue 22 §2: on 0.10 m rises the derived apex (0.255 m) is reached over 1.0 s, and the sole
+// pitched toe-down about its centre lowered its toe into the floor during the takeoff: the robot
+// rolled onto the swing toe and fell before the first step. The derived pivot (the toe) climbs.
+TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircaseOfLowRises) {
+  const ExperimentConfig c = loadExperiment(experiment("paper-airbus-staircase.yaml"),
+                                            {"scene.num_steps=2", "scene.step_height_m=0.10", "gait.stair_mode=one_foot_per_tread"});
+  EXPECT_EQ(c.gait.swing.takeoff_pitch_pivot, "sole_edge");
+  const ClosedLoopMetrics m = runClosedLoop(closedLoopSetup(c));
+  EXPECT_EQ(m.steps_planned, 3);
+  expectClimbed(m);
+}
+
 // 0.24 m rises: with the paper's plan (the derived high-rise keys put back) the stance shank
 // touches riser 2's nosing as the weight comes onto tread 1; with the derived plan no body touches
 // the stairs on the default noise seed. Not every step lands within 3 cm there (seeds 0-9 and

@@ -21,8 +21,10 @@ namespace {
 constexpr double kExactTol = 1e-12;
 // Single-support duration of the paper (Sec. IV-B).
 constexpr double kSingleSupport = 1.4;
-// Swing shapes: flat straight lift, and a takeoff offset and pitch with a landing pitch.
-const SwingFootShape kShapes[] = {SwingFootShape{}, SwingFootShape{-0.03, 0.6, -0.1}};
+// Swing shapes: flat straight lift, a takeoff offset and pitch with a landing pitch, and the same
+// pitched about the sole's edges (toe, then heel) of HRP-4's 0.112 m half sole.
+const SwingFootShape kShapes[] = {SwingFootShape{}, SwingFootShape{-0.03, 0.6, -0.1},
+                                  SwingFootShape{-0.03, 0.6, -0.1, 0.112}};
 
 std::string thrownMessage(const std::function<void()>& f) {
   try {
@@ -93,8 +95,9 @@ TEST(SwingFootTrajectory, DefaultsAreTheControllerNumbers) {
   std::set<std::string> keys;
   SwingFootConfig mutable_config;
   visitFields(mutable_config, [&](const char* key, auto&, const FieldInfo&) { keys.insert(key); });
-  EXPECT_EQ(keys.size(), 10u);
+  EXPECT_EQ(keys.size(), 11u);
   EXPECT_EQ(config.swing_height_profile, "half_swing");  // the paper's code's rest-to-rest law
+  EXPECT_EQ(config.takeoff_pitch_pivot, "sole_centre");  // the paper's code pitches about the centre
   // controller-facts: takeoff offset −3 cm right, −2 cm left, takeoff pitch 0.6 rad right.
   EXPECT_EQ(config.takeoff_offset_right_m, -0.03);
   EXPECT_EQ(config.takeoff_offset_left_m, -0.02);
@@ -324,7 +327,7 @@ TEST(SwingFootTrajectory, ShapedAirbusSwingsClearTheNosings) {
       SCOPED_TRACE("step " + std::to_string(i));
       const Contact& from = plan.contacts[i - 1];
       const Contact& to = plan.contacts[i + 1];
-      const SwingFootShape shape = swingFootShape(config, to.foot);
+      const SwingFootShape shape = swingFootShape(config, to.foot, to.half_length_m);
       EXPECT_NE(shape.takeoff_pitch_rad, 0.0);
       const SwingFootTrajectory trajectory(from.pose_W, to.pose_W, gait.single_support_s, gait.swing_height_m,
                                            config, shape);
@@ -404,6 +407,9 @@ TEST(SwingFootTrajectory, HalfSwingTouchesDownAtRest) {
   const double T2 = 0.5 * kSingleSupport;
   for (const SwingFootShape& shape : kShapes)
   for (const Case& c : randomCases(50)) {
+    // About an edge the origin rises l |sin θ| over the height law; that edge follows the law
+    // (SoleEdgePivotKeepsTheToeAtTheLiftHeight).
+    if (shape.pivot_half_length_m > 0.0) continue;
     const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m, config, shape);
     const double z1 = c.landing.translation().z();
     const double descent = std::abs(trajectory.apexHeight_W_m() - z1);
@@ -445,6 +451,37 @@ TEST(SwingFootTrajectory, TakeoffOffsetAndPitch) {
   EXPECT_TRUE(landing_start.pose_W.linear().isApprox(
       landing.linear() * Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY()).toRotationMatrix(), kExactTol));
   EXPECT_TRUE(trajectory.evaluate(kSingleSupport).pose_W.isApprox(landing, kExactTol));
+}
+
+// Pitched about the sole centre, one foot per tread's slow lift (2.0 s single support, apex two
+// 0.10 m rises + 0.055 m) lowers the toe of the 0.6 rad takeoff pitch below the floor it leaves;
+// pitched about the sole's edge the toe stays at the lift's height (the centre's height without
+// pitch) and the heel at the landing pitch likewise, and the poses match the centre-pitched ones
+// rotated about that edge.
+TEST(SwingFootTrajectory, SoleEdgePivotKeepsTheToeAtTheLiftHeight) {
+  constexpr double kHalfSole = 0.112, kSingleSupportOneFoot = 2.0;
+  SwingFootShape centre{-0.03, 0.6, -0.1}, edge = centre, flat{-0.03, 0.0, 0.0};
+  edge.pivot_half_length_m = kHalfSole;
+  const Eigen::Isometry3d takeoff = pose(0.1, -0.1, 0.0, 0.2), landing = pose(0.7, -0.1, 0.2, 0.25);
+  const SwingFootTrajectory by_centre(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, centre);
+  const SwingFootTrajectory by_edge(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, edge);
+  const SwingFootTrajectory unpitched(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, flat);
+  const auto& knots = by_centre.knotTimes_s();
+  double lowest_centre_toe = 1.0;
+  for (double t = 0.0; t <= kSingleSupportOneFoot; t += 0.01) {
+    SCOPED_TRACE("t = " + std::to_string(t));
+    const double sign = t <= knots[2] ? 1.0 : -1.0;  // toe-down, then toe-up
+    const Eigen::Vector3d edge_S(sign * kHalfSole, 0.0, 0.0);
+    const Eigen::Isometry3d c = by_centre.evaluate(t).pose_W, e = by_edge.evaluate(t).pose_W;
+    const double lift_z = unpitched.evaluate(t).pose_W.translation().z();
+    EXPECT_TRUE(e.linear().isApprox(c.linear(), kExactTol));
+    EXPECT_NEAR((e * edge_S).z(), lift_z, 1e-12);
+    EXPECT_GE(lift_z, -kExactTol);
+    // About the edge, that point is where the unpitched sole holds it.
+    EXPECT_LT((e * edge_S - unpitched.evaluate(t).pose_W * edge_S).norm(), 1e-12);
+    if (t <= knots[2]) lowest_centre_toe = std::min(lowest_centre_toe, (c * edge_S).z());
+  }
+  EXPECT_LT(lowest_centre_toe, -0.015);  // 17.7 mm into the floor about the centre
 }
 
 TEST(SwingFootTrajectory, AirbusSwingsClearTheNosings) {
