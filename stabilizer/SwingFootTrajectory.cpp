@@ -71,7 +71,7 @@ Derivatives evalQuintic(const Q& q, double t) {
 
 SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot, double sole_half_length_m) {
   SwingFootShape shape;
-  shape.pivot_half_length_m = config.takeoff_pitch_pivot == "sole_edge" ? sole_half_length_m : 0.0;
+  shape.edge_half_length_m = config.takeoff_pitch_pivot == "clear_edge" ? sole_half_length_m : 0.0;
   shape.takeoff_offset_m = foot == Foot::kLeft ? config.takeoff_offset_left_m : config.takeoff_offset_right_m;
   shape.takeoff_pitch_rad = foot == Foot::kLeft ? config.takeoff_pitch_left_rad : config.takeoff_pitch_right_rad;
   shape.landing_pitch_rad = config.landing_pitch_rad;
@@ -95,11 +95,10 @@ SwingFootTrajectory::SwingFootTrajectory(const Eigen::Isometry3d& takeoff_W,
   }
   requireRatio("takeoff_height_ratio", config.takeoff_height_ratio);
   requireRatio("landing_height_ratio", config.landing_height_ratio);
-  if (!(std::isfinite(shape.pivot_half_length_m) && shape.pivot_half_length_m >= 0.0)) {
-    throw std::invalid_argument("SwingFootTrajectory: pivot_half_length_m = " +
-                                std::to_string(shape.pivot_half_length_m));
+  if (!(std::isfinite(shape.edge_half_length_m) && shape.edge_half_length_m >= 0.0)) {
+    throw std::invalid_argument("SwingFootTrajectory: edge_half_length_m = " +
+                                std::to_string(shape.edge_half_length_m));
   }
-  pivot_half_length_m_ = shape.pivot_half_length_m;
   const Eigen::Vector3d p0 = takeoff_W.translation();
   const Eigen::Vector3d p1 = landing_W.translation();
   if (!(std::isfinite(swing_height_m) && swing_height_m > std::abs(p1.z() - p0.z()))) {
@@ -149,6 +148,26 @@ SwingFootTrajectory::SwingFootTrajectory(const Eigen::Isometry3d& takeoff_W,
   for (int k = 0; k < 4; ++k) {
     pitch_[k] = hermiteQuintic<Quintic>(knots_s_[k], knots_s_[k + 1] - knots_s_[k], Derivatives{pitch[k], 0.0, 0.0},
                                         Derivatives{pitch[k + 1], 0.0, 0.0});
+  }
+
+  if (shape.edge_half_length_m > 0.0) {
+    // The least pivot distance that keeps the lowered edge off its contact's height, sampled.
+    const double e = shape.edge_half_length_m;
+    const int samples = static_cast<int>(std::ceil(duration_s / 1e-3));
+    for (int i = 1; i < samples; ++i) {
+      const double t = duration_s * i / samples;
+      int piece = 0;
+      while (piece < 3 && t >= knots_s_[piece + 1]) ++piece;
+      const double theta = evalQuintic(pitch_[piece], t).p;
+      const double z = !half_swing_height_ ? evalQuintic(height_[piece], t).p
+                                           : evalQuintic(half_height_[t < 0.5 * duration_s ? 0 : 1], t).p;
+      const double sn = std::abs(std::sin(theta));
+      if (sn < 1e-12) continue;
+      if (t < knots_s_[2]) takeoff_pivot_m_ = std::max(takeoff_pivot_m_, e - (z - p0.z()) / sn);
+      else landing_pivot_m_ = std::max(landing_pivot_m_, e - (z - p1.z()) / sn);
+    }
+    takeoff_pivot_m_ = std::min(takeoff_pivot_m_, e);
+    landing_pivot_m_ = std::min(landing_pivot_m_, e);
   }
 
   start_W_ = p0;
@@ -201,10 +220,10 @@ SwingFootState SwingFootTrajectory::evaluate(double t_s) const {
   state.angular_velocity_W = omega_A + theta.v * y_W;
   const Eigen::Vector3d alpha_A = (s.a * rotation_angle_rad_) * rotation_axis_W_;
   state.angular_acceleration_W = alpha_A + omega_A.cross(theta.v * y_W) + theta.a * y_W;
-  if (pivot_half_length_m_ > 0.0 && theta.p != 0.0) {
+  const double l = (t < knots_s_[2] ? takeoff_pivot_m_ : landing_pivot_m_) * (theta.p > 0.0 ? 1.0 : -1.0);
+  if (l != 0.0) {
     // Pivot at the edge the pitch lowers: u = r - Ry(θ) r in the frame A, r = (l sign θ, 0, 0),
     // i.e. u = l (sign θ (1 - cos θ), 0, |sin θ|), and its time derivatives through θ.
-    const double l = theta.p > 0.0 ? pivot_half_length_m_ : -pivot_half_length_m_;
     const double c = std::cos(theta.p), sn = std::sin(theta.p);
     const Eigen::Vector3d u(l * (1.0 - c), 0.0, l * sn);
     const Eigen::Vector3d du_dtheta(l * sn, 0.0, l * c);

@@ -35,10 +35,12 @@ struct SwingFootConfig {
   // support and one down to the landing height over the second half, the ratios unused (the
   // paper's code, lipm_walking_controller SwingFoot: z independent of the takeoff phase).
   std::string swing_height_profile = "half_swing";
-  // Point the sole pitches about: "sole_centre" (the paper's code), or "sole_edge": the toe for a
-  // toe-down pitch, the heel for toe-up, so that edge stays where the lift puts it instead of
-  // sinking by half a sole length times sin(pitch) (derived in one foot per tread, whose slow lift
-  // to a high apex would otherwise press the toe into the floor: runner/experiment/SceneDerivation).
+  // Point the sole pitches about: "sole_centre" (the paper's code), or "clear_edge": the point on
+  // the sole's x axis nearest the centre that keeps the edge the pitch lowers (the toe for a
+  // toe-down pitch, the heel for toe-up) at or above the height that edge leaves (toe) or lands on
+  // (heel); about the centre it sinks half a sole length times sin(pitch) (derived in one foot per
+  // tread, whose slow lift to a high apex would otherwise press the toe into the floor:
+  // runner/experiment/SceneDerivation).
   std::string takeoff_pitch_pivot = "sole_centre";
 };
 
@@ -66,22 +68,23 @@ void visitFields(SwingFootConfig& c, V&& v) {
     FieldInfo{"", oneOf("knots|half_swing"),
               "'knots': height through the takeoff/apex/landing knots and ratios; 'half_swing': rest-to-rest up to the apex at half the single support, then down (paper's code)"});
   v("takeoff_pitch_pivot", c.takeoff_pitch_pivot,
-    FieldInfo{"", oneOf("sole_centre|sole_edge"),
-              "point the swing sole pitches about: 'sole_centre' (paper's code) or 'sole_edge' (toe when toe-down, heel when toe-up; it does not sink)"});
+    FieldInfo{"", oneOf("sole_centre|clear_edge"),
+              "point the swing sole pitches about: 'sole_centre' (paper's code) or 'clear_edge' (nearest the centre that keeps the toe, or the heel when toe-up, from sinking below its contact's height)"});
 }
 
 // Shape of one swing, read from the config for the swinging foot: takeoff offset along the
 // takeoff sole's x axis [m], toe-down takeoff pitch and toe-up landing pitch [rad], both about
-// the sole frame's y axis, through the point pivot_half_length_m ahead of the sole centre (the toe,
-// when pitched toe-down) or behind it (the heel, toe-up); 0 pitches about the centre.
+// the sole frame's y axis: about the sole centre when edge_half_length_m is 0, else about the point
+// at most edge_half_length_m ahead of the centre (toe-down) or behind it (toe-up) nearest the centre
+// that keeps that edge at or above its contact's height (takeoff_pitch_pivot = clear_edge).
 struct SwingFootShape {
   double takeoff_offset_m = 0.0;
   double takeoff_pitch_rad = 0.0;
   double landing_pitch_rad = 0.0;
-  double pivot_half_length_m = 0.0;
+  double edge_half_length_m = 0.0;
 };
-// sole_half_length_m: half length of the swinging sole [m], the pivot's distance from its centre
-// with takeoff_pitch_pivot = sole_edge.
+// sole_half_length_m: half length of the swinging sole [m], the farthest pivot with
+// takeoff_pitch_pivot = clear_edge.
 SwingFootShape swingFootShape(const SwingFootConfig& config, Foot foot, double sole_half_length_m);
 
 // Reference of the sole frame (origin at the sole centre on its bottom surface) in W.
@@ -107,6 +110,9 @@ struct SwingFootState {
 // [t0, t1] -> 0 on [t1, t2] -> landing pitch on [t2, t3] -> 0 on [t3, t4], rest to rest on each.
 // With a pivot at distance l from the centre the origin moves further by A (r - Ry(θ) r),
 // r = (l sign θ, 0, 0): l (1 - cos θ) along the sole's x axis towards the pivot and l |sin θ| up.
+// clear_edge: with e = edge_half_length_m, l = max(0, max_t (e - (z(t) - z_c) / |sin θ(t)|)) capped
+// at e, z(t) the height law, separately before the apex t2 (z_c = z0) and after it (z_c = z1), the
+// maximum taken on a 1 ms grid.
 class SwingFootTrajectory {
  public:
   // Holds the identity pose at rest (duration 0), so owners can default-construct then assign.
@@ -149,7 +155,8 @@ class SwingFootTrajectory {
   Eigen::Vector3d rotation_axis_W_ = Eigen::Vector3d::UnitZ();  // unit, W
   double rotation_angle_rad_ = 0.0;
   double apex_z_W_m_ = 0.0;
-  double pivot_half_length_m_ = 0.0;  // SwingFootShape::pivot_half_length_m
+  double takeoff_pivot_m_ = 0.0;  // l before the apex t2 [m]
+  double landing_pivot_m_ = 0.0;  // l from t2 [m]
 };
 
 }  // namespace stairlab

@@ -132,17 +132,20 @@ std::vector<std::string> deriveFromScene(ExperimentConfig& c, const KeySources& 
   // centre lowers its toe into the floor it leaves (the reference's toe: 17.7 mm at 0.10 m rises,
   // 11.0 at 0.14, 5.9 at 0.185; 0.6 mm in the paper's plan): the sole is held on its toe, the
   // robot rolls onto the swing foot (over 400 N on it, none on the stance foot at 0.10 m) and fell
-  // at the first takeoff on 0.10 and 0.14 m rises (Bullet, realistic plant, noise seed 0). About
-  // the toe the toe stays at the lift's height: measured (same, noise seeds 0-9, 2 and 5 treads of
-  // 0.10, 0.14 and 0.185 m rises) every run climbs every step.
+  // at the first takeoff on 0.10 and 0.14 m rises (Bullet, realistic plant, 1 kHz, noise seeds
+  // 0-9: all 40 runs on 2 and 5 treads). clear_edge pitches about the point nearest the centre that
+  // keeps the toe off the floor: every one of those 60 runs (0.10, 0.14, 0.185 m) climbs every step.
+  // Pitching about the toe itself also climbed all 60, but the later single supports at 0.185 m
+  // leaned the base more (up to 0.48 rad, the fall detector's limit 0.5; clear_edge 0.44, the
+  // centre 0.33).
   SwingFootConfig& swing = c.gait.swing;
   if (plan.stair_mode == StairMode::kOneFootPerTread && c.scene.num_steps >= 2 &&
-      swing.takeoff_pitch_pivot != "sole_edge" &&
+      swing.takeoff_pitch_pivot != "clear_edge" &&
       derives(sources, "gait.takeoff_pitch_pivot", {"gait.stair_mode"})) {
-    lines.push_back("gait.takeoff_pitch_pivot = sole_edge (derived from gait.stair_mode = one_foot_per_tread: the "
+    lines.push_back("gait.takeoff_pitch_pivot = clear_edge (derived from gait.stair_mode = one_foot_per_tread: the "
                     "slow lift to a two-rise apex would lower the toe of the takeoff pitch into the floor; was " +
                     swing.takeoff_pitch_pivot + "; set gait.takeoff_pitch_pivot to choose)");
-    swing.takeoff_pitch_pivot = "sole_edge";
+    swing.takeoff_pitch_pivot = "clear_edge";
   }
   return lines;
 }

@@ -161,7 +161,7 @@ TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircase) {
 TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircaseOfLowRises) {
   const ExperimentConfig c = loadExperiment(experiment("paper-airbus-staircase.yaml"),
                                             {"scene.num_steps=2", "scene.step_height_m=0.10", "gait.stair_mode=one_foot_per_tread"});
-  EXPECT_EQ(c.gait.swing.takeoff_pitch_pivot, "sole_edge");
+  EXPECT_EQ(c.gait.swing.takeoff_pitch_pivot, "clear_edge");
   const ClosedLoopMetrics m = runClosedLoop(closedLoopSetup(c));
   EXPECT_EQ(m.steps_planned, 3);
   expectClimbed(m);

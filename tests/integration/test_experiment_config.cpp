@@ -113,7 +113,7 @@ TEST(ExperimentConfig, SwingApexFollowsARiseSetMoreSpecifically) {
   const ExperimentConfig one = loadExperiment(kAirbus, {"gait.stair_mode=one_foot_per_tread"});
   EXPECT_EQ(one.gait.plan.swing_height_m, 2 * 0.185 + kSwingClearance_m);
   EXPECT_EQ(one.gait.plan.single_support_s, 2.0) << "the timing measured to climb two rises per swing";
-  EXPECT_EQ(one.gait.swing.takeoff_pitch_pivot, "sole_edge") << "the toe off the floor during the slow lift";
+  EXPECT_EQ(one.gait.swing.takeoff_pitch_pivot, "clear_edge") << "the toe off the floor during the slow lift";
   EXPECT_EQ(one.derived.size(), 3u);
   EXPECT_EQ(loadExperiment(kAirbus, {"gait.stair_mode=one_foot_per_tread", "gait.takeoff_pitch_pivot=sole_centre"})
                 .gait.swing.takeoff_pitch_pivot,

@@ -22,7 +22,7 @@ constexpr double kExactTol = 1e-12;
 // Single-support duration of the paper (Sec. IV-B).
 constexpr double kSingleSupport = 1.4;
 // Swing shapes: flat straight lift, a takeoff offset and pitch with a landing pitch, and the same
-// pitched about the sole's edges (toe, then heel) of HRP-4's 0.112 m half sole.
+// pitched about the points that keep HRP-4's toe, then heel, off their contacts (clear_edge).
 const SwingFootShape kShapes[] = {SwingFootShape{}, SwingFootShape{-0.03, 0.6, -0.1},
                                   SwingFootShape{-0.03, 0.6, -0.1, 0.112}};
 
@@ -407,9 +407,9 @@ TEST(SwingFootTrajectory, HalfSwingTouchesDownAtRest) {
   const double T2 = 0.5 * kSingleSupport;
   for (const SwingFootShape& shape : kShapes)
   for (const Case& c : randomCases(50)) {
-    // About an edge the origin rises l |sin θ| over the height law; that edge follows the law
-    // (SoleEdgePivotKeepsTheToeAtTheLiftHeight).
-    if (shape.pivot_half_length_m > 0.0) continue;
+    // About a pivot off the centre the origin rises l |sin θ| over the height law
+    // (ClearEdgePivotKeepsTheToeOffTheFloor).
+    if (shape.edge_half_length_m > 0.0) continue;
     const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m, config, shape);
     const double z1 = c.landing.translation().z();
     const double descent = std::abs(trajectory.apexHeight_W_m() - z1);
@@ -454,34 +454,43 @@ TEST(SwingFootTrajectory, TakeoffOffsetAndPitch) {
 }
 
 // Pitched about the sole centre, one foot per tread's slow lift (2.0 s single support, apex two
-// 0.10 m rises + 0.055 m) lowers the toe of the 0.6 rad takeoff pitch below the floor it leaves;
-// pitched about the sole's edge the toe stays at the lift's height (the centre's height without
-// pitch) and the heel at the landing pitch likewise, and the poses match the centre-pitched ones
-// rotated about that edge.
-TEST(SwingFootTrajectory, SoleEdgePivotKeepsTheToeAtTheLiftHeight) {
+// 0.10 m rises + 0.055 m) lowers the toe of the 0.6 rad takeoff pitch 17.7 mm below the floor it
+// leaves. With clear_edge the toe stays at or above the floor and touches it (the least pivot
+// distance that does), the heel of the landing pitch likewise over the landing height; the
+// orientation is the centre-pitched one, and about the paper's 0.185 m rises and timing the pivot
+// is nearer the centre.
+TEST(SwingFootTrajectory, ClearEdgePivotKeepsTheToeOffTheFloor) {
   constexpr double kHalfSole = 0.112, kSingleSupportOneFoot = 2.0;
-  SwingFootShape centre{-0.03, 0.6, -0.1}, edge = centre, flat{-0.03, 0.0, 0.0};
-  edge.pivot_half_length_m = kHalfSole;
+  SwingFootShape centre{-0.03, 0.6, -0.1}, edge = centre;
+  edge.edge_half_length_m = kHalfSole;
   const Eigen::Isometry3d takeoff = pose(0.1, -0.1, 0.0, 0.2), landing = pose(0.7, -0.1, 0.2, 0.25);
   const SwingFootTrajectory by_centre(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, centre);
   const SwingFootTrajectory by_edge(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, edge);
-  const SwingFootTrajectory unpitched(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, flat);
   const auto& knots = by_centre.knotTimes_s();
-  double lowest_centre_toe = 1.0;
-  for (double t = 0.0; t <= kSingleSupportOneFoot; t += 0.01) {
-    SCOPED_TRACE("t = " + std::to_string(t));
-    const double sign = t <= knots[2] ? 1.0 : -1.0;  // toe-down, then toe-up
-    const Eigen::Vector3d edge_S(sign * kHalfSole, 0.0, 0.0);
+  double centre_toe = 1.0, edge_toe = 1.0, edge_heel = 1.0, centre_heel = 1.0;
+  for (double t = 0.0; t <= kSingleSupportOneFoot; t += 1e-4) {
     const Eigen::Isometry3d c = by_centre.evaluate(t).pose_W, e = by_edge.evaluate(t).pose_W;
-    const double lift_z = unpitched.evaluate(t).pose_W.translation().z();
-    EXPECT_TRUE(e.linear().isApprox(c.linear(), kExactTol));
-    EXPECT_NEAR((e * edge_S).z(), lift_z, 1e-12);
-    EXPECT_GE(lift_z, -kExactTol);
-    // About the edge, that point is where the unpitched sole holds it.
-    EXPECT_LT((e * edge_S - unpitched.evaluate(t).pose_W * edge_S).norm(), 1e-12);
-    if (t <= knots[2]) lowest_centre_toe = std::min(lowest_centre_toe, (c * edge_S).z());
+    EXPECT_TRUE(e.linear().isApprox(c.linear(), kExactTol)) << t;
+    const Eigen::Vector3d toe(kHalfSole, 0.0, 0.0), heel(-kHalfSole, 0.0, 0.0);
+    if (t < knots[2]) {
+      centre_toe = std::min(centre_toe, (c * toe).z());
+      edge_toe = std::min(edge_toe, (e * toe).z());
+    } else {
+      centre_heel = std::min(centre_heel, (c * heel).z() - 0.2);
+      edge_heel = std::min(edge_heel, (e * heel).z() - 0.2);
+    }
   }
-  EXPECT_LT(lowest_centre_toe, -0.015);  // 17.7 mm into the floor about the centre
+  EXPECT_LT(centre_toe, -0.0175);
+  EXPECT_GE(edge_toe, -1e-5);  // the 1 ms grid of the pivot's maximum
+  EXPECT_LT(edge_toe, 1e-4);   // the least pivot: the toe touches
+  EXPECT_LT(centre_heel, -1e-3);
+  EXPECT_GE(edge_heel, -1e-5);
+  // Further from the centre than needed the toe would rise above the floor: the pivot's offset at
+  // the end of takeoff is below the full half sole's l sin θ (here 0.080 of 0.112 m).
+  const double lift_offset = (by_edge.evaluate(knots[1]).pose_W.translation() -
+                              by_centre.evaluate(knots[1]).pose_W.translation()).z();
+  EXPECT_GT(lift_offset, 0.07 * std::sin(0.6));
+  EXPECT_LT(lift_offset, 0.09 * std::sin(0.6));
 }
 
 TEST(SwingFootTrajectory, AirbusSwingsClearTheNosings) {
