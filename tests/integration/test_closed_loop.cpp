@@ -157,7 +157,8 @@ TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircase) {
 
 // Issue 22 §2: on 0.10 m rises the derived apex (0.255 m) is reached over 1.0 s, and the sole
 // pitched toe-down about its centre lowered its toe into the floor during the takeoff: the robot
-// rolled onto the swing toe and fell before the first step. The derived pivot (the toe) climbs.
+// rolled onto the swing toe and fell before the first step. The derived pivot (clear_edge, the
+// point nearest the centre that keeps the toe off the floor) climbs.
 TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircaseOfLowRises) {
   const ExperimentConfig c = loadExperiment(experiment("paper-airbus-staircase.yaml"),
                                             {"scene.num_steps=2", "scene.step_height_m=0.10", "gait.stair_mode=one_foot_per_tread"});
