@@ -21,8 +21,10 @@ namespace {
 constexpr double kExactTol = 1e-12;
 // Single-support duration of the paper (Sec. IV-B).
 constexpr double kSingleSupport = 1.4;
-// Swing shapes: flat straight lift, and a takeoff offset and pitch with a landing pitch.
-const SwingFootShape kShapes[] = {SwingFootShape{}, SwingFootShape{-0.03, 0.6, -0.1}};
+// Swing shapes: flat straight lift, a takeoff offset and pitch with a landing pitch, and the same
+// pitched about the points that keep HRP-4's toe, then heel, off their contacts (clear_edge).
+const SwingFootShape kShapes[] = {SwingFootShape{}, SwingFootShape{-0.03, 0.6, -0.1},
+                                  SwingFootShape{-0.03, 0.6, -0.1, 0.112}};
 
 std::string thrownMessage(const std::function<void()>& f) {
   try {
@@ -93,8 +95,9 @@ TEST(SwingFootTrajectory, DefaultsAreTheControllerNumbers) {
   std::set<std::string> keys;
   SwingFootConfig mutable_config;
   visitFields(mutable_config, [&](const char* key, auto&, const FieldInfo&) { keys.insert(key); });
-  EXPECT_EQ(keys.size(), 10u);
+  EXPECT_EQ(keys.size(), 11u);
   EXPECT_EQ(config.swing_height_profile, "half_swing");  // the paper's code's rest-to-rest law
+  EXPECT_EQ(config.takeoff_pitch_pivot, "sole_centre");  // the paper's code pitches about the centre
   // controller-facts: takeoff offset −3 cm right, −2 cm left, takeoff pitch 0.6 rad right.
   EXPECT_EQ(config.takeoff_offset_right_m, -0.03);
   EXPECT_EQ(config.takeoff_offset_left_m, -0.02);
@@ -324,7 +327,7 @@ TEST(SwingFootTrajectory, ShapedAirbusSwingsClearTheNosings) {
       SCOPED_TRACE("step " + std::to_string(i));
       const Contact& from = plan.contacts[i - 1];
       const Contact& to = plan.contacts[i + 1];
-      const SwingFootShape shape = swingFootShape(config, to.foot);
+      const SwingFootShape shape = swingFootShape(config, to.foot, to.half_length_m);
       EXPECT_NE(shape.takeoff_pitch_rad, 0.0);
       const SwingFootTrajectory trajectory(from.pose_W, to.pose_W, gait.single_support_s, gait.swing_height_m,
                                            config, shape);
@@ -404,6 +407,9 @@ TEST(SwingFootTrajectory, HalfSwingTouchesDownAtRest) {
   const double T2 = 0.5 * kSingleSupport;
   for (const SwingFootShape& shape : kShapes)
   for (const Case& c : randomCases(50)) {
+    // About a pivot off the centre the origin rises l |sin θ| over the height law
+    // (ClearEdgePivotKeepsTheToeOffTheFloor).
+    if (shape.edge_half_length_m > 0.0) continue;
     const SwingFootTrajectory trajectory(c.takeoff, c.landing, kSingleSupport, c.swing_height_m, config, shape);
     const double z1 = c.landing.translation().z();
     const double descent = std::abs(trajectory.apexHeight_W_m() - z1);
@@ -445,6 +451,46 @@ TEST(SwingFootTrajectory, TakeoffOffsetAndPitch) {
   EXPECT_TRUE(landing_start.pose_W.linear().isApprox(
       landing.linear() * Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY()).toRotationMatrix(), kExactTol));
   EXPECT_TRUE(trajectory.evaluate(kSingleSupport).pose_W.isApprox(landing, kExactTol));
+}
+
+// Pitched about the sole centre, one foot per tread's slow lift (2.0 s single support, apex two
+// 0.10 m rises + 0.055 m) lowers the toe of the 0.6 rad takeoff pitch 17.7 mm below the floor it
+// leaves. With clear_edge the toe stays at or above the floor and touches it (the least pivot
+// distance that does), the heel of the landing pitch likewise over the landing height; the
+// orientation is the centre-pitched one, and about the paper's 0.185 m rises and timing the pivot
+// is nearer the centre.
+TEST(SwingFootTrajectory, ClearEdgePivotKeepsTheToeOffTheFloor) {
+  constexpr double kHalfSole = 0.112, kSingleSupportOneFoot = 2.0;
+  SwingFootShape centre{-0.03, 0.6, -0.1}, edge = centre;
+  edge.edge_half_length_m = kHalfSole;
+  const Eigen::Isometry3d takeoff = pose(0.1, -0.1, 0.0, 0.2), landing = pose(0.7, -0.1, 0.2, 0.25);
+  const SwingFootTrajectory by_centre(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, centre);
+  const SwingFootTrajectory by_edge(takeoff, landing, kSingleSupportOneFoot, 0.255, {}, edge);
+  const auto& knots = by_centre.knotTimes_s();
+  double centre_toe = 1.0, edge_toe = 1.0, edge_heel = 1.0, centre_heel = 1.0;
+  for (double t = 0.0; t <= kSingleSupportOneFoot; t += 1e-4) {
+    const Eigen::Isometry3d c = by_centre.evaluate(t).pose_W, e = by_edge.evaluate(t).pose_W;
+    EXPECT_TRUE(e.linear().isApprox(c.linear(), kExactTol)) << t;
+    const Eigen::Vector3d toe(kHalfSole, 0.0, 0.0), heel(-kHalfSole, 0.0, 0.0);
+    if (t < knots[2]) {
+      centre_toe = std::min(centre_toe, (c * toe).z());
+      edge_toe = std::min(edge_toe, (e * toe).z());
+    } else {
+      centre_heel = std::min(centre_heel, (c * heel).z() - 0.2);
+      edge_heel = std::min(edge_heel, (e * heel).z() - 0.2);
+    }
+  }
+  EXPECT_LT(centre_toe, -0.0175);
+  EXPECT_GE(edge_toe, -1e-5);  // the 1 ms grid of the pivot's maximum
+  EXPECT_LT(edge_toe, 1e-4);   // the least pivot: the toe touches
+  EXPECT_LT(centre_heel, -1e-3);
+  EXPECT_GE(edge_heel, -1e-5);
+  // Further from the centre than needed the toe would rise above the floor: the pivot's offset at
+  // the end of takeoff is below the full half sole's l sin θ (here 0.080 of 0.112 m).
+  const double lift_offset = (by_edge.evaluate(knots[1]).pose_W.translation() -
+                              by_centre.evaluate(knots[1]).pose_W.translation()).z();
+  EXPECT_GT(lift_offset, 0.07 * std::sin(0.6));
+  EXPECT_LT(lift_offset, 0.09 * std::sin(0.6));
 }
 
 TEST(SwingFootTrajectory, AirbusSwingsClearTheNosings) {
