@@ -38,6 +38,8 @@ struct ClosedLoopMetrics {
   double foot_slip_max_m = 0.0;
   double base_tilt_max_rad = 0.0;
   double max_knee_torque_nm = 0.0;
+  double max_knee_velocity_rad_s = 0.0;
+  double knee_velocity_limit_rad_s = 0.0;
   double peak_mech_power_w = 0.0;
   double min_shank_clearance_m = 0.0;
   double min_shank_clearance_time_s = 0.0;
@@ -126,6 +128,10 @@ void visitFields(M& m, auto&& v) {
               "largest tilt of the root link from vertical (truth, roll and pitch together): the lean; the fall detector "
               "stops a run at 0.5"});
   v("max_knee_torque_nm", m.max_knee_torque_nm, FieldInfo{"N·m", nonNegative(), "largest absolute knee motor torque"});
+  v("max_knee_velocity_rad_s", m.max_knee_velocity_rad_s,
+    FieldInfo{"rad/s", nonNegative(), "largest absolute knee joint velocity (L_KNEE_P, R_KNEE_P; the engine's, no noise) over the run"});
+  v("knee_velocity_limit_rad_s", m.knee_velocity_limit_rad_s,
+    FieldInfo{"rad/s", nonNegative(), "the smaller of the two knees' URDF velocity limits, for max_knee_velocity_rad_s (0 when the URDF gives none)"});
   v("peak_mech_power_w", m.peak_mech_power_w, FieldInfo{"W", nonNegative(), "max over time of Σ_j max(τ_j q̇_j, 0)"});
   v("min_shank_clearance_m", m.min_shank_clearance_m,
     FieldInfo{"m", interval(-1.0, 100.0),

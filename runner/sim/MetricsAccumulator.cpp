@@ -30,6 +30,7 @@ MetricsAccumulator::MetricsAccumulator(const RobotModel& model, const FootstepPl
   sim_rsole_ = sim.requireFrame("r_sole");
   knees_[0] = model.jointIndex("L_KNEE_P");
   knees_[1] = model.jointIndex("R_KNEE_P");
+  m_.knee_velocity_limit_rad_s = std::min(model.joints[knees_[0]].velocity_limit_rad_s, model.joints[knees_[1]].velocity_limit_rad_s);
   m_.steps_planned = plan.numSteps();
   m_.plan_duration_s = plan.duration_s();
   m_.min_shank_clearance_m = m_.min_swing_shank_clearance_m = std::numeric_limits<double>::infinity();
@@ -72,7 +73,10 @@ void MetricsAccumulator::addCycle(double cycle_ms, const ControllerDiagnostics& 
     power += std::max(0.0, truth.joint_torques_nm[j] * s.joint_velocities_rad_s[j]);
   m_.peak_mech_power_w = std::max(m_.peak_mech_power_w, power);
   m_.base_tilt_max_rad = std::max(m_.base_tilt_max_rad, tiltFromVertical(truth.base_orientation_W));
-  for (int j : knees_) m_.max_knee_torque_nm = std::max(m_.max_knee_torque_nm, std::abs(truth.joint_torques_nm[j]));
+  for (int j : knees_) {
+    m_.max_knee_torque_nm = std::max(m_.max_knee_torque_nm, std::abs(truth.joint_torques_nm[j]));
+    m_.max_knee_velocity_rad_s = std::max(m_.max_knee_velocity_rad_s, std::abs(s.joint_velocities_rad_s[j]));
+  }
 
   const GaitPhase phase = phaseAt(plan_, std::min(t, plan_.duration_s() - 1e-9));
   if (phase.kind == PhaseKind::kSingleSupport) walking_ = true;
