@@ -101,7 +101,7 @@ TEST(OutputFields, JsonKeysAreTheFieldLists) {
                                       "climb_time_s", "touchdown_force_peak_n", "feet_on_final_contacts",
                                       "landing_error_max_m", "landing_drift_max_m", "plan_duration_s", "push_time_s", "push_impulse_applied_ns", "dcm_error_rms_m", "dcm_error_max_m", "zmp_error_rms_m",
                                       "zmp_error_max_m", "zmp_offset_rms_m", "dcm_error_rms_walking_m",
-                                      "zmp_error_rms_walking_m", "dcm_error_hf_rms_m", "dcm_error_peak_hz", "com_error_rms_m", "foot_slip_max_m", "base_tilt_max_rad", "max_knee_torque_nm", "peak_mech_power_w",
+                                      "zmp_error_rms_walking_m", "dcm_error_hf_rms_m", "dcm_error_peak_hz", "com_error_rms_m", "foot_slip_max_m", "base_tilt_max_rad", "max_knee_torque_nm", "max_knee_velocity_rad_s", "knee_velocity_limit_rad_s", "peak_mech_power_w",
                                       "min_shank_clearance_m", "min_shank_clearance_time_s", "min_shank_clearance_tread",
                                       "min_swing_shank_clearance_m", "qp_failures", "mpc_failures", "ik_failures", "ctrl_cycle_median_ms",
                                       "ctrl_cycle_p99_ms", "physics_step_median_ms", "realtime_factor", "wall_time_s",
