@@ -157,15 +157,17 @@ TEST(ClosedLoop, OneFootPerTreadClimbsATwoTreadStaircase) {
 
 // 0.24 m rises: with the paper's plan (the derived high-rise keys put back) the stance shank
 // touches riser 2's nosing as the weight comes onto tread 1; with the derived plan no body touches
-// the stairs on the default noise seed. Not every step lands within 3 cm there (seeds 0-9 and
-// the falls on some of them: the report of branch i22-stairs), so only the contact is asserted.
+// the stairs on the default noise seed, and every step lands within 3 cm (with the torso lean on
+// noise seeds 0-9 too: the report of branch stance).
 TEST(ClosedLoop, HighRisePlanKeepsTheShankOffTheNosingAt24cm) {
   const ClosedLoopMetrics derived = run("paper-airbus-staircase.yaml", {"scene.step_height_m=0.24"});
   EXPECT_EQ(derived.fell, 0) << derived.fall_reason << " at " << derived.fall_time_s << " s";
-  EXPECT_GE(derived.steps_completed, 8);
+  EXPECT_EQ(derived.steps_completed, derived.steps_planned);
+  EXPECT_LT(derived.landing_error_max_m, 0.03);
   const ClosedLoopMetrics paper = run("paper-airbus-staircase.yaml",
                                       {"scene.step_height_m=0.24", "gait.com_lift_before_s=0.3", "gait.com_lift_after_s=0.6",
-                                       "gait.com_height_m=0.78", "gait.tread_setback_m=0"});
+                                       "gait.com_height_m=0.78", "gait.tread_setback_m=0", "gait.trailing_tread_setback_m=0",
+                                       "stabilizer.walking.chest_pitch_rad=0.2"});
   EXPECT_EQ(paper.fell, 1);
   EXPECT_EQ(paper.fall_reason.rfind("body_contact:R_KNEE_P_LINK", 0), 0u) << paper.fall_reason;
   EXPECT_LT(paper.fall_time_s, 2.5);
@@ -174,8 +176,9 @@ TEST(ClosedLoop, HighRisePlanKeepsTheShankOffTheNosingAt24cm) {
 // Issue 22 §1, cheap: three 0.24 m rises (the third tread the landing) at the paper's timing with
 // the derived plan, one override more than the paper's experiment. Every step, no body contact,
 // and the shanks' collision shapes stay off the stairs (min_shank_clearance_m, from the URDF
-// geometry and the stair blocks: 1.1 cm on the default noise seed, at the weight transfer onto
-// tread 2 with riser 3's nosing ahead; the swinging shank passes further away).
+// geometry and the stair blocks: 2.6 cm on the default noise seed with the torso lean, 1.1 cm with
+// the plan before it (chest 0.2 rad, CoM 0.80 m), at the weight transfer onto tread 2 with riser
+// 3's nosing ahead; the swinging shank passes further away).
 TEST(ClosedLoop, ThreeRisesOf24cmWithoutBodyContact) {
   const ClosedLoopMetrics m = run("paper-airbus-staircase.yaml", {"scene.step_height_m=0.24", "scene.num_steps=3"});
   EXPECT_EQ(m.fell, 0) << m.fall_reason << " at " << m.fall_time_s << " s";
@@ -185,6 +188,11 @@ TEST(ClosedLoop, ThreeRisesOf24cmWithoutBodyContact) {
   EXPECT_GT(m.min_shank_clearance_m, 0.0) << "at " << m.min_shank_clearance_time_s << " s";
   EXPECT_EQ(m.min_shank_clearance_tread, 3);
   EXPECT_GT(m.min_swing_shank_clearance_m, m.min_shank_clearance_m) << "the stance shank comes closest";
+  // The knees against HRP-4's URDF velocity limit (knee_velocity_limit_rad_s): the IK commands at
+  // most 0.95 of it, the servos overshoot a little.
+  EXPECT_EQ(m.knee_velocity_limit_rad_s, 2.61799387799);
+  EXPECT_GT(m.max_knee_velocity_rad_s, 0.5 * m.knee_velocity_limit_rad_s);
+  EXPECT_LT(m.max_knee_velocity_rad_s, 1.1 * m.knee_velocity_limit_rad_s);
 }
 
 // The flat walk with the paper's laws: every step on the ideal plant; on the realistic plant

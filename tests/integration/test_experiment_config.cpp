@@ -98,13 +98,19 @@ TEST(ExperimentConfig, SwingApexFollowsARiseSetMoreSpecifically) {
 
   const ExperimentConfig high = loadExperiment(kAirbus, {"scene.step_height_m=0.24"});
   EXPECT_EQ(high.gait.plan.swing_height_m, 0.24 + kSwingClearance_m);
-  // Above 0.21 m the high-rise plan: earlier, higher CoM lift and footsteps set back.
+  // Above the paper's rise the high-rise plan: earlier CoM lift, footsteps set back, the torso leaning further.
   EXPECT_EQ(high.gait.com_lift.com_lift_before_s, 1.0);
   EXPECT_EQ(high.gait.com_lift.com_lift_after_s, 0.8);
-  EXPECT_EQ(high.gait.plan.com_height_m, 0.80);
+  EXPECT_EQ(high.gait.plan.com_height_m, 0.78) << "the paper's CoM height, with the lean";
   EXPECT_EQ(high.gait.plan.tread_setback_m, 0.05);
   EXPECT_EQ(high.gait.plan.trailing_tread_setback_m, 0.05);
-  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "gait.com_height_m=0.78"}).gait.plan.com_height_m, 0.78);
+  EXPECT_EQ(high.stabilizer.walking.chest_pitch_rad, 0.3) << "the torso leans further forward";
+  EXPECT_EQ(paper.stabilizer.walking.chest_pitch_rad, 0.2) << "the paper's lean at the paper's rise";
+  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "stabilizer.walking.chest_pitch_rad=0.25"})
+                .stabilizer.walking.chest_pitch_rad,
+            0.25)
+      << "a lean given as specifically as the rise stays";
+  EXPECT_EQ(loadExperiment(kAirbus, {"scene.step_height_m=0.24", "gait.com_height_m=0.8"}).gait.plan.com_height_m, 0.8);
   ASSERT_EQ(high.derived.size(), 6u);
   EXPECT_EQ(high.derived[0].rfind("gait.swing_height_m = 0.295 m (derived from scene.step_height_m = 0.24", 0), 0u)
       << high.derived[0];

@@ -351,7 +351,7 @@ TEST_F(SweepCommandTest, SceneDerivationIsPrintedOnce) {
   std::istringstream in(err);
   for (std::string line; std::getline(in, line);)
     if (line.find("(derived from scene.step_height_m = 0.2") != std::string::npos) ++lines[line];
-  EXPECT_EQ(lines.size(), 6u) << err;  // swing apex, CoM lift before and after, CoM height, both setbacks
+  EXPECT_EQ(lines.size(), 6u) << err;  // swing apex, CoM lift before and after, both setbacks, chest lean
   for (const auto& [line, count] : lines) EXPECT_EQ(count, 1) << line;
 }
 

@@ -373,7 +373,7 @@ std::map<std::string, int> derivationLines(const std::string& text) {
   return lines;
 }
 
-// What the gait derives from each scene is printed once per distinct line (5 lines a rise above
+// What the gait derives from each scene is printed once per distinct line (6 lines a rise above
 // the paper's), not again for every evaluation, nor for the best point and the file's values
 // read back at the end: here before, 7 times each (3 evaluations + 2 + 2).
 TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
@@ -394,7 +394,7 @@ TEST_F(TuneTest, SceneDerivationIsPrintedOncePerDistinctScene) {
     high += line.find("scene.step_height_m = 0.2 ") != std::string::npos ||
             line.find("scene.step_height_m = 0.2:") != std::string::npos;
   }
-  // Per rise: swing apex, CoM lift before and after, CoM height, both setbacks.
+  // Per rise: swing apex, CoM lift before and after, both setbacks, chest lean.
   EXPECT_EQ(low, 6) << err;
   EXPECT_EQ(high, 6) << err;
   EXPECT_EQ(lines.size(), 12u) << err;
