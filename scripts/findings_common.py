@@ -30,6 +30,12 @@ PLANT_KEY = "simulation.plant.model"
 FLEX_KEY = "simulation.plant.ankle.ankle_flexibility"
 ENGINE_KEY = "scene.engine"
 RATE_KEY = "scene.physics_rate_hz"
+# The paper's plan at a rise above 0.185 m: the keys the gait derives there
+# (runner/experiment/SceneDerivation.cpp), set to their defaults (the paper's values). The swing
+# apex is pinned apart, where a finding wants the file's 0.24 m too.
+PAPER_HIGH_RISE_PLAN = {"gait.com_lift_before_s": "0.3", "gait.com_lift_after_s": "0.6", "gait.com_height_m": "0.78",
+                        "gait.tread_setback_m": "0", "gait.trailing_tread_setback_m": "0",
+                        "stabilizer.walking.chest_pitch_rad": "0.2"}
 PERIOD_KEY = "simulation.control_period_s"
 NOISE_SEED_KEY = "simulation.noise_seed"
 SEED_KEY = "simulation.seed"

@@ -66,8 +66,7 @@ def calibration_commands(ctx):
 
 # The paper's plan at every rise: above 0.185 m the gait would derive these (issue 22,
 # runner/experiment/SceneDerivation.cpp; its own findings: findings_beyond.py).
-PAPER_PLAN = {"gait.swing_height_m": "0.24", "gait.com_lift_before_s": "0.3", "gait.com_lift_after_s": "0.6",
-              "gait.com_height_m": "0.78", "gait.tread_setback_m": "0"}
+PAPER_PLAN = {"gait.swing_height_m": "0.24", **fc.PAPER_HIGH_RISE_PLAN}
 
 
 def pinned(words):

@@ -14,7 +14,7 @@ JOBS=${JOBS:-2}
 mkdir -p "$(dirname "$DB")"
 # The paper's plan at every rise (above 0.185 m the gait would otherwise derive a higher apex, an
 # earlier CoM lift and a tread setback: runner/experiment/SceneDerivation.h, issue 22).
-paper_plan="gait.swing_height_m=0.24 gait.com_lift_before_s=0.3 gait.com_lift_after_s=0.6 gait.com_height_m=0.78 gait.tread_setback_m=0"
+paper_plan="gait.swing_height_m=0.24 gait.com_lift_before_s=0.3 gait.com_lift_after_s=0.6 gait.com_height_m=0.78 gait.tread_setback_m=0 gait.trailing_tread_setback_m=0 stabilizer.walking.chest_pitch_rad=0.2"
 paper_admittance="stabilizer.dcm.kp=5 stabilizer.admittance.cop_x=0.01 stabilizer.admittance.cop_y=0.01"
 # 1. kp x A_cop at 0.185 m (the file's own sweep): the conclusion's stability boundary.
 "$STAIRLAB" sweep "$FILE" $paper_plan "$@" --db "$DB" --jobs "$JOBS"
