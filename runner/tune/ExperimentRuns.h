@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runner/experiment/ExperimentConfig.h"
+#include "runner/store/ResultsDatabase.h"
 #include "runner/sweep/DerivationLines.h"
 #include "runner/sweep/SweepCommand.h"
 
@@ -25,5 +26,11 @@ struct ExperimentRuns {
 // Loads `experiment_path` (throws the loader's one-line error) into the runs' base.
 ExperimentRuns experimentRuns(const std::string& experiment_path, const std::vector<std::string>& overrides, int jobs,
                               const std::string& executable, double run_timeout_s, const std::string& db_path);
+
+// The runs' database opened for writing: checked first (a stairlab database, intact, or none yet;
+// its folder created), the binary's provenance set, the experiment file recorded under `name`.
+// Returns the database and sets `experiment` to its id.
+ResultsDatabase openRunsDatabase(const ExperimentRuns& runs, const std::string& name, const std::string& executable,
+                                 int64_t& experiment);
 
 }  // namespace stairlab

@@ -70,16 +70,8 @@ int pushLimit(const PushLimitOptions& options) {
                              std::move(spec)};
   const std::string executable = sweepExecutable(setup.sweep);
 
-  ResultsDatabase::checkBeforeWriting(options.db_path);
-  const std::filesystem::path parent = std::filesystem::path(options.db_path).parent_path();
-  if (!parent.empty() && !std::filesystem::exists(parent)) std::filesystem::create_directories(parent);
-  ResultsDatabase db = ResultsDatabase::open(options.db_path);
-  db.setProvenance(currentProvenance(executable));
-  ExperimentInfo info;
-  info.name = configured.name;
-  info.file_path = options.experiment_path;
-  info.file_content = readExperimentText(options.experiment_path);
-  const int64_t experiment = db.ensureExperiment(info);
+  int64_t experiment = 0;
+  ResultsDatabase db = openRunsDatabase(setup, configured.name, executable, experiment);
   const StairPush& push = configured.simulation.plant.stair_push;
   std::printf("push-limit %s: %s; push at phase %s of the first single support on tread %d, %s s on %s\n",
               configured.name.c_str(), describePushLimitSpec(setup.spec).c_str(), jsonNumber(push.phase).c_str(), push.tread,

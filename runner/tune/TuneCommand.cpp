@@ -141,16 +141,8 @@ int tune(const TuneOptions& options) {
   if (spec.objective.pushLimit()) checkPushLimitProbes(options.experiment_path, options.overrides, spec.objective.push_limit);
   const std::string executable = sweepExecutable(setup.sweep);
 
-  ResultsDatabase::checkBeforeWriting(options.db_path);  // a stairlab database, intact, or none yet
-  const std::filesystem::path parent = std::filesystem::path(options.db_path).parent_path();
-  if (!parent.empty() && !std::filesystem::exists(parent)) std::filesystem::create_directories(parent);
-  ResultsDatabase db = ResultsDatabase::open(options.db_path);
-  db.setProvenance(currentProvenance(executable));
-  ExperimentInfo info;
-  info.name = configured.name;
-  info.file_path = options.experiment_path;
-  info.file_content = readExperimentText(options.experiment_path);
-  const int64_t experiment = db.ensureExperiment(info);
+  int64_t experiment = 0;
+  ResultsDatabase db = openRunsDatabase(setup, configured.name, executable, experiment);
   TuningStore store(db);
   TuningRow row;
   row.experiment = configured.name;
